@@ -1,0 +1,1 @@
+# The thin command-line client (issue 5).

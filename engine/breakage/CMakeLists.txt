@@ -1,0 +1,2 @@
+add_library(millkin_breakage INTERFACE)
+target_link_libraries(millkin_breakage INTERFACE millkin_common)

@@ -1,0 +1,81 @@
+// millkin-run: runs one spec offline through the process registry, without the server.
+//   millkin-run PROCESS SPEC.json [--json OUT.json | --json -] [--quiet]
+// Prints the process's readable table; writes the full JSON summary where asked.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/validation.hpp"
+#include "processes.hpp"
+
+namespace {
+
+int usage() {
+  std::cerr << "usage: millkin-run PROCESS SPEC.json [--json OUT.json|-] [--quiet]\n  processes:";
+  for (const auto& p : millkin::processes()) std::cerr << " " << p.id;
+  std::cerr << "\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) return usage();
+  const std::string process_id = argv[1];
+  const std::string spec_path = argv[2];
+  std::string json_out;
+  bool quiet = false;
+  for (int a = 3; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--json" && a + 1 < argc) json_out = argv[++a];
+    else if (arg == "--quiet") quiet = true;
+    else return usage();
+  }
+  const millkin::ProcessInfo* process = millkin::find_process(process_id);
+  if (!process) {
+    std::cerr << "millkin-run: unknown process '" << process_id << "'\n";
+    return usage();
+  }
+  std::ifstream in(spec_path);
+  if (!in) {
+    std::cerr << "millkin-run: cannot read " << spec_path << "\n";
+    return 2;
+  }
+  nlohmann::json spec;
+  try {
+    spec = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::cerr << "millkin-run: " << spec_path << " is not valid JSON: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    process->validate(spec);
+    millkin::JobContext ctx;
+    if (!quiet)
+      ctx = millkin::JobContext(
+          [](double f, std::string_view msg) {
+            std::fprintf(stderr, "\r[%5.1f%%] %-60.60s", 100.0 * f, std::string(msg).c_str());
+            if (f >= 1.0) std::fputc('\n', stderr);
+          },
+          nullptr);
+    const millkin::ProcessResult result = process->run(spec, ctx);
+    if (!quiet) std::fputc('\n', stderr);
+    if (json_out == "-") {
+      std::cout << result.summary.dump(2) << "\n";
+    } else {
+      std::cout << process->text_report(result);
+      if (!json_out.empty()) std::ofstream(json_out) << result.summary.dump(2) << "\n";
+    }
+  } catch (const millkin::ValidationError& e) {
+    std::cerr << "millkin-run: invalid spec\n";
+    for (const auto& f : e.errors()) std::cerr << "  " << f.pointer << ": " << f.reason << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "millkin-run: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

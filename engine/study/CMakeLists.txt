@@ -1,0 +1,2 @@
+add_library(millkin_study STATIC study_process.cpp)
+target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage)

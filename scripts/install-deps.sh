@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs every build, test and benchmark dependency of millkin from Debian 12 packages.
+# Idempotent: packages already present are skipped by apt. Runs as root (or with sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev                 # dense linear algebra (PBM, fits)
+  libsundials-dev               # CVODE (PBM)
+  libceres-dev                  # least-squares fits
+  nlohmann-json3-dev            # JSON
+  libgtest-dev libgmock-dev     # unit tests
+  libbenchmark-dev              # micro benchmarks
+  libcpp-httplib-dev            # HTTP server and client
+  libsqlite3-dev                # job store
+  libhdf5-dev hdf5-tools        # result arrays
+  libvalijson-dev               # JSON Schema validation
+  libcli11-dev                  # command-line client
+  libomp-dev                    # OpenMP runtime headers (g++ uses libgomp)
+  python3 python3-numpy python3-scipy   # PBM peer (scipy BDF)
+  curl
+)
+# Peers for the benchmarks only; not needed for the tests.
+bench_packages=(lammps liggghts wrk hyperfine)
+
+want=("${packages[@]}")
+# Node.js (contract tests with ajv): the machine may ship its own; take Debian's only when none is there.
+command -v node >/dev/null 2>&1 || want+=(nodejs npm)
+if [[ "${MILLKIN_BENCH_DEPS:-0}" == 1 ]]; then want+=("${bench_packages[@]}"); fi
+
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#want[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[[ $(id -u) -ne 0 ]] && SUDO=sudo
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The test command: installs the dependencies, builds, runs every test with ctest,
+# then rebuilds the unit tests under AddressSanitizer + UBSan and runs them again.
+#   MILLKIN_SKIP_SANITIZE=1  skip the sanitizer pass (quick local runs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+
+if [[ "${MILLKIN_SKIP_SANITIZE:-0}" != 1 ]]; then
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMILLKIN_SANITIZE=ON -DMILLKIN_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs" --timeout 900
+fi

@@ -1,0 +1,1 @@
+# Tests of breakage/ (see tests/CMakeLists.txt for labels).

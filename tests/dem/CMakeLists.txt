@@ -1,0 +1,1 @@
+# Tests of dem/ (see tests/CMakeLists.txt for labels).

@@ -1,0 +1,1 @@
+# Tests of pbm/ (see tests/CMakeLists.txt for labels).

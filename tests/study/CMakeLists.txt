@@ -1,0 +1,1 @@
+# Tests of study/ (see tests/CMakeLists.txt for labels).
