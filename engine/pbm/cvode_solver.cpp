@@ -1,0 +1,166 @@
+#include "pbm/cvode_solver.hpp"
+
+#include <chrono>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "pbm/kinetics.hpp"
+
+namespace millkin::pbm {
+
+namespace {
+
+struct CallbackData {
+  const Problem* problem;
+  bool floor_hit = false;
+  std::string callback_error;  // an exception caught inside a callback (C code cannot carry it)
+  std::string cvode_message;   // the last message of CVODE's error handler
+};
+
+Eigen::Map<Eigen::VectorXd> as_eigen(N_Vector v) {
+  return {N_VGetArrayPointer(v), static_cast<Eigen::Index>(N_VGetLength(v))};
+}
+
+int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* user_data) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  try {
+    const Eigen::VectorXd m = as_eigen(y);
+    Eigen::VectorXd dmdt;
+    data->floor_hit |= pbm_rhs(*data->problem, m, dmdt);
+    if (!dmdt.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+    as_eigen(ydot) = dmdt;
+    return 0;
+  } catch (const std::exception& e) {
+    data->callback_error = e.what();
+    return -1;
+  }
+}
+
+int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user_data, N_Vector, N_Vector, N_Vector) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  try {
+    const Eigen::VectorXd m = as_eigen(y);
+    Eigen::MatrixXd jac;
+    pbm_jacobian(*data->problem, m, jac);
+    if (!jac.allFinite()) return 1;
+    const auto n = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(J));
+    Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(J), n, n) = jac;  // both column-major
+    return 0;
+  } catch (const std::exception& e) {
+    data->callback_error = e.what();
+    return -1;
+  }
+}
+
+void error_handler(int, const char* module, const char* function, char* msg, void* user_data) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  data->cvode_message = std::string(module) + "/" + function + ": " + msg;
+}
+
+// Owns every SUNDIALS object of one solve; freed in reverse order of creation.
+struct CvodeSession {
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  N_Vector constraints = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  void* cvode = nullptr;
+  ~CvodeSession() {
+    if (cvode) CVodeFree(&cvode);
+    if (linear_solver) SUNLinSolFree(linear_solver);
+    if (matrix) SUNMatDestroy(matrix);
+    if (constraints) N_VDestroy(constraints);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+};
+
+void check(int flag, const char* function, const CallbackData& data) {
+  if (flag >= 0) return;
+  std::ostringstream msg;
+  msg << "CVODE: " << function << " failed with code " << flag;
+  if (!data.callback_error.empty()) msg << " (callback: " << data.callback_error << ")";
+  if (!data.cvode_message.empty()) msg << " (" << data.cvode_message << ")";
+  throw std::runtime_error(msg.str());
+}
+
+template <typename T>
+T* check_created(T* object, const char* function) {
+  if (!object) throw std::runtime_error(std::string("CVODE: ") + function + " returned NULL");
+  return object;
+}
+
+}  // namespace
+
+Solution solve_cvode(const Problem& p, const std::vector<double>& times, const SolverOptions& options,
+                     const JobContext& ctx) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto n = static_cast<sunindextype>(p.size());
+  CallbackData data;
+  data.problem = &p;
+  CvodeSession s;
+  check(SUNContext_Create(nullptr, &s.context), "SUNContext_Create", data);
+  s.y = check_created(N_VNew_Serial(n, s.context), "N_VNew_Serial");
+  as_eigen(s.y) = p.m0;
+  const double t0 = 0.0;
+  s.cvode = check_created(CVodeCreate(CV_BDF, s.context), "CVodeCreate");
+  check(CVodeSetErrHandlerFn(s.cvode, error_handler, &data), "CVodeSetErrHandlerFn", data);
+  check(CVodeInit(s.cvode, rhs_callback, t0, s.y), "CVodeInit", data);
+  check(CVodeSetUserData(s.cvode, &data), "CVodeSetUserData", data);
+  check(CVodeSStolerances(s.cvode, options.rtol, options.atol), "CVodeSStolerances", data);
+  check(CVodeSetMaxNumSteps(s.cvode, options.max_steps), "CVodeSetMaxNumSteps", data);
+  if (options.nonnegative) {
+    s.constraints = check_created(N_VNew_Serial(n, s.context), "N_VNew_Serial");
+    N_VConst(1.0, s.constraints);  // 1.0: component must stay >= 0
+    check(CVodeSetConstraints(s.cvode, s.constraints), "CVodeSetConstraints", data);
+  }
+  s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
+  s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
+  check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
+  if (options.jacobian == JacobianKind::Analytic)
+    check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
+
+  Solution sol;
+  sol.times = times;
+  sol.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(times.size()));
+  const double t_end = times.empty() ? 0.0 : times.back();
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    ctx.throw_if_cancelled();
+    if (times[k] > t0) {
+      double t_reached = t0;
+      check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
+    }
+    sol.m.col(static_cast<Eigen::Index>(k)) = as_eigen(s.y);
+    ctx.report(t_end > 0.0 ? times[k] / t_end : 1.0, "CVODE BDF");
+  }
+
+  long value = 0, dq_rhs = 0;
+  check(CVodeGetNumSteps(s.cvode, &value), "CVodeGetNumSteps", data);
+  sol.stats.steps = value;
+  check(CVodeGetNumRhsEvals(s.cvode, &value), "CVodeGetNumRhsEvals", data);
+  check(CVodeGetNumLinRhsEvals(s.cvode, &dq_rhs), "CVodeGetNumLinRhsEvals", data);
+  sol.stats.rhs_evals = value + dq_rhs;
+  check(CVodeGetNumJacEvals(s.cvode, &value), "CVodeGetNumJacEvals", data);
+  sol.stats.jacobian_evals = value;
+  check(CVodeGetNumErrTestFails(s.cvode, &value), "CVodeGetNumErrTestFails", data);
+  sol.stats.error_test_failures = value;
+  check(CVodeGetNumNonlinSolvIters(s.cvode, &value), "CVodeGetNumNonlinSolvIters", data);
+  sol.stats.nonlinear_iterations = value;
+  check(CVodeGetNumNonlinSolvConvFails(s.cvode, &value), "CVodeGetNumNonlinSolvConvFails", data);
+  sol.stats.nonlinear_convergence_failures = value;
+  sol.stats.method = "cvode-bdf";
+  sol.stats.jacobian = options.jacobian == JacobianKind::Analytic ? "analytic" : "difference-quotient";
+  sol.floor_hit = data.floor_hit;
+  sol.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sol;
+}
+
+}  // namespace millkin::pbm

@@ -1,0 +1,59 @@
+#include "pbm/kinetics.hpp"
+
+namespace millkin::pbm {
+
+namespace {
+// (b - I) v with b strictly lower triangular.
+Eigen::VectorXd apply_b_minus_identity(const Eigen::MatrixXd& b, const Eigen::VectorXd& v) {
+  Eigen::VectorXd out = b.triangularView<Eigen::StrictlyLower>() * v;
+  out -= v;
+  return out;
+}
+}  // namespace
+
+bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& k, Eigen::VectorXd& F) {
+  bool floor_hit = false;
+  if (p.is_linear()) F.setOnes(m.size());
+  else floor_hit = p.F->evaluate(m, F);
+  k = p.S.cwiseProduct(F);
+  return floor_hit;
+}
+
+bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt) {
+  Eigen::VectorXd k, F;
+  const bool floor_hit = breakage_rates(p, m, k, F);
+  dmdt = apply_b_minus_identity(p.b, k.cwiseProduct(m));
+  return floor_hit;
+}
+
+void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J) {
+  const Eigen::Index n = m.size();
+  Eigen::VectorXd k, F;
+  breakage_rates(p, m, k, F);
+  // Linear part (b - I) diag(k): column q is k_q (b(:, q) - e_q).
+  J = p.b.triangularView<Eigen::StrictlyLower>();
+  for (Eigen::Index q = 0; q < n; ++q) {
+    J.col(q) *= k[q];
+    J(q, q) -= k[q];
+  }
+  if (p.is_linear()) return;
+  const Eigen::VectorXd mS = m.cwiseProduct(p.S);
+  Eigen::VectorXd a, c;
+  if (p.F->rank_one_jacobian(m, a, c)) {
+    J += apply_b_minus_identity(p.b, mS.cwiseProduct(a)) * c.transpose();
+    return;
+  }
+  Eigen::MatrixXd G;
+  p.F->jacobian(m, G);
+  G = mS.asDiagonal() * G;
+  Eigen::MatrixXd bG = p.b.triangularView<Eigen::StrictlyLower>() * G;
+  J += bG - G;
+}
+
+Eigen::MatrixXd linear_rate_matrix(const Problem& p) {
+  Eigen::MatrixXd K = p.b.triangularView<Eigen::StrictlyLower>();
+  K -= Eigen::MatrixXd::Identity(p.b.rows(), p.b.cols());
+  return K * p.S.asDiagonal();
+}
+
+}  // namespace millkin::pbm

@@ -1,0 +1,23 @@
+#pragma once
+// The right-hand side of the batch-milling PBM and its Jacobian (seed Eq. 1-2, method.md §2.2):
+//   dm_i/dt = -k_i m_i + sum_{j<i} b_ij k_j m_j,   k_i = S_i F_i(m),   i.e. dm/dt = (b - I)(k o m).
+#include <Eigen/Dense>
+
+#include "pbm/problem.hpp"
+
+namespace millkin::pbm {
+
+// k_i = S_i F_i(m); F receives the effectiveness factors. Returns true when F's floor guard was active.
+bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& k, Eigen::VectorXd& F);
+
+// dm/dt at m. Returns true when F's floor guard was active.
+bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt);
+
+// J(i, q) = d(dm_i/dt)/dm_q = [(b - I)(diag(k) + diag(m o S) dF)](i, q)   (method.md §2.2, regrouped).
+// O(N^2) when F's Jacobian is rank one, O(N^3) otherwise.
+void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J);
+
+// The LTINV rate matrix K = (b - I) diag(S): dm/dt = K m when F == 1.
+Eigen::MatrixXd linear_rate_matrix(const Problem& p);
+
+}  // namespace millkin::pbm

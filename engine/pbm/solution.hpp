@@ -1,0 +1,44 @@
+#pragma once
+// What a PBM solve returns at the requested output times, and the derived PSD measures.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "pbm/grid.hpp"
+
+namespace millkin::pbm {
+
+struct SolverStats {
+  std::string method;         // "exact-reid", "exact-matrix-exponential", "cvode-bdf"
+  std::string jacobian;       // "analytic", "difference-quotient" or "" (exact path)
+  long steps = 0;
+  long rhs_evals = 0;         // including those spent on a difference-quotient Jacobian
+  long jacobian_evals = 0;
+  long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+  long nonlinear_convergence_failures = 0;
+  double wall_seconds = 0.0;
+};
+
+struct Solution {
+  std::vector<double> times;
+  Eigen::MatrixXd m;  // m(i, t): mass fraction of class i at times[t]
+  Eigen::MatrixXd F;  // effectiveness factor F_i at times[t]
+  Eigen::MatrixXd k;  // breakage rate k_i = S_i F_i at times[t]
+  SolverStats stats;
+  bool floor_hit = false;           // the effectiveness factor's floor guard was active at some point
+  double mass_balance_error = 0.0;  // max over outputs of |sum_i m_i - 1|
+  double min_mass = 0.0;            // smallest m_i over all outputs
+};
+
+// Cumulative passing P(u_i) = sum_{q >= i} m_q at every upper size u_i (P(u_1) = 1).
+Eigen::VectorXd cumulative_passing(const Eigen::VectorXd& m);
+
+// Size x_p at which the cumulative passing equals p (0 < p < 1), interpolating P linearly in log size
+// between the sieve sizes u_i. Empty when p falls below P(u_N) (the size lies inside the sink, below the
+// finest sieve) or above 1.
+std::optional<double> characteristic_size(const SizeGrid& grid, const Eigen::VectorXd& m, double p);
+
+}  // namespace millkin::pbm

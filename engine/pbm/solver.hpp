@@ -1,0 +1,33 @@
+#pragma once
+// One entry point for solving a Problem at output times: linear problems (F == 1, including kappa = 0)
+// take the exact path, non-linear ones CVODE BDF, unless the options force a method.
+#include <vector>
+
+#include "common/job_context.hpp"
+#include "pbm/problem.hpp"
+#include "pbm/solution.hpp"
+
+namespace millkin::pbm {
+
+enum class Method { Auto, Exact, Cvode };
+enum class JacobianKind { Analytic, DifferenceQuotient };
+
+struct SolverOptions {
+  Method method = Method::Auto;
+  double rtol = 1e-8;
+  double atol = 1e-12;
+  long max_steps = 100000;  // CVodeSetMaxNumSteps, per output interval
+  JacobianKind jacobian = JacobianKind::Analytic;
+  bool nonnegative = true;  // CVodeSetConstraints(m >= 0)
+};
+
+// times: non-negative, strictly increasing. Throws std::invalid_argument for bad times, std::runtime_error
+// when the solver fails (the message names the SUNDIALS function), Cancelled when the context is cancelled,
+// and std::invalid_argument when Method::Exact is asked for a non-linear problem.
+Solution solve(const Problem& problem, const std::vector<double>& times, const SolverOptions& options = {},
+               const JobContext& ctx = {});
+
+// The method Auto picks for this problem.
+Method chosen_method(const Problem& problem, const SolverOptions& options);
+
+}  // namespace millkin::pbm

@@ -1,0 +1,53 @@
+#pragma once
+// The JSON spec of a "pbm" job (api/schemas/pbm.schema.json) parsed into a validated Problem, output times,
+// solver options and an optional fit. Every bad field is reported at once by its JSON pointer and the limit
+// it breaks (ValidationError); unknown fields are refused.
+//
+// Limits (the schema has the same): N in [2, kMaxClasses]; top_size in (0, 1] m; ratio in (1, 10];
+// Austin A in [0, 1e15], alpha in [0, 5], mu > 0, Lambda in [0, 20]; phi in [0, 1], gamma in (0, 10],
+// beta in (0, 20], delta in [-5, 5]; power-law kappa in [-4, 4], omega in [0, 3] (and omega * ln(x_1/x_N)
+// <= 600 so the weights stay representable); saturating kappa in [0, 1e6]; floor in (0, 1];
+// rtol in [1e-14, 1e-2], atol in [1e-20, 1e-2], max_steps in [1, 1e8]; 1..10000 output times in [0, 1e12].
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pbm/breakage_distribution.hpp"
+#include "pbm/breakage_rate.hpp"
+#include "pbm/fit_batch_milling.hpp"
+#include "pbm/fit_effectiveness.hpp"
+#include "pbm/problem.hpp"
+#include "pbm/solver.hpp"
+
+namespace millkin::pbm {
+
+inline constexpr std::size_t kMaxClasses = 1000;
+inline constexpr std::size_t kMaxTimes = 10000;
+
+struct FitSpec {
+  enum class Kind { Effectiveness, BatchMilling };
+  Kind kind = Kind::BatchMilling;
+  int max_iterations = 100;
+  // Effectiveness: observations and the initial (kappa, omega) (from /effectiveness when a power law).
+  std::vector<EffectivenessObservation> observations;
+  // BatchMilling: measured data and the free parameters; the initial model is the spec's own model.
+  BatchMillingData data;
+  std::vector<std::string> free;
+};
+
+struct PbmSpec {
+  Problem problem;
+  std::vector<double> times;
+  SolverOptions solver;
+  std::string effectiveness_form;  // "none", "power_law", "saturating", "table"
+  // Present when the spec uses the Austin forms and a power law or no F (what a batch-milling fit varies).
+  std::optional<AustinModel> austin_model;
+  std::optional<FitSpec> fit;
+};
+
+// Throws ValidationError (every bad field by JSON pointer) or nothing.
+PbmSpec parse_pbm_spec(const nlohmann::json& spec);
+
+}  // namespace millkin::pbm
