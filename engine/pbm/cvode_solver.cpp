@@ -7,6 +7,7 @@
 #include <string>
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -58,6 +59,23 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user
     data->callback_error = e.what();
     return -1;
   }
+}
+
+// Projection onto the simplex {m >= 0, sum m = 1} after every step (CVodeSetProjFn): negative round-off is
+// set to 0 and the positive part rescaled to unit mass. BDF alone keeps sum(m) only to the Newton tolerance,
+// and its tiny negative undershoots would otherwise persist; the correction is of the order of that
+// tolerance, so accuracy is unchanged. The error estimate loses its component along the mass direction.
+int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N_Vector err, void*) {
+  const auto y = as_eigen(ycur);
+  const Eigen::VectorXd positive = y.cwiseMax(0.0);
+  const double mass = positive.sum();
+  if (!(mass > 0.0)) return 1;  // recoverable: CVODE retries with a smaller step
+  as_eigen(corr) = positive / mass - y;
+  if (err) {
+    auto e = as_eigen(err);
+    e -= (e.sum() / mass) * positive;
+  }
+  return 0;
 }
 
 void error_handler(int, const char* module, const char* function, char* msg, void* user_data) {
@@ -117,7 +135,9 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   check(CVodeSetUserData(s.cvode, &data), "CVodeSetUserData", data);
   check(CVodeSStolerances(s.cvode, options.rtol, options.atol), "CVodeSStolerances", data);
   check(CVodeSetMaxNumSteps(s.cvode, options.max_steps), "CVodeSetMaxNumSteps", data);
-  if (options.nonnegative) {
+  if (options.positivity == Positivity::Projection) {
+    check(CVodeSetProjFn(s.cvode, simplex_projection), "CVodeSetProjFn", data);
+  } else if (options.positivity == Positivity::Constraints) {
     s.constraints = check_created(N_VNew_Serial(n, s.context), "N_VNew_Serial");
     N_VConst(1.0, s.constraints);  // 1.0: component must stay >= 0
     check(CVodeSetConstraints(s.cvode, s.constraints), "CVodeSetConstraints", data);
@@ -136,6 +156,9 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
     ctx.throw_if_cancelled();
     if (times[k] > t0) {
       double t_reached = t0;
+      // Step exactly to the output time: outputs are step values, not interpolants, so they keep the
+      // projection's mass balance and sign.
+      check(CVodeSetStopTime(s.cvode, times[k]), "CVodeSetStopTime", data);
       check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
     }
     sol.m.col(static_cast<Eigen::Index>(k)) = as_eigen(s.y);

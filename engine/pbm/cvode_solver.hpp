@@ -1,7 +1,8 @@
 #pragma once
 // The PBM on SUNDIALS CVODE 6.4: BDF, dense matrix and dense direct solver, the analytic Jacobian of
-// kinetics.hpp (or CVODE's difference quotient), m >= 0 as a constraint. One SUNContext per solve, so solves
-// may run on several threads at once. Set-up order follows cvRoberts_dns.c.
+// kinetics.hpp (or CVODE's difference quotient). One SUNContext per solve, so solves
+// may run on several threads at once. Set-up order follows cvRoberts_dns.c. Positivity and unit mass are kept
+// by a projection after each step (see SolverOptions::positivity).
 #include <vector>
 
 #include "common/job_context.hpp"

@@ -11,6 +11,9 @@ namespace millkin::pbm {
 
 enum class Method { Auto, Exact, Cvode };
 enum class JacobianKind { Analytic, DifferenceQuotient };
+// How CVODE keeps m >= 0 and sum m = 1: projection onto the simplex after each step (default), CVODE's
+// inequality constraints (CVodeSetConstraints; it may refuse very stiff extremes), or nothing.
+enum class Positivity { Projection, Constraints, None };
 
 struct SolverOptions {
   Method method = Method::Auto;
@@ -18,7 +21,7 @@ struct SolverOptions {
   double atol = 1e-12;
   long max_steps = 100000;  // CVodeSetMaxNumSteps, per output interval
   JacobianKind jacobian = JacobianKind::Analytic;
-  bool nonnegative = true;  // CVodeSetConstraints(m >= 0)
+  Positivity positivity = Positivity::Projection;
 };
 
 // times: non-negative, strictly increasing. Throws std::invalid_argument for bad times, std::runtime_error

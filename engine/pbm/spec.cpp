@@ -432,7 +432,7 @@ SolverOptions read_solver(Reader& r, const json& spec) {
   const std::string ptr = "/solver";
   const json& j = spec.at("solver");
   if (!r.object(j, ptr)) return o;
-  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "nonnegative"});
+  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "positivity"});
   if (const auto m = r.choice(j, ptr, "method", {"auto", "exact", "cvode"}, std::string("auto")))
     o.method = *m == "exact" ? Method::Exact : *m == "cvode" ? Method::Cvode : Method::Auto;
   o.rtol = r.number(j, ptr, "rtol", 1e-14, 1e-2, false).value_or(o.rtol);
@@ -440,7 +440,10 @@ SolverOptions read_solver(Reader& r, const json& spec) {
   o.max_steps = r.integer(j, ptr, "max_steps", 1, 100000000, false).value_or(o.max_steps);
   if (const auto jac = r.choice(j, ptr, "jacobian", {"analytic", "difference_quotient"}, std::string("analytic")))
     o.jacobian = *jac == "analytic" ? JacobianKind::Analytic : JacobianKind::DifferenceQuotient;
-  o.nonnegative = r.boolean(j, ptr, "nonnegative").value_or(true);
+  if (const auto pos = r.choice(j, ptr, "positivity", {"projection", "constraints", "none"}, std::string("projection")))
+    o.positivity = *pos == "projection" ? Positivity::Projection
+                   : *pos == "constraints" ? Positivity::Constraints
+                                           : Positivity::None;
   return o;
 }
 
