@@ -139,7 +139,10 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
 
   std::vector<double> residuals;
   ceres::CRSMatrix crs;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &residuals, nullptr, &crs);
+  ceres::Problem::EvaluateOptions evaluate;  // Jacobian columns of the free parameters only, in order
+  for (std::size_t k = 0; k < kParameterCount; ++k)
+    if (is_free[k]) evaluate.parameter_blocks.push_back(blocks[k]);
+  problem.Evaluate(evaluate, nullptr, &residuals, nullptr, &crs);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int r = 0; r < crs.num_rows; ++r)
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];

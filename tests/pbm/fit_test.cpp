@@ -1,0 +1,96 @@
+// Fits recover known parameters from synthetic noisy data within 3 of their reported standard errors.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "pbm/fit_batch_milling.hpp"
+#include "pbm/fit_effectiveness.hpp"
+#include "test_problems.hpp"
+
+namespace millkin::pbm {
+namespace {
+
+void expect_recovered(const FittedParameter& p, double truth) {
+  EXPECT_TRUE(std::isfinite(p.standard_error)) << p.name;
+  EXPECT_GT(p.standard_error, 0.0) << p.name;
+  EXPECT_LE(std::abs(p.value - truth), 3.0 * p.standard_error)
+      << p.name << " = " << p.value << " +- " << p.standard_error << ", truth " << truth;
+}
+
+TEST(FitEffectiveness, RecoversKappaOmegaFromNoisyBinaryBeds) {
+  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
+  const double kappa = 0.8, omega = 1.2, sigma = 0.01;
+  const PowerLawEffectiveness truth(grid.representative_sizes(), kappa, omega);
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<EffectivenessObservation> data;
+  for (const auto& [coarse, fine] : {std::pair{1, 6}, std::pair{2, 8}})
+    for (int k = 1; k < 10; ++k) {
+      Eigen::VectorXd m = Eigen::VectorXd::Zero(10);
+      m[fine] = k / 10.0;
+      m[coarse] = 1.0 - m[fine];
+      Eigen::VectorXd F;
+      truth.evaluate(m, F);
+      for (int cls : {coarse, fine})
+        data.push_back({{m.data(), m.data() + 10}, static_cast<std::size_t>(cls), F[cls] + noise(rng), sigma});
+    }
+  const FitReport r = fit_power_law_effectiveness(grid.representative_sizes(), data, {0.3, 0.5});
+  EXPECT_TRUE(r.converged) << r.message;
+  expect_recovered(r.parameter("kappa"), kappa);
+  expect_recovered(r.parameter("omega"), omega);
+  EXPECT_LT(r.parameter("kappa").standard_error, 0.05);
+  EXPECT_NEAR(r.rmse, sigma, 0.5 * sigma);
+  EXPECT_GT(r.r_squared, 0.9);
+}
+
+TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
+  const std::size_t n = 12;
+  AustinModel truth{SizeGrid::geometric(2e-3, std::sqrt(2.0), n), {}, {}, 0.7, 1.0, kDefaultFloor,
+                    testing::feed_in_class(n, 0)};
+  truth.rate.A = 0.8;
+  truth.rate.alpha = 1.0;
+  truth.rate.mu = 3e-3;
+  truth.rate.Lambda = 3.0;
+  truth.distribution.phi = 0.6;
+  truth.distribution.gamma = 1.0;
+  truth.distribution.beta = 3.5;
+  const std::vector<double> times = {0.5, 1, 2, 4, 8, 15, 30};
+  SolverOptions tight;
+  tight.rtol = 1e-10;
+  tight.atol = 1e-14;
+  const Solution exact = solve(truth.problem(), times, tight);
+
+  // Noise on the cumulative passing (what a sieve analysis measures), then back to class fractions.
+  const double sigma = 0.003;
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> noise(0.0, sigma);
+  BatchMillingData data{times, Eigen::MatrixXd(n, static_cast<Eigen::Index>(times.size()))};
+  for (Eigen::Index t = 0; t < data.m.cols(); ++t) {
+    Eigen::VectorXd P = cumulative_passing(exact.m.col(t));
+    for (Eigen::Index i = 1; i < static_cast<Eigen::Index>(n); ++i) P[i] += noise(rng);
+    for (Eigen::Index i = 0; i + 1 < static_cast<Eigen::Index>(n); ++i) data.m(i, t) = P[i] - P[i + 1];
+    data.m(static_cast<Eigen::Index>(n) - 1, t) = P[static_cast<Eigen::Index>(n) - 1];
+  }
+
+  AustinModel guess = truth;
+  guess.rate.A = 0.5;
+  guess.rate.alpha = 0.8;
+  guess.distribution.phi = 0.5;
+  guess.distribution.gamma = 0.8;
+  guess.distribution.beta = 3.0;
+  guess.kappa = 0.3;
+  guess.omega = 0.5;
+  const std::vector<std::string> free = {"A", "alpha", "phi", "gamma", "beta", "kappa", "omega"};
+  const BatchMillingFit fit = fit_batch_milling(guess, data, free);
+  EXPECT_TRUE(fit.report.converged) << fit.report.message;
+  const std::vector<std::pair<std::string, double>> truths = {{"A", 0.8},     {"alpha", 1.0}, {"phi", 0.6}, {"gamma", 1.0},
+                                                              {"beta", 3.5},  {"kappa", 0.7}, {"omega", 1.0}};
+  for (const auto& [name, value] : truths) expect_recovered(fit.report.parameter(name), value);
+  EXPECT_NEAR(fit.report.rmse, sigma, 0.5 * sigma);
+  EXPECT_FALSE(fit.report.parameter("mu").free);
+  EXPECT_EQ(fit.report.parameter("mu").value, 3e-3);
+}
+
+}  // namespace
+}  // namespace millkin::pbm

@@ -1,0 +1,47 @@
+// The "pbm" process end to end on the committed examples: summary, arrays and the readable table.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pbm/pbm_process.hpp"
+
+namespace millkin::pbm {
+namespace {
+
+nlohmann::json example(const std::string& name) {
+  std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/examples/" + name);
+  return nlohmann::json::parse(in);
+}
+
+TEST(PbmProcess, NonLinearExampleRunsOnCvodeAndPrintsATable) {
+  const auto spec = example("pbm-nonlinear.json");
+  validate_spec(spec);
+  const ProcessResult r = run_process(spec, {});
+  EXPECT_EQ(r.summary["solver"]["method"], "cvode-bdf");
+  EXPECT_LE(r.summary["mass_balance_error"].get<double>(), 1e-10);
+  const std::string table = text_report(r);
+  EXPECT_NE(table.find("x50"), std::string::npos);
+  EXPECT_NE(table.find("Final PSD"), std::string::npos);
+  for (const auto& a : r.arrays) {
+    std::size_t count = 1;
+    for (auto d : a.shape) count *= d;
+    EXPECT_EQ(count, a.values.size()) << a.name;
+  }
+}
+
+TEST(PbmProcess, LinearExampleTakesTheExactPath) {
+  const ProcessResult r = run_process(example("pbm-linear.json"), {});
+  EXPECT_EQ(r.summary["solver"]["method"], "exact-reid");
+  EXPECT_EQ(r.summary["solver"]["steps"], 0);
+}
+
+TEST(PbmProcess, FitExampleReportsParametersWithErrors) {
+  const ProcessResult r = run_process(example("pbm-fit.json"), {});
+  ASSERT_TRUE(r.summary.contains("fit"));
+  EXPECT_TRUE(r.summary["fit"]["converged"].get<bool>());
+  EXPECT_GT(r.summary["fit"]["r_squared"].get<double>(), 0.99);
+  EXPECT_NE(text_report(r).find("+-"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace millkin::pbm

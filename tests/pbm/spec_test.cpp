@@ -1,0 +1,157 @@
+// The JSON spec: a valid spec parses; every invalid field is refused with its JSON pointer.
+#include <gtest/gtest.h>
+
+#include "common/validation.hpp"
+#include "pbm/spec.hpp"
+
+namespace millkin::pbm {
+namespace {
+
+using nlohmann::json;
+
+json valid_spec() {
+  return json::parse(R"({
+    "grid": {"top_size": 2e-3, "ratio": 1.4142135623730951, "classes": 4},
+    "breakage_rate": {"form": "austin", "A": 0.8, "alpha": 1.0, "mu": 3e-3, "Lambda": 3.0},
+    "breakage_distribution": {"form": "austin", "phi": 0.6, "gamma": 1.0, "beta": 3.5},
+    "effectiveness": {"form": "power_law", "kappa": 1.0, "omega": 1.0},
+    "m0": [1, 0, 0, 0],
+    "times": [0, 1, 2],
+    "solver": {"rtol": 1e-8, "atol": 1e-12, "max_steps": 1000}
+  })");
+}
+
+// The pointers named by the ValidationError of a spec ([] when it is valid).
+std::vector<std::string> error_pointers(const json& spec) {
+  try {
+    parse_pbm_spec(spec);
+  } catch (const ValidationError& e) {
+    std::vector<std::string> pointers;
+    for (const auto& f : e.errors()) pointers.push_back(f.pointer);
+    return pointers;
+  }
+  return {};
+}
+
+TEST(PbmSpec, ValidSpecParses) {
+  const PbmSpec s = parse_pbm_spec(valid_spec());
+  EXPECT_EQ(s.problem.size(), 4u);
+  EXPECT_FALSE(s.problem.is_linear());
+  ASSERT_TRUE(s.austin_model.has_value());
+  EXPECT_EQ(s.austin_model->kappa, 1.0);
+  EXPECT_EQ(s.solver.max_steps, 1000);
+}
+
+struct BadField {
+  std::string pointer;  // where the spec is changed, and the pointer the error must name
+  json value;           // the bad value; null removes the field
+};
+
+TEST(PbmSpec, EveryInvalidFieldIsNamed) {
+  const std::vector<BadField> cases = {
+      {"/grid/top_size", -1.0},
+      {"/grid/ratio", 0.9},
+      {"/grid/classes", 1},
+      {"/grid/classes", 1001},
+      {"/grid/classes", 2.5},
+      {"/grid/extra", 1},
+      {"/breakage_rate/A", -0.1},
+      {"/breakage_rate/alpha", 9.0},
+      {"/breakage_rate/mu", 0.0},
+      {"/breakage_rate/Lambda", 30.0},
+      {"/breakage_rate/form", "weibull"},
+      {"/breakage_distribution/phi", 1.5},
+      {"/breakage_distribution/gamma", 0.0},
+      {"/breakage_distribution/beta", "steep"},
+      {"/breakage_distribution/delta", 9.0},
+      {"/effectiveness/kappa", 4.5},
+      {"/effectiveness/kappa", -4.5},
+      {"/effectiveness/omega", -0.1},
+      {"/effectiveness/omega", 3.1},
+      {"/effectiveness/floor", 0.0},
+      {"/effectiveness/colour", "blue"},
+      {"/m0", json::array({0.5, 0.5, 0.5, 0.0})},
+      {"/m0/2", -0.1},
+      {"/m0", json::array({1.0, 0.0})},
+      {"/times/1", -1.0},
+      {"/times", json::array({0.0, 2.0, 1.0})},
+      {"/solver/rtol", 1.0},
+      {"/solver/atol", 0.0},
+      {"/solver/max_steps", 0},
+      {"/solver/method", "euler"},
+      {"/solver/jacobian", "numeric"},
+      {"/solver/positivity", "clip"},
+      {"/colour", "blue"},
+      {"/grid", nullptr},
+      {"/times", nullptr},
+      {"/m0", nullptr},
+  };
+  for (const auto& c : cases) {
+    json spec = valid_spec();
+    const json::json_pointer ptr(c.pointer);
+    if (c.value.is_null()) spec.erase(ptr.back());  // only top-level removals are listed
+    else if (ptr.back() == "2" && ptr.parent_pointer().back() == "m0") {
+      spec["m0"] = json::array({0.9, 0.2, -0.1, 0.0});  // sums to 1, one entry negative
+    } else {
+      spec[ptr] = c.value;
+    }
+    std::string expected = c.pointer;
+    if (c.pointer == "/times" && c.value.is_array()) expected = "/times/2";
+    const auto pointers = error_pointers(spec);
+    EXPECT_NE(std::find(pointers.begin(), pointers.end(), expected), pointers.end())
+        << c.pointer << " = " << c.value.dump() << " was not reported; got " << ::testing::PrintToString(pointers);
+  }
+}
+
+TEST(PbmSpec, BreakageMatrixColumnsAndDiagonalAreChecked) {
+  json spec = valid_spec();
+  spec["breakage_distribution"] = {{"form", "matrix"},
+                                   {"b", json::array({json::array({0, 0, 0, 0}), json::array({0.5, 0, 0, 0}),
+                                                      json::array({0.3, 0.6, 0, 0}), json::array({0.2, 0.4, 1.0, 0})})}};
+  EXPECT_TRUE(error_pointers(spec).empty());
+  spec["breakage_distribution"]["b"][3][0] = 0.2 + 1e-11;
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/breakage_distribution/b"});
+  spec["breakage_distribution"]["b"][3][0] = 0.2;
+  spec["breakage_distribution"]["b"][0][1] = 0.1;
+  const auto p = error_pointers(spec);
+  EXPECT_NE(std::find(p.begin(), p.end(), "/breakage_distribution/b/0/1"), p.end());
+}
+
+TEST(PbmSpec, RateTableSinkMustBeZeroAndExplicitSizesMustDecrease) {
+  json spec = valid_spec();
+  spec["breakage_rate"] = {{"form", "table"}, {"S", json::array({1.0, 0.5, 0.2, 0.1})}};
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/breakage_rate/S/3"});
+  spec["breakage_rate"]["S"] = json::array({1.0, 0.5, 0.2});
+  EXPECT_TRUE(error_pointers(spec).empty());
+  spec["grid"] = {{"upper_sizes", json::array({2e-3, 1e-3, 1e-3, 2e-4})}};
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/grid/upper_sizes/2"});
+}
+
+TEST(PbmSpec, NearlyUnitMassIsRenormalisedAndSaidSo) {
+  json spec = valid_spec();
+  spec["m0"] = json::array({0.5, 0.5 + 5e-10, 0, 0});
+  const PbmSpec s = parse_pbm_spec(spec);
+  EXPECT_TRUE(s.problem.m0_renormalised);
+  EXPECT_DOUBLE_EQ(s.problem.m0.sum(), 1.0);
+  spec["m0"] = json::array({0.5, 0.5 + 2e-9, 0, 0});
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/m0"});
+}
+
+TEST(PbmSpec, FitSectionIsValidated) {
+  json spec = valid_spec();
+  spec["fit"] = {{"kind", "batch_milling"},
+                 {"free", json::array({"A", "zeta"})},
+                 {"data", {{"times", json::array({1.0, 2.0})}, {"m", json::array({json::array({0.5, 0.5, 0, 0})})}}}};
+  const auto p = error_pointers(spec);
+  EXPECT_NE(std::find(p.begin(), p.end(), "/fit/free/1"), p.end());
+  EXPECT_NE(std::find(p.begin(), p.end(), "/fit/data/m"), p.end());
+  spec["fit"] = {{"kind", "effectiveness"},
+                 {"observations", json::array({{{"m", json::array({1, 0, 0, 0})}, {"class", 7}, {"F", 1.0}},
+                                               {{"m", json::array({1, 0, 0, 0})}, {"class", 0}, {"F", 1.0}, {"sigma", 0}}})}};
+  const auto q = error_pointers(spec);
+  EXPECT_NE(std::find(q.begin(), q.end(), "/fit/observations/0/class"), q.end());
+  EXPECT_NE(std::find(q.begin(), q.end(), "/fit/observations/1/sigma"), q.end());
+}
+
+}  // namespace
+}  // namespace millkin::pbm
