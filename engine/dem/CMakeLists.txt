@@ -1,2 +1,15 @@
-add_library(millkin_dem STATIC dem_process.cpp)
+# The DEM engine: one concept per file (see docs/dem.md).
+add_library(millkin_dem STATIC
+  contact/contact_table.cpp
+  scene.cpp
+  time_step.cpp
+  cell_grid.cpp
+  neighbor_list.cpp
+  simulation.cpp
+  setup.cpp
+  bed.cpp
+  events.cpp
+  aggregates.cpp
+  impact.cpp
+  dem_process.cpp)
 target_link_libraries(millkin_dem PUBLIC millkin_common OpenMP::OpenMP_CXX hdf5::hdf5)

@@ -1,12 +1,121 @@
 #include "dem/dem_process.hpp"
 
-#include <stdexcept>
+#include <cstdio>
+#include <sstream>
 
-// PLACEHOLDER until the dem engine lands: refuses to run rather than pretend.
+#include "dem/events.hpp"
+#include "dem/impact.hpp"
+#include "dem/scene.hpp"
+#include "dem/time_step.hpp"
+
 namespace millkin::dem {
-void validate_spec(const nlohmann::json&) { throw std::logic_error("dem process is not implemented yet"); }
-ProcessResult run_process(const nlohmann::json&, const JobContext&) {
-  throw std::logic_error("dem process is not implemented yet");
+
+namespace {
+
+ResultArray array(std::string name, std::vector<double> values, std::string units, std::string description) {
+  ResultArray a;
+  a.name = std::move(name);
+  a.shape = {values.size()};
+  a.values = std::move(values);
+  a.units = std::move(units);
+  a.description = std::move(description);
+  return a;
 }
-std::string text_report(const ProcessResult&) { return {}; }
+
+ResultArray class_spectra(const std::string& name, const Aggregates& ag, bool energy) {
+  ResultArray a;
+  a.name = name;
+  const std::size_t bins = ag.classes.empty() ? 0 : (energy ? ag.classes[0].impact_energy : ag.classes[0].normal_force).counts.size();
+  a.shape = {ag.classes.size(), bins};
+  for (const auto& c : ag.classes) {
+    const auto& h = energy ? c.impact_energy : c.normal_force;
+    a.values.insert(a.values.end(), h.counts.begin(), h.counts.end());
+  }
+  a.units = std::string(1, '1');
+  static const std::string kEnergy =
+      "collisions per class (rows) and log bin of mass-specific impact energy 1/2 m* v_n^2 / m_p";
+  static const std::string kForce = "collisions per class (rows) and log bin of maximum normal force";
+  a.description = energy ? kEnergy : kForce;
+  return a;
+}
+
+}  // namespace
+
+void validate_spec(const nlohmann::json& spec) {
+  const Scene scene = parse_scene(spec);
+  choose_time_step(scene, time_step_limit(scene));
+}
+
+ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
+  const Scene scene = parse_scene(spec);
+  const ImpactResult r = run_impact(scene, ctx);
+  ProcessResult out;
+  nlohmann::json& s = out.summary;
+  s["process"] = "dem-impact";
+  s["particles"] = r.performance.particles;
+  s["dt"] = r.dt;
+  s["time_step_limit"] = {{"rayleigh_time", r.limit.rayleigh_time},
+                          {"contact_time", r.limit.contact_time},
+                          {"speed", r.limit.speed},
+                          {"limit", r.limit.limit},
+                          {"governed_by", r.limit.governed_by}};
+  s["bed"] = {{"source", r.bed_source}, {"hash", r.bed_hash}, {"path", r.bed_path}, {"at_rest", r.bed_at_rest}};
+  s["end_reason"] = r.end_reason;
+  s["simulated_time"] = r.record.simulated_time;
+  s["steps"] = r.performance.steps;
+  s["ball"] = {{"start", {r.ball_start[0], r.ball_start[1], r.ball_start[2]}},
+               {"impact_speed", r.record.ball_impact_speed},
+               {"final_velocity", {r.ball_final_velocity[0], r.ball_final_velocity[1], r.ball_final_velocity[2]}},
+               {"mass", r.record.ball_mass}};
+  s["performance"] = {{"wall_s", r.performance.wall_s},
+                      {"steps", r.performance.steps},
+                      {"particles", r.performance.particles},
+                      {"threads", r.performance.threads},
+                      {"particle_steps_per_s", r.performance.particle_steps_per_s}};
+  s["history"] = {{"t", r.history.t}, {"ke", r.history.ke}, {"ball_z", r.history.ball_z}, {"ball_vz", r.history.ball_vz}};
+  s["max_particle_ke"] = r.max_particle_ke;
+  s["memory_bytes"] = r.memory_bytes;
+  s["neighbor_rebuilds"] = r.neighbor_rebuilds;
+  if (scene.record.events) s["events"] = r.record.events.size();
+  if (r.aggregates) s["aggregates"] = to_json(*r.aggregates);
+
+  out.arrays.push_back(array("dem/history/t", r.history.t, "s", "time of each history sample"));
+  out.arrays.push_back(array("dem/history/ke", r.history.ke, "J", "particle kinetic energy, translational + rotational"));
+  out.arrays.push_back(array("dem/history/ball_z", r.history.ball_z, "m", "ball centre height"));
+  out.arrays.push_back(array("dem/history/ball_vz", r.history.ball_vz, "m/s", "ball vertical velocity"));
+  if (scene.record.events && scene.record.event_table) out.arrays.push_back(events_table(r.record.events));
+  if (r.aggregates && !r.aggregates->classes.empty()) {
+    out.arrays.push_back(class_spectra("dem/spectra/impact_energy", *r.aggregates, true));
+    out.arrays.push_back(array("dem/spectra/impact_energy_edges", r.aggregates->classes[0].impact_energy.edges(), "J/kg",
+                               "bin edges of dem/spectra/impact_energy"));
+    out.arrays.push_back(class_spectra("dem/spectra/normal_force", *r.aggregates, false));
+    out.arrays.push_back(array("dem/spectra/normal_force_edges", r.aggregates->classes[0].normal_force.edges(), "N",
+                               "bin edges of dem/spectra/normal_force"));
+  }
+  ctx.report(1.0, "done");
+  return out;
+}
+
+std::string text_report(const ProcessResult& result) {
+  const auto& s = result.summary;
+  std::ostringstream o;
+  o << "dem-impact: " << s.value("particles", 0) << " particles, dt " << s.value("dt", 0.0) << " s, "
+    << s.value("steps", 0) << " steps, " << s.value("simulated_time", 0.0) << " s simulated (" << s.value("end_reason", "")
+    << ")\n";
+  if (s.contains("bed")) o << "bed: " << s["bed"].value("source", "") << " " << s["bed"].value("path", "") << "\n";
+  if (s.contains("ball"))
+    o << "ball: impact speed " << s["ball"].value("impact_speed", 0.0) << " m/s, final vz "
+      << s["ball"]["final_velocity"][2].get<double>() << " m/s\n";
+  if (s.contains("performance"))
+    o << "performance: " << s["performance"].value("wall_s", 0.0) << " s wall, "
+      << s["performance"].value("particle_steps_per_s", 0.0) << " particle-steps/s on "
+      << s["performance"].value("threads", 1) << " thread(s)\n";
+  if (s.contains("aggregates")) {
+    o << "collisions:";
+    for (const auto& [k, v] : s["aggregates"]["collisions"].items()) o << " " << k << " " << v;
+    o << "\nenergy dissipated " << s["aggregates"].value("energy_dissipated_J", 0.0) << " J\n";
+  }
+  return o.str();
+}
+
 }  // namespace millkin::dem

@@ -1,0 +1,3 @@
+# DEM tools and benchmarks (not part of CI's pass/fail).
+add_executable(dem-make-bed make_bed.cpp)
+target_link_libraries(dem-make-bed PRIVATE millkin_dem)

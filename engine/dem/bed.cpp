@@ -1,0 +1,358 @@
+#include "dem/bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <hdf5.h>
+#include <nlohmann/json.hpp>
+
+#include "dem/simulation.hpp"
+
+namespace millkin::dem {
+
+BedParticles load_bed_text(const std::string& path, std::size_t n_classes) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("bed file " + path + ": cannot be read");
+  BedParticles b;
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream s(line);
+    double x, y, z, r;
+    long c;
+    if (!(s >> x >> y >> z >> r >> c))
+      throw std::runtime_error("bed file " + path + " line " + std::to_string(lineno) + ": expected 'x y z radius class'");
+    if (!(r > 0.0) || c < 0 || static_cast<std::size_t>(c) >= n_classes)
+      throw std::runtime_error("bed file " + path + " line " + std::to_string(lineno) + ": radius must be > 0 and class in [0, " +
+                               std::to_string(n_classes) + ")");
+    b.x.push_back(x);
+    b.y.push_back(y);
+    b.z.push_back(z);
+    b.radius.push_back(r);
+    b.klass.push_back(static_cast<std::int32_t>(c));
+  }
+  return b;
+}
+
+void save_bed_text(const std::string& path, const BedParticles& b) {
+  std::ofstream out(path);
+  out << "# millkin bed: x y z radius class (SI)\n";
+  out.precision(17);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    out << b.x[i] << ' ' << b.y[i] << ' ' << b.z[i] << ' ' << b.radius[i] << ' ' << b.klass[i] << '\n';
+}
+
+namespace {
+double particle_mass(double d, double rho) { return rho * std::numbers::pi / 6.0 * d * d * d; }
+}  // namespace
+
+std::vector<std::int64_t> class_counts(const Scene& s) {
+  std::vector<std::int64_t> n;
+  if (!s.classes.empty() && s.classes[0].count >= 0) {
+    for (const auto& c : s.classes) n.push_back(c.count);
+    return n;
+  }
+  double mass = s.bed.mass;
+  if (mass <= 0.0) {
+    // height given: bulk density at random close packing 0.6 of the mixture's solid density
+    double inv_rho = 0.0;
+    for (const auto& c : s.classes) inv_rho += c.mass_fraction / s.materials[static_cast<std::size_t>(c.material)].props.rho;
+    mass = 0.6 / inv_rho * s.bed.Lx * s.bed.Ly * s.bed.height;
+  }
+  for (const auto& c : s.classes) {
+    const double mp = particle_mass(c.diameter, s.materials[static_cast<std::size_t>(c.material)].props.rho);
+    n.push_back(std::llround(mass * c.mass_fraction / mp));
+  }
+  return n;
+}
+
+BedParticles insert_random(const Scene& s) {
+  std::mt19937_64 rng(s.bed.seed);
+  auto uniform = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const auto counts = class_counts(s);
+  struct Item {
+    double r;
+    std::int32_t c;
+  };
+  std::vector<Item> items;
+  double volume = 0.0;
+  for (std::size_t c = 0; c < counts.size(); ++c)
+    for (std::int64_t k = 0; k < counts[c]; ++k) {
+      const double spread = s.classes[c].spread * (2.0 * uniform() - 1.0);
+      const double r = 0.5 * s.classes[c].diameter * (1.0 + spread);
+      items.push_back({r, static_cast<std::int32_t>(c)});
+      volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    }
+  // Largest first: they are the hardest to place.
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.r > b.r; });
+  const double Lx = s.bed.Lx, Ly = s.bed.Ly, r_max = items.empty() ? 0.0 : items.front().r;
+  double H = volume / (0.25 * Lx * Ly) + 2.0 * r_max;  // loose: a quarter solid
+  const double cell = 2.0 * r_max;
+  const int nx = std::max(1, static_cast<int>(Lx / cell)), ny = std::max(1, static_cast<int>(Ly / cell));
+  const double cx = Lx / nx, cy = Ly / ny;
+  std::vector<std::vector<std::int32_t>> grid;  // columns (ix, iy) then z layers, grown on demand
+  auto layers = [&](double h) { return static_cast<int>(h / cell) + 2; };
+  int nz = layers(H);
+  grid.assign(static_cast<std::size_t>(nx * ny * nz), {});
+  BedParticles b;
+  auto cell_index = [&](int ix, int iy, int iz) { return (static_cast<std::size_t>(iz) * ny + iy) * nx + ix; };
+  const bool periodic = s.bed.periodic;
+  for (const auto& it : items) {
+    bool placed = false;
+    for (int attempt = 0; !placed; ++attempt) {
+      if (attempt > 0 && attempt % 500 == 0) {
+        H *= 1.1;  // too crowded: give the insertion box more room
+        const int nz2 = layers(H);
+        std::vector<std::vector<std::int32_t>> g2(static_cast<std::size_t>(nx * ny * nz2));
+        for (std::size_t k = 0; k < grid.size(); ++k) g2[k] = std::move(grid[k]);
+        grid.swap(g2);
+        nz = nz2;
+      }
+      const double lo_x = periodic ? 0.0 : it.r, hi_x = periodic ? Lx : Lx - it.r;
+      const double lo_y = periodic ? 0.0 : it.r, hi_y = periodic ? Ly : Ly - it.r;
+      const double x = lo_x + (hi_x - lo_x) * uniform();
+      const double y = lo_y + (hi_y - lo_y) * uniform();
+      const double z = it.r + (H - 2.0 * it.r) * uniform();
+      const int ix = std::min(nx - 1, static_cast<int>(x / cx)), iy = std::min(ny - 1, static_cast<int>(y / cy));
+      const int iz = std::min(nz - 1, static_cast<int>(z / cell));
+      bool overlap = false;
+      for (int dz = -1; dz <= 1 && !overlap; ++dz)
+        for (int dy = -1; dy <= 1 && !overlap; ++dy)
+          for (int dx = -1; dx <= 1 && !overlap; ++dx) {
+            int jx = ix + dx, jy = iy + dy;
+            const int jz = iz + dz;
+            if (jz < 0 || jz >= nz) continue;
+            if (periodic) jx = (jx + nx) % nx, jy = (jy + ny) % ny;
+            else if (jx < 0 || jx >= nx || jy < 0 || jy >= ny) continue;
+            for (const auto q : grid[cell_index(jx, jy, jz)]) {
+              double ddx = x - b.x[q], ddy = y - b.y[q];
+              if (periodic) ddx -= Lx * std::round(ddx / Lx), ddy -= Ly * std::round(ddy / Ly);
+              const double ddz = z - b.z[q], rs = it.r + b.radius[q];
+              if (ddx * ddx + ddy * ddy + ddz * ddz < rs * rs) {
+                overlap = true;
+                break;
+              }
+            }
+          }
+      if (overlap) continue;
+      grid[cell_index(ix, iy, iz)].push_back(static_cast<std::int32_t>(b.size()));
+      b.x.push_back(x);
+      b.y.push_back(y);
+      b.z.push_back(z);
+      b.radius.push_back(it.r);
+      b.klass.push_back(it.c);
+      placed = true;
+    }
+  }
+  return b;
+}
+
+SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx) {
+  SettleResult out;
+  Ball none;
+  Simulation sim(make_simulation_config(scene, dt, false), make_particles(scene, loose), none);
+  const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));
+  const double fall_time = std::sqrt(2.0 * std::max(loose.top(), 1e-9) / g);  // nothing settles before this
+  double mass = 0.0;
+  for (const double m : sim.particles().mass) mass += m;
+  const std::int64_t check_every = 200;
+  while (true) {
+    sim.run(check_every);
+    out.rms_speed = std::sqrt(2.0 * sim.particle_kinetic_energy() / std::max(mass, 1e-300));
+    if (sim.time() > fall_time && out.rms_speed < scene.bed.settle.rest_speed) {
+      out.at_rest = true;
+      break;
+    }
+    if (sim.time() >= scene.bed.settle.max_time) break;
+    ctx.report(std::min(1.0, sim.time() / scene.bed.settle.max_time), "settling the bed");
+    ctx.throw_if_cancelled();
+  }
+  out.simulated_time = sim.time();
+  out.steps = sim.steps();
+  const Particles& p = sim.particles();
+  out.bed = loose;
+  const double Lx = scene.bed.Lx, Ly = scene.bed.Ly;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.bed.x[i] = scene.bed.periodic ? p.x[i] - Lx * std::floor(p.x[i] / Lx) : p.x[i];
+    out.bed.y[i] = scene.bed.periodic ? p.y[i] - Ly * std::floor(p.y[i] / Ly) : p.y[i];
+    out.bed.z[i] = p.z[i];
+  }
+  return out;
+}
+
+std::string bed_definition(const Scene& s, double dt) {
+  nlohmann::json d;
+  auto material = [&](int m) {
+    const auto& p = s.materials[static_cast<std::size_t>(m)].props;
+    return nlohmann::json{{"E", p.E}, {"nu", p.nu}, {"rho", p.rho}};
+  };
+  std::vector<int> used;
+  for (const auto& c : s.classes) {
+    d["classes"].push_back({{"diameter", c.diameter}, {"spread", c.spread}, {"material", material(c.material)},
+                            {"mass_fraction", c.mass_fraction}, {"count", c.count}});
+    used.push_back(c.material);
+  }
+  used.push_back(s.bed.plate_material);
+  if (!s.bed.periodic) used.push_back(s.bed.wall_material);
+  for (const int a : used)
+    for (const int b : used) {
+      const auto& p = s.pair(a, b);
+      d["pairs"].push_back({material(a), material(b), p.restitution, p.friction, p.rolling_friction});
+    }
+  d["plate"] = material(s.bed.plate_material);
+  d["size"] = {s.bed.Lx, s.bed.Ly};
+  d["periodic"] = s.bed.periodic;
+  d["mass"] = s.bed.mass;
+  d["height"] = s.bed.height;
+  d["seed"] = s.bed.seed;
+  d["model"] = s.contact.model == NormalModel::Hertz ? "hertz_mindlin" : "linear_spring_dashpot";
+  d["linear"] = {s.contact.linear.k_n, s.contact.linear.tangential_ratio};
+  d["clip"] = s.contact.clip_normal_force;
+  d["dt"] = dt;
+  d["gravity"] = s.gravity;
+  d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed};
+  d["skin"] = s.skin_fraction;
+  d["format"] = 1;
+  return d.dump();
+}
+
+std::string bed_hash(const Scene& s, double dt) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  for (const unsigned char ch : bed_definition(s, dt)) h = (h ^ ch) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string bed_cache_dir(const Scene& s) {
+  if (!s.bed.cache_dir.empty()) return s.bed.cache_dir;
+  if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return std::string(env) + "/beds";
+  return "data/beds";
+}
+
+namespace {
+
+struct H5Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+void write_dataset(hid_t file, const char* name, hid_t type, const void* data, hsize_t n) {
+  H5Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H5Handle set{H5Dcreate2(file, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose};
+  if (set.id < 0 || (n > 0 && H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+    throw std::runtime_error(std::string("HDF5: cannot write dataset ") + name);
+}
+
+void write_string_attribute(hid_t file, const char* name, const std::string& value) {
+  H5Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, std::max<std::size_t>(1, value.size()));
+  H5Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Handle attr{H5Acreate2(file, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  if (attr.id < 0 || H5Awrite(attr.id, type.id, value.c_str()) < 0)
+    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
+}
+
+bool read_string_attribute(hid_t file, const char* name, std::string& value) {
+  if (H5Aexists(file, name) <= 0) return false;
+  H5Handle attr{H5Aopen(file, name, H5P_DEFAULT), H5Aclose};
+  H5Handle type{H5Aget_type(attr.id), H5Tclose};
+  const std::size_t size = H5Tget_size(type.id);
+  std::string buf(size, '\0');
+  H5Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(mem.id, size);
+  if (H5Aread(attr.id, mem.id, buf.data()) < 0) return false;
+  value = buf.substr(0, buf.find('\0'));
+  return true;
+}
+
+template <class T>
+bool read_dataset(hid_t file, const char* name, hid_t type, std::vector<T>& out) {
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return false;
+  H5Handle set{H5Dopen2(file, name, H5P_DEFAULT), H5Dclose};
+  H5Handle space{H5Dget_space(set.id), H5Sclose};
+  hsize_t n = 0;
+  if (H5Sget_simple_extent_dims(space.id, &n, nullptr) != 1) return false;
+  out.resize(n);
+  return n == 0 || H5Dread(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0;
+}
+
+}  // namespace
+
+void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::string& definition) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  const std::string tmp = path + ".tmp";
+  {
+    H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (file.id < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+    const hsize_t n = b.size();
+    write_dataset(file.id, "x", H5T_NATIVE_DOUBLE, b.x.data(), n);
+    write_dataset(file.id, "y", H5T_NATIVE_DOUBLE, b.y.data(), n);
+    write_dataset(file.id, "z", H5T_NATIVE_DOUBLE, b.z.data(), n);
+    write_dataset(file.id, "radius", H5T_NATIVE_DOUBLE, b.radius.data(), n);
+    write_dataset(file.id, "class", H5T_NATIVE_INT32, b.klass.data(), n);
+    write_string_attribute(file.id, "definition", definition);
+    write_string_attribute(file.id, "units", "m");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+bool load_bed_hdf5(const std::string& path, const std::string& definition, BedParticles& b) {
+  if (!std::filesystem::exists(path)) return false;
+  H5E_auto2_t old_fn;
+  void* old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_fn, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  bool ok = false;
+  {
+    H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    std::string stored;
+    ok = file.id >= 0 && read_string_attribute(file.id, "definition", stored) && stored == definition &&
+         read_dataset(file.id, "x", H5T_NATIVE_DOUBLE, b.x) && read_dataset(file.id, "y", H5T_NATIVE_DOUBLE, b.y) &&
+         read_dataset(file.id, "z", H5T_NATIVE_DOUBLE, b.z) &&
+         read_dataset(file.id, "radius", H5T_NATIVE_DOUBLE, b.radius) &&
+         read_dataset(file.id, "class", H5T_NATIVE_INT32, b.klass) && b.y.size() == b.x.size() &&
+         b.z.size() == b.x.size() && b.radius.size() == b.x.size() && b.klass.size() == b.x.size();
+  }
+  H5Eset_auto2(H5E_DEFAULT, old_fn, old_data);
+  return ok;
+}
+
+PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
+  PreparedBed out;
+  if (!scene.bed.from_file.empty()) {
+    out.bed = load_bed_text(scene.bed.from_file, scene.classes.size());
+    out.source = "file";
+    out.path = scene.bed.from_file;
+    return out;
+  }
+  const std::string definition = bed_definition(scene, dt);
+  out.hash = bed_hash(scene, dt);
+  out.path = bed_cache_dir(scene) + "/bed-" + out.hash + ".h5";
+  if (scene.bed.cache && load_bed_hdf5(out.path, definition, out.bed)) {
+    out.source = "cache";
+    return out;
+  }
+  SettleResult settled = settle_bed(scene, insert_random(scene), dt, ctx);
+  out.bed = std::move(settled.bed);
+  out.source = "prepared";
+  out.at_rest = settled.at_rest;
+  out.settle_time = settled.simulated_time;
+  if (scene.bed.cache) save_bed_hdf5(out.path, out.bed, definition);
+  else out.path.clear();
+  return out;
+}
+
+}  // namespace millkin::dem

@@ -1,0 +1,153 @@
+#include "dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <omp.h>
+
+namespace millkin::dem {
+
+namespace {
+std::int8_t image(double d, double L, bool periodic) {
+  return periodic ? static_cast<std::int8_t>(std::lround(d / L)) : std::int8_t{0};
+}
+}  // namespace
+
+void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels& levels, double skin,
+                         bool with_history, bool with_tracks, int threads) {
+  box_ = box;
+  skin_ = skin;
+  level_r_max_ = levels.r_max;
+  const std::size_t n_levels = levels.r_max.size();
+  grids_.resize(n_levels);
+  for (std::size_t lv = 0; lv < n_levels; ++lv)
+    grids_[lv].build(box, p.x.data(), p.y.data(), p.z.data(), levels.members[lv], 2.0 * levels.r_max[lv] + skin);
+
+  const auto n = static_cast<std::int32_t>(p.size());
+  struct Chunk {
+    std::vector<std::int32_t> j, count;
+    std::vector<std::int8_t> sx, sy;
+  };
+  std::vector<Chunk> chunks(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const std::int32_t lo = static_cast<std::int32_t>(static_cast<long>(n) * t / threads);
+    const std::int32_t hi = static_cast<std::int32_t>(static_cast<long>(n) * (t + 1) / threads);
+    Chunk& ch = chunks[static_cast<std::size_t>(t)];
+    std::vector<std::pair<std::int32_t, std::int16_t>> row;
+    for (std::int32_t i = lo; i < hi; ++i) {
+      row.clear();
+      const int li = levels.level_of[static_cast<std::size_t>(i)];
+      const double xi_ = p.x[i], yi_ = p.y[i], zi_ = p.z[i], ri = p.radius[i];
+      for (std::size_t lv = static_cast<std::size_t>(li); lv < n_levels; ++lv) {
+        const bool same = lv == static_cast<std::size_t>(li);
+        const double R = ri + level_r_max_[lv] + skin;
+        grids_[lv].for_each_near(xi_, yi_, zi_, R, [&](std::int32_t jj) {
+          if (same && jj <= i) return;
+          double dx = xi_ - p.x[jj], dy = yi_ - p.y[jj];
+          const std::int8_t ix = image(dx, box.Lx, box.periodic), iy = image(dy, box.Ly, box.periodic);
+          dx -= ix * box.Lx;
+          dy -= iy * box.Ly;
+          const double dz = zi_ - p.z[jj], cut = ri + p.radius[jj] + skin;
+          if (dx * dx + dy * dy + dz * dz < cut * cut)
+            row.emplace_back(jj, static_cast<std::int16_t>((ix + 2) * 8 + (iy + 2)));
+        });
+      }
+      std::sort(row.begin(), row.end());
+      ch.count.push_back(static_cast<std::int32_t>(row.size()));
+      for (const auto& [jj, code] : row) {
+        ch.j.push_back(jj);
+        ch.sx.push_back(static_cast<std::int8_t>(code / 8 - 2));
+        ch.sy.push_back(static_cast<std::int8_t>(code % 8 - 2));
+      }
+    }
+  }
+  std::vector<std::int32_t> new_start(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<std::int32_t> new_j;
+  std::vector<std::int8_t> new_sx, new_sy;
+  {
+    std::size_t total = 0;
+    for (const auto& ch : chunks) total += ch.j.size();
+    new_j.reserve(total);
+    new_sx.reserve(total);
+    new_sy.reserve(total);
+    std::size_t row = 0;
+    for (const auto& ch : chunks) {
+      for (const auto c : ch.count) {
+        new_start[row + 1] = new_start[row] + c;
+        ++row;
+      }
+      new_j.insert(new_j.end(), ch.j.begin(), ch.j.end());
+      new_sx.insert(new_sx.end(), ch.sx.begin(), ch.sx.end());
+      new_sy.insert(new_sy.end(), ch.sy.begin(), ch.sy.end());
+    }
+  }
+  // Carry the spring history and open events of pairs present in both lists (rows sorted by partner).
+  std::vector<double> new_xi(with_history ? 3 * new_j.size() : 0, 0.0);
+  std::vector<ContactTrack> new_track(with_tracks ? new_j.size() : 0);
+  const bool had = row_start.size() == static_cast<std::size_t>(n) + 1;
+  if (had && (with_history || with_tracks)) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int32_t i = 0; i < n; ++i) {
+      std::int32_t a = row_start[i];
+      const std::int32_t a_end = row_start[i + 1];
+      for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
+        while (a < a_end && j[a] < new_j[b]) ++a;
+        if (a < a_end && j[a] == new_j[b]) {
+          if (with_history && !xi.empty())
+            for (int k = 0; k < 3; ++k) new_xi[3 * b + k] = xi[3 * a + k];
+          if (with_tracks && !track.empty()) new_track[b] = track[a];
+        }
+      }
+    }
+  }
+  row_start.swap(new_start);
+  j.swap(new_j);
+  sx.swap(new_sx);
+  sy.swap(new_sy);
+  xi.swap(new_xi);
+  track.swap(new_track);
+}
+
+void NeighborList::near_sphere(const Particles& p, const double c[3], double r, double margin,
+                               std::vector<std::int32_t>& out, std::vector<std::int8_t>& osx,
+                               std::vector<std::int8_t>& osy) const {
+  out.clear();
+  osx.clear();
+  osy.clear();
+  for (std::size_t lv = 0; lv < grids_.size(); ++lv) {
+    const double R = r + level_r_max_[lv] + margin + 0.5 * skin_;
+    grids_[lv].for_each_near(c[0], c[1], c[2], R, [&](std::int32_t jj) {
+      double dx = p.x[jj] - c[0], dy = p.y[jj] - c[1];
+      const std::int8_t ix = image(dx, box_.Lx, box_.periodic), iy = image(dy, box_.Ly, box_.periodic);
+      dx -= ix * box_.Lx;
+      dy -= iy * box_.Ly;
+      const double dz = p.z[jj] - c[2], cut = r + p.radius[jj] + margin;
+      if (dx * dx + dy * dy + dz * dz < cut * cut) {
+        out.push_back(jj);
+        osx.push_back(ix);
+        osy.push_back(iy);
+      }
+    });
+  }
+  // Sorted so that the ball's contacts are always summed in the same order.
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return out[a] < out[b]; });
+  std::vector<std::int32_t> o2;
+  std::vector<std::int8_t> x2, y2;
+  for (const auto k : order) o2.push_back(out[k]), x2.push_back(osx[k]), y2.push_back(osy[k]);
+  out.swap(o2);
+  osx.swap(x2);
+  osy.swap(y2);
+}
+
+std::size_t NeighborList::bytes() const {
+  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + sx.capacity() + sy.capacity() + xi.capacity() * 8 +
+                  track.capacity() * sizeof(ContactTrack);
+  return b;
+}
+
+}  // namespace millkin::dem

@@ -1,0 +1,41 @@
+#pragma once
+// Verlet neighbour list with a skin, built from the size-aware cell grids (cell_grid.hpp). Each pair is
+// stored once, in the row of one of its particles, rows sorted by partner index so the tangential spring
+// history (and the open contact events) carry across rebuilds by a merge of old and new rows.
+#include <cstdint>
+#include <vector>
+
+#include "dem/cell_grid.hpp"
+#include "dem/contact_track.hpp"
+#include "dem/particles.hpp"
+
+namespace millkin::dem {
+
+class NeighborList {
+ public:
+  // Rebuilds from the current (wrapped) positions; pairs closer than r_i + r_j + skin are kept.
+  void build(const Particles& p, const Box& box, const RadiusLevels& levels, double skin, bool with_history,
+             bool with_tracks, int threads);
+
+  // Particles whose centres lie within r_ball + r_j + margin of the point (via the same grids): used
+  // for the ball, which is never binned. Positions may have moved up to half a skin since the build.
+  void near_sphere(const Particles& p, const double c[3], double r, double margin, std::vector<std::int32_t>& out,
+                   std::vector<std::int8_t>& sx, std::vector<std::int8_t>& sy) const;
+
+  std::size_t pairs() const { return j.size(); }
+  std::size_t bytes() const;
+
+  std::vector<std::int32_t> row_start;  // N + 1
+  std::vector<std::int32_t> j;          // partner by slot
+  std::vector<std::int8_t> sx, sy;      // periodic image of j: d = x_i - x_j - sx Lx
+  std::vector<double> xi;               // tangential spring, 3 per slot (when friction)
+  std::vector<ContactTrack> track;      // open contact events, per slot (when recording)
+
+ private:
+  Box box_;
+  double skin_ = 0.0;
+  std::vector<CellGrid> grids_;
+  std::vector<double> level_r_max_;
+};
+
+}  // namespace millkin::dem

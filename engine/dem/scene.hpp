@@ -1,0 +1,118 @@
+#pragma once
+// The DEM scene: what a dem-impact job simulates. Parsed from JSON (errors name each field by JSON pointer,
+// unknown fields refused) or built in C++ (the study builds one per bed composition).
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/contact/contact_table.hpp"
+
+namespace millkin::dem {
+
+struct MaterialSpec {
+  std::string name;
+  MaterialProps props;  // E (Pa), nu, rho (kg/m^3)
+};
+
+struct ClassSpec {
+  double diameter = 0.0;       // m, nominal
+  double spread = 0.0;         // relative half-width of a uniform diameter spread, [0, 0.2]
+  int material = 0;
+  double mass_fraction = -1.0; // of the bed mass (one of mass_fraction or count)
+  std::int64_t count = -1;
+};
+
+struct SettleSpec {
+  double max_time = 2.0;          // s of simulated settling at most
+  double rest_speed = 2e-3;       // m/s: settled when the rms particle speed is below this
+};
+
+struct BedSpec {
+  double Lx = 0.0, Ly = 0.0;      // m
+  bool periodic = true;           // periodic lateral boundaries (default) or side walls
+  double mass = 0.0;              // kg, target bed mass (or height)
+  double height = 0.0;            // m, target height (bulk packing 0.6 assumed to size the mass)
+  std::uint64_t seed = 1;         // packing seed
+  int plate_material = 0;
+  int wall_material = 0;
+  std::string from_file;          // settled bed "x y z radius class" per line, instead of preparing one
+  SettleSpec settle;
+  std::string cache_dir;          // where settled beds are stored ("" = $MILLKIN_DATA_DIR/beds or ./data/beds)
+  bool cache = true;
+};
+
+struct BallSpec {
+  double diameter = 0.0;
+  int material = 0;
+  double speed = 0.0;                         // m/s at first touch of the bed
+  std::optional<std::array<double, 2>> point; // impact point (x, y); none = random from impact_seed
+  std::uint64_t impact_seed = 1;
+  std::optional<std::array<double, 3>> position;  // exact initial state (peers' contract)
+  std::optional<std::array<double, 3>> velocity;
+  double gap = -1.0;                          // m between ball and bed top at start (-1: half a particle diameter)
+};
+
+struct TimeStepSpec {
+  double dt = 0.0;                // s; 0 = automatic
+  bool check = true;              // refuse a given dt above the stability limit
+  double rayleigh_fraction = 0.2;
+  double contact_fraction = 1.0 / 50.0;
+};
+
+struct EndSpec {
+  double max_time = 0.05;         // s
+  std::int64_t max_steps = 0;     // > 0: run exactly this many steps
+  bool at_rest = true;            // stop when the ball has rebounded and the bed is at rest
+  double ke_fraction = 0.01;      // bed at rest: particle KE below this fraction of the ball's impact KE
+};
+
+struct RecordSpec {
+  bool events = true;             // contact events (needed by aggregates and the ImpactRecord)
+  bool event_table = true;        // the events as a result array
+  bool aggregates = true;
+  int history_every = 100;        // steps between history samples
+  int bins_per_decade = 5;
+};
+
+struct ContactModelSpec {
+  NormalModel model = NormalModel::Hertz;
+  LinearModelParams linear;
+  bool clip_normal_force = false;
+};
+
+struct Scene {
+  std::vector<MaterialSpec> materials;
+  std::vector<PairProps> pairs;   // n x n, symmetric
+  std::vector<ClassSpec> classes;
+  BedSpec bed;
+  BallSpec ball;
+  std::array<double, 3> gravity = {0.0, 0.0, -9.81};
+  ContactModelSpec contact;
+  TimeStepSpec time_step;
+  EndSpec end;
+  RecordSpec record;
+  double skin_fraction = 0.1;     // Verlet skin as a fraction of the smallest particle diameter
+
+  const PairProps& pair(int a, int b) const {
+    return pairs[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];
+  }
+  double min_diameter() const;
+  double max_diameter() const;
+};
+
+// Throws ValidationError listing every bad field (JSON pointer + reason with the allowed range).
+Scene parse_scene(const nlohmann::json& spec);
+
+// The material-pair table the simulation uses.
+ContactTable make_contact_table(const Scene& scene);
+
+// A scene for the study: the base scene's materials, ball, box and settings, with the bed made of the
+// given classes (diameter m, mass fraction) of material `material`. Fractions are normalised.
+Scene scene_for_bed(const Scene& base, const std::vector<double>& diameters, const std::vector<double>& mass_fractions,
+                    int material);
+
+}  // namespace millkin::dem

@@ -1,0 +1,105 @@
+#pragma once
+// The DEM time loop: velocity Verlet with rotation for the particles and the ball, contact forces from
+// the neighbour list (particle-particle), the plate at z = 0, optional side walls, and the ball checked
+// against the particle cells its bounding box covers.
+//
+// Determinism: with T threads every thread sums its pair forces into its own buffer, and the buffers
+// are added in thread order; the partition of rows is static. Same input and T give the same bits.
+#include <cstdint>
+#include <vector>
+
+#include "dem/cell_grid.hpp"
+#include "dem/contact/contact_table.hpp"
+#include "dem/contact_event.hpp"
+#include "dem/contact_track.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/particles.hpp"
+
+namespace millkin::dem {
+
+struct SimulationConfig {
+  Box box;                       // lateral size; periodic or walled
+  int plate_material = 0;
+  int wall_material = 0;
+  double gravity[3] = {0.0, 0.0, -9.81};
+  double dt = 1e-6;              // s
+  double skin = 0.0;             // m, Verlet skin (0: 0.1 x the smallest diameter)
+  bool plate = true;             // rigid plate at z = 0
+  bool record_events = false;
+  int threads = 0;               // 0: OMP_NUM_THREADS, fewer for small systems (one per 2000 particles)
+  ContactTable table;
+};
+
+class Simulation {
+ public:
+  Simulation(SimulationConfig config, Particles particles, Ball ball);
+
+  void step();
+  void run(std::int64_t steps) {
+    for (std::int64_t s = 0; s < steps; ++s) step();
+  }
+
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  double dt() const { return cfg_.dt; }
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  const Ball& ball() const { return ball_; }
+  const SimulationConfig& config() const { return cfg_; }
+
+  double particle_kinetic_energy() const;   // J, translational + rotational
+  double ball_kinetic_energy() const;       // J
+  bool ball_touching() const { return ball_contacts_ > 0; }
+  std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+  int threads() const { return threads_; }
+  std::size_t pairs() const { return list_.pairs(); }
+  std::size_t bytes() const;                // memory held by the state, lists and buffers
+
+  // Finished contact events so far, plus the still-open ones closed at the current time when asked;
+  // sorted by (first touch, kind, a, b), so the order is reproducible.
+  std::vector<ContactEvent> events(bool close_open) const;
+
+ private:
+  using ForcePass = void (Simulation::*)();
+  template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+  void compute_forces();
+  template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+  void boundary_contact(std::int32_t i, int wall, const double n[3], double delta, int thread);
+  template <NormalModel M, bool F, bool R, bool Rec>
+  static ForcePass pass();
+  void rebuild();
+  void rebuild_ball_list();
+  void kick(double half_dt);
+
+  SimulationConfig cfg_;
+  Particles p_;
+  Ball ball_;
+  RadiusLevels levels_;
+  NeighborList list_;
+  ForcePass force_pass_ = nullptr;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0, rebuilds_ = 0;
+  double max_radius_ = 0.0;
+  double ball_margin_ = 0.0;
+  bool friction_ = false;
+  int threads_ = 1;
+
+  std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last rebuild
+  double ball_ref_[3] = {0, 0, 0};
+  std::vector<std::int32_t> ball_near_;
+  std::vector<std::int8_t> ball_sx_, ball_sy_;
+  int ball_contacts_ = 0;
+
+  // Per-thread force/torque buffers, 6 doubles per particle.
+  std::vector<std::vector<double>> thread_force_;
+  // Boundary springs and open events, per particle: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball.
+  static constexpr int kBoundaries = 6;
+  std::vector<double> boundary_xi_;            // 3 * kBoundaries per particle
+  std::vector<std::uint8_t> boundary_touch_;   // bit w set while touching boundary w
+  std::vector<ContactTrack> boundary_track_;   // kBoundaries per particle (when recording)
+  ContactTrack ball_plate_track_;
+  double ball_plate_xi_[3] = {0, 0, 0};
+  mutable std::vector<std::vector<ContactEvent>> thread_events_;
+};
+
+}  // namespace millkin::dem

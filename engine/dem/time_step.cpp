@@ -1,0 +1,74 @@
+#include "dem/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "common/validation.hpp"
+#include "dem/contact/effective_properties.hpp"
+#include "dem/contact/hertz_normal.hpp"
+#include "dem/contact/linear_normal.hpp"
+
+namespace millkin::dem {
+
+double rayleigh_time(double radius, const MaterialProps& m) {
+  const double G = m.E / (2.0 * (1.0 + m.nu));
+  return std::numbers::pi * radius * std::sqrt(m.rho / G) / (0.1631 * m.nu + 0.8766);
+}
+
+TimeStepLimit time_step_limit(const Scene& scene, double r_min) {
+  TimeStepLimit L;
+  const double v = std::max(scene.ball.speed, 1.0);  // settling and slow scenes: at least 1 m/s
+  L.speed = v;
+  double tR = 1e300, tc = 1e300;
+  auto mass = [](double r, const MaterialProps& m) { return m.rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
+  const auto& mats = scene.materials;
+  const MaterialProps& ball = mats[static_cast<std::size_t>(scene.ball.material)].props;
+  const MaterialProps& plate = mats[static_cast<std::size_t>(scene.bed.plate_material)].props;
+  const double rb = 0.5 * scene.ball.diameter, mb = mass(rb, ball);
+  for (const auto& c : scene.classes) {
+    const MaterialProps& m = mats[static_cast<std::size_t>(c.material)].props;
+    const double r = r_min > 0.0 ? std::min(r_min, 0.5 * c.diameter * (1.0 - c.spread)) : 0.5 * c.diameter * (1.0 - c.spread);
+    const double mp = mass(r, m);
+    tR = std::min(tR, rayleigh_time(r, m));
+    struct Partner {
+      double R, m;
+      const MaterialProps* props;
+    };
+    const Partner partners[] = {{rb, mb, &ball}, {r, mp, &m}, {kInfinite, kInfinite, &plate}};
+    for (const auto& o : partners) {
+      const double m_star = reduced(mp, o.m);
+      if (scene.contact.model == NormalModel::Hertz) {
+        const double E_star = effective_modulus(m.E, m.nu, o.props->E, o.props->nu);
+        tc = std::min(tc, hertz_contact_time(E_star, reduced(r, o.R), m_star, v));
+      } else {
+        tc = std::min(tc, linear_contact_time(scene.contact.linear.k_n, 0.0, m_star));
+      }
+    }
+  }
+  L.rayleigh_time = scene.contact.model == NormalModel::Hertz ? tR : 0.0;
+  L.contact_time = tc;
+  const double a = scene.contact.model == NormalModel::Hertz ? scene.time_step.rayleigh_fraction * tR : 1e300;
+  const double b = scene.time_step.contact_fraction * tc;
+  L.limit = std::min(a, b);
+  L.governed_by = a <= b ? "rayleigh" : "contact";
+  return L;
+}
+
+double choose_time_step(const Scene& scene, const TimeStepLimit& L) {
+  if (scene.time_step.dt <= 0.0) return L.limit;
+  if (scene.time_step.check && scene.time_step.dt > L.limit) {
+    std::ostringstream s;
+    s << "must be <= " << L.limit << " s = min(" << scene.time_step.rayleigh_fraction << " t_R, "
+      << scene.time_step.contact_fraction << " t_c) with Rayleigh time t_R = " << L.rayleigh_time
+      << " s and contact time t_c = " << L.contact_time << " s at " << L.speed << " m/s; got " << scene.time_step.dt
+      << " (set time_step.check false to force it)";
+    FieldErrors e;
+    e.add("/time_step/dt", s.str());
+    e.throw_if_any();
+  }
+  return scene.time_step.dt;
+}
+
+}  // namespace millkin::dem
