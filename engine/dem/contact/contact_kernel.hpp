@@ -74,7 +74,11 @@ inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, 
     project_onto_tangent_plane(xi, n);
     for (int k = 0; k < 3; ++k) xi[k] += v_t[k] * dt;
     double f_t[3];
-    const bool sliding = mindlin_tangential_force(S_t, c_t, c.mu_s, std::fabs(f_n), xi, v_t, f_t);
+    // The Coulomb limit uses the elastic normal force: the damping force (a function of delta times
+    // d(delta)/dt) integrates to zero over a contact, so the friction impulse of a sliding impact is exactly
+    // mu times the normal impulse, as in the rigid-body limit. |F_n total| would add the attractive tail of
+    // an unclipped contact (+6.7% at e = 0.5).
+    const bool sliding = mindlin_tangential_force(S_t, c_t, c.mu_s, f_el, xi, v_t, f_t);
     const double ftv = f_t[0] * v_t[0] + f_t[1] * v_t[1] + f_t[2] * v_t[2];
     power += sliding ? -ftv : c_t * (v_t[0] * v_t[0] + v_t[1] * v_t[1] + v_t[2] * v_t[2]);
     // torque = arm x force; the contact point is at -r_i n from i and +r_j n from j (force -f_t on j).
@@ -89,7 +93,7 @@ inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, 
   if constexpr (kRolling) {
     if (c.mu_r > 0.0) {
       double tau[3];
-      rolling_resistance_torque(c.mu_r, std::fabs(f_n), in.R_star, in.w_rel, dt, in.inv_I_sum, tau);
+      rolling_resistance_torque(c.mu_r, f_el, in.R_star, in.w_rel, dt, in.inv_I_sum, tau);
       power -= tau[0] * in.w_rel[0] + tau[1] * in.w_rel[1] + tau[2] * in.w_rel[2];
       for (int k = 0; k < 3; ++k) {
         out.t_i[k] += tau[k];

@@ -22,8 +22,11 @@ inline void project_onto_tangent_plane(double xi[3], const double n[3]) {
   }
 }
 
-// F_t = -S_t xi - c_t v_t, capped at mu |F_n| (Coulomb). On sliding xi is rescaled so that the spring alone
-// carries the capped force minus damping: xi = -(F_t + c_t v_t) / S_t. Returns true when sliding.
+// F_t = -S_t xi - c_t v_t, capped at mu |F_n| (Coulomb). On sliding xi is rescaled to the cap: the spring
+// alone carries the sliding force, xi = -F_t / S_t (as MercuryDPM does). Folding the damping into xi instead
+// (xi = -(F_t + c_t v_t) / S_t, LAMMPS granular) makes the spring point backwards during fast sliding, so
+// the contact falls below the cap when F_n grows: the friction impulse then comes out 6% short of
+// mu (1 + e) m v_n in the rigid-body sliding test. Returns true when sliding.
 // xi must already include this step's increment v_t dt.
 inline bool mindlin_tangential_force(double S_t, double c_t, double mu, double f_n_abs, double xi[3],
                                      const double v_t[3], double f_t[3]) {
@@ -34,7 +37,7 @@ inline bool mindlin_tangential_force(double S_t, double c_t, double mu, double f
   const double scale = cap / std::sqrt(f2);
   for (int k = 0; k < 3; ++k) {
     f_t[k] *= scale;
-    xi[k] = S_t > 0.0 ? -(f_t[k] + c_t * v_t[k]) / S_t : 0.0;
+    xi[k] = S_t > 0.0 ? -f_t[k] / S_t : 0.0;
   }
   return true;
 }

@@ -4,7 +4,7 @@
 
 namespace millkin::dem {
 
-// tau_r = -mu_r |F_n| R* w_rel / |w_rel|, on body i (j gets the opposite). Near w_rel -> 0 the torque is
+// tau_r = -mu_r |F_n| R* w_rel / |w_rel| (F_n: the elastic normal force, see contact_kernel.hpp), on body i (j gets the opposite). Near w_rel -> 0 the torque is
 // limited to what stops the relative rotation within one step (never reverses it): |tau| <= |w_rel| / (dt
 // (1/I_i + 1/I_j)) / 2, so a resting contact does not chatter.
 inline void rolling_resistance_torque(double mu_r, double f_n_abs, double R_star, const double w_rel[3], double dt,
