@@ -1,0 +1,189 @@
+// Bed preparation and contact detection: insertion without overlaps, the text and HDF5 formats, the bed
+// cache, the size-aware neighbour list against brute force at a 10:1 size ratio, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "dem/bed.hpp"
+#include "dem/impact.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/scene.hpp"
+#include "dem/time_step.hpp"
+
+namespace millkin::dem {
+namespace {
+
+Scene small_scene(double fine_fraction = 0.0, double fine_diameter = 0.0002) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "materials": {"glass": {"youngs_modulus": 1e7, "poisson_ratio": 0.2, "density": 2500},
+                  "steel": {"youngs_modulus": 1e7, "poisson_ratio": 0.3, "density": 7800}},
+    "interaction_default": {"restitution": 0.5, "friction": 0.5},
+    "classes": [{"diameter": 0.002, "material": "glass", "mass_fraction": 1.0}],
+    "bed": {"size": [0.016, 0.016], "height": 0.004, "seed": 11, "plate_material": "steel", "settle": {"rest_speed": 0.005}},
+    "ball": {"diameter": 0.006, "material": "steel", "speed": 1.0},
+    "end": {"max_time": 0.01},
+    "record": {"history_every": 50}
+  })");
+  if (fine_fraction > 0.0) {
+    j["classes"][0]["mass_fraction"] = 1.0 - fine_fraction;
+    j["classes"].push_back({{"diameter", fine_diameter}, {"material", "glass"}, {"mass_fraction", fine_fraction}});
+  }
+  return parse_scene(j);
+}
+
+double min_image(double d, double L) { return d - L * std::round(d / L); }
+
+TEST(Bed, RandomInsertionHasNoOverlapsAndIsDeterministic) {
+  const Scene s = small_scene(0.01);
+  const BedParticles a = insert_random(s), b = insert_random(s);
+  const auto counts = class_counts(s);
+  ASSERT_EQ(a.size(), static_cast<std::size_t>(counts[0] + counts[1]));
+  ASSERT_GT(counts[1], 100);  // the fines are many: a real 10:1 mixture
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_GE(a.z[i], a.radius[i]);
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      const double dx = min_image(a.x[i] - a.x[j], s.bed.Lx), dy = min_image(a.y[i] - a.y[j], s.bed.Ly),
+                   dz = a.z[i] - a.z[j];
+      ASSERT_GE(std::sqrt(dx * dx + dy * dy + dz * dz), a.radius[i] + a.radius[j]) << i << " overlaps " << j;
+    }
+  }
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.z, b.z);
+  Scene other = s;
+  other.bed.seed = 12;
+  EXPECT_NE(insert_random(other).x, a.x);
+}
+
+TEST(Bed, TextFormatRoundTripsAndNamesBadLines) {
+  const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_text";
+  std::filesystem::create_directories(dir);
+  BedParticles b;
+  b.x = {0.001, 0.003};
+  b.y = {0.002, 0.004};
+  b.z = {0.001, 0.0015};
+  b.radius = {0.001, 0.0005};
+  b.klass = {0, 1};
+  save_bed_text((dir / "bed.txt").string(), b);
+  const BedParticles r = load_bed_text((dir / "bed.txt").string(), 2);
+  EXPECT_EQ(r.x, b.x);
+  EXPECT_EQ(r.radius, b.radius);
+  EXPECT_EQ(r.klass, b.klass);
+  std::ofstream((dir / "bad.txt").string()) << "# comment\n0.1 0.1 0.1 0.001 0\n0.1 0.1 oops\n";
+  try {
+    load_bed_text((dir / "bad.txt").string(), 1);
+    FAIL() << "bad line accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_bed_text((dir / "bed.txt").string(), 1), std::runtime_error);  // class 1 of 1 classes
+}
+
+TEST(Bed, CacheStoresTheSettledBedAndReusesIt) {
+  Scene s = small_scene();
+  const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_test";
+  std::filesystem::remove_all(dir);
+  s.bed.cache_dir = dir.string();
+  const double dt = choose_time_step(s, time_step_limit(s));
+  const PreparedBed first = prepare_bed(s, dt, {});
+  EXPECT_EQ(first.source, "prepared");
+  EXPECT_TRUE(first.at_rest);
+  EXPECT_TRUE(std::filesystem::exists(first.path));
+  const PreparedBed second = prepare_bed(s, dt, {});
+  EXPECT_EQ(second.source, "cache");
+  EXPECT_EQ(second.bed.x, first.bed.x);
+  EXPECT_EQ(second.bed.z, first.bed.z);
+  EXPECT_EQ(second.bed.klass, first.bed.klass);
+  // Another impact speed shares the bed; another seed does not.
+  Scene faster = s;
+  faster.ball.speed = 3.0;
+  EXPECT_EQ(bed_hash(faster, dt), first.hash);
+  Scene reseeded = s;
+  reseeded.bed.seed = 99;
+  EXPECT_NE(bed_hash(reseeded, dt), first.hash);
+  // A file whose stored definition differs is not taken for this bed.
+  BedParticles loaded;
+  EXPECT_FALSE(load_bed_hdf5(first.path, bed_definition(reseeded, dt), loaded));
+  // Settled: the bed is lower than the loose insertion and nothing is below the plate.
+  EXPECT_LT(first.bed.top(), insert_random(s).top());
+  for (std::size_t i = 0; i < first.bed.size(); ++i) EXPECT_GT(first.bed.z[i], 0.9 * first.bed.radius[i]);
+}
+
+std::set<std::pair<int, int>> brute_force_pairs(const Particles& p, const Box& box, double skin) {
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      if (box.periodic) dx = min_image(dx, box.Lx), dy = min_image(dy, box.Ly);
+      const double dz = p.z[i] - p.z[j], cut = p.radius[i] + p.radius[j] + skin;
+      if (dx * dx + dy * dy + dz * dz < cut * cut) pairs.insert({static_cast<int>(i), static_cast<int>(j)});
+    }
+  return pairs;
+}
+
+TEST(NeighborList, SizeRatio10FindsExactlyTheBruteForcePairs) {
+  for (const bool periodic : {true, false}) {
+    Scene s = small_scene(0.01, 0.0002);  // 2 mm and 0.2 mm: 10:1
+    s.bed.periodic = periodic;
+    const BedParticles bed = insert_random(s);
+    Particles p = make_particles(s, bed);
+    // Push them together so that many pairs are within the skin.
+    for (std::size_t i = 0; i < p.size(); ++i) p.z[i] *= 0.5;
+    const Box box{s.bed.Lx, s.bed.Ly, periodic};
+    const RadiusLevels levels = RadiusLevels::from_radii(p.radius);
+    ASSERT_EQ(levels.r_max.size(), 2u);
+    const double skin = 0.0001;
+    NeighborList list;
+    list.build(p, box, levels, skin, true, false, 1);
+    std::set<std::pair<int, int>> found;
+    for (std::size_t i = 0; i + 1 < list.row_start.size(); ++i)
+      for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const int a = static_cast<int>(i), b = list.j[static_cast<std::size_t>(k)];
+        EXPECT_TRUE(found.insert({std::min(a, b), std::max(a, b)}).second) << "pair listed twice";
+      }
+    const auto expected = brute_force_pairs(p, box, skin);
+    EXPECT_GT(expected.size(), 100u);
+    EXPECT_EQ(found, expected) << (periodic ? "periodic" : "walls");
+    // The same with two threads.
+    NeighborList list2;
+    list2.build(p, box, levels, skin, true, false, 2);
+    EXPECT_EQ(list2.j, list.j);
+  }
+}
+
+TEST(Determinism, SameSeedSameImpactBitForBit) {
+  Scene s = small_scene();
+  s.bed.cache = false;
+  const auto a = run_impact(s), b = run_impact(s);
+  ASSERT_GT(a.record.events.size(), 10u);
+  ASSERT_EQ(a.record.events.size(), b.record.events.size());
+  for (std::size_t k = 0; k < a.record.events.size(); ++k) {
+    EXPECT_EQ(a.record.events[k].t_first, b.record.events[k].t_first);
+    EXPECT_EQ(a.record.events[k].f_n_max, b.record.events[k].f_n_max);
+  }
+  EXPECT_EQ(a.history.ke, b.history.ke);
+  EXPECT_EQ(a.history.ball_z, b.history.ball_z);
+}
+
+TEST(Determinism, TwoThreadsGiveTheSameBitsEveryRun) {
+  Scene s = small_scene(0.05, 0.0005);
+  const BedParticles bed = insert_random(s);
+  const double dt = choose_time_step(s, time_step_limit(s));
+  auto run = [&](int threads) {
+    SimulationConfig c = make_simulation_config(s, dt, true);
+    c.threads = threads;
+    Simulation sim(c, make_particles(s, bed), place_ball(s, bed));
+    sim.run(1000);
+    return std::make_pair(sim.particles().x, sim.events(true).size());
+  };
+  const auto a = run(2), b = run(2);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  const auto one = run(1);
+  for (std::size_t i = 0; i < one.first.size(); ++i) EXPECT_NEAR(one.first[i], a.first[i], 1e-3);
+}
+
+}  // namespace
+}  // namespace millkin::dem
