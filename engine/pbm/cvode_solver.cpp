@@ -7,12 +7,14 @@
 #include <string>
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
 #include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "pbm/eigen_linear_solver.hpp"
 #include "pbm/kinetics.hpp"
 
 namespace millkin::pbm {
@@ -143,7 +145,10 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
     check(CVodeSetConstraints(s.cvode, s.constraints), "CVodeSetConstraints", data);
   }
   s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
-  s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
+  if (options.linear_solver == LinearSolver::EigenLU)
+    s.linear_solver = check_created(make_eigen_dense_linear_solver(s.context), "make_eigen_dense_linear_solver");
+  else
+    s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
   check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
   if (options.jacobian == JacobianKind::Analytic)
     check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
@@ -173,6 +178,8 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   sol.stats.rhs_evals = value + dq_rhs;
   check(CVodeGetNumJacEvals(s.cvode, &value), "CVodeGetNumJacEvals", data);
   sol.stats.jacobian_evals = value;
+  check(CVodeGetNumLinSolvSetups(s.cvode, &value), "CVodeGetNumLinSolvSetups", data);
+  sol.stats.linear_setups = value;
   check(CVodeGetNumErrTestFails(s.cvode, &value), "CVodeGetNumErrTestFails", data);
   sol.stats.error_test_failures = value;
   check(CVodeGetNumNonlinSolvIters(s.cvode, &value), "CVodeGetNumNonlinSolvIters", data);

@@ -44,6 +44,7 @@ json stats_json(const SolverStats& s) {
           {"steps", s.steps},
           {"rhs_evals", s.rhs_evals},
           {"jacobian_evals", s.jacobian_evals},
+          {"linear_setups", s.linear_setups},
           {"error_test_failures", s.error_test_failures},
           {"nonlinear_iterations", s.nonlinear_iterations},
           {"nonlinear_convergence_failures", s.nonlinear_convergence_failures},

@@ -16,6 +16,7 @@ struct SolverStats {
   long steps = 0;
   long rhs_evals = 0;         // including those spent on a difference-quotient Jacobian
   long jacobian_evals = 0;
+  long linear_setups = 0;     // factorisations of I - gamma J
   long error_test_failures = 0;
   long nonlinear_iterations = 0;
   long nonlinear_convergence_failures = 0;

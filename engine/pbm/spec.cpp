@@ -432,7 +432,7 @@ SolverOptions read_solver(Reader& r, const json& spec) {
   const std::string ptr = "/solver";
   const json& j = spec.at("solver");
   if (!r.object(j, ptr)) return o;
-  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "positivity"});
+  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "positivity", "linear_solver"});
   if (const auto m = r.choice(j, ptr, "method", {"auto", "exact", "cvode"}, std::string("auto")))
     o.method = *m == "exact" ? Method::Exact : *m == "cvode" ? Method::Cvode : Method::Auto;
   o.rtol = r.number(j, ptr, "rtol", 1e-14, 1e-2, false).value_or(o.rtol);
@@ -444,6 +444,8 @@ SolverOptions read_solver(Reader& r, const json& spec) {
     o.positivity = *pos == "projection" ? Positivity::Projection
                    : *pos == "constraints" ? Positivity::Constraints
                                            : Positivity::None;
+  if (const auto ls = r.choice(j, ptr, "linear_solver", {"sundials_dense", "eigen_lu"}, std::string("sundials_dense")))
+    o.linear_solver = *ls == "eigen_lu" ? LinearSolver::EigenLU : LinearSolver::SundialsDense;
   return o;
 }
 

@@ -1,4 +1,5 @@
 // The "pbm" process end to end on the committed examples: summary, arrays and the readable table.
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -9,7 +10,7 @@ namespace millkin::pbm {
 namespace {
 
 nlohmann::json example(const std::string& name) {
-  std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/examples/" + name);
+  std::ifstream in(std::filesystem::path(MILLKIN_SOURCE_DIR) / "examples" / name);
   return nlohmann::json::parse(in);
 }
 

@@ -1,0 +1,72 @@
+// api/schemas/pbm.schema.json and the C++ validation agree: the examples pass both, bad fields fail both.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+
+#include "common/validation.hpp"
+#include "pbm/spec.hpp"
+
+namespace millkin::pbm {
+namespace {
+
+using nlohmann::json;
+
+json load(const std::string& relative) {
+  std::ifstream in(std::filesystem::path(MILLKIN_SOURCE_DIR) / relative);
+  return json::parse(in);
+}
+
+class PbmSchema : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const json document = load("api/schemas/pbm.schema.json");
+    valijson::SchemaParser parser;
+    valijson::adapters::NlohmannJsonAdapter adapter(document);
+    parser.populateSchema(adapter, schema_);
+  }
+  bool schema_accepts(const json& spec) const {
+    valijson::Validator validator;
+    valijson::adapters::NlohmannJsonAdapter adapter(spec);
+    return validator.validate(schema_, adapter, nullptr);
+  }
+  static bool cpp_accepts(const json& spec) {
+    try {
+      parse_pbm_spec(spec);
+      return true;
+    } catch (const ValidationError&) {
+      return false;
+    }
+  }
+  valijson::Schema schema_;
+};
+
+TEST_F(PbmSchema, ExamplesAreValidForBoth) {
+  for (const char* name : {"examples/pbm-nonlinear.json", "examples/pbm-linear.json", "examples/pbm-fit.json"}) {
+    const json spec = load(name);
+    EXPECT_TRUE(schema_accepts(spec)) << name;
+    EXPECT_TRUE(cpp_accepts(spec)) << name;
+  }
+}
+
+TEST_F(PbmSchema, BadFieldsAreRefusedByBoth) {
+  const json base = load("examples/pbm-nonlinear.json");
+  const std::vector<std::pair<std::string, json>> cases = {
+      {"/grid/classes", 1001},          {"/grid/ratio", 1.0},          {"/breakage_rate/A", -1.0},
+      {"/breakage_distribution/phi", 2}, {"/effectiveness/kappa", 4.01}, {"/effectiveness/omega", 3.5},
+      {"/solver/rtol", 0.5},            {"/solver/method", "rk4"},       {"/unknown", 1},
+      {"/effectiveness/form", "magic"}, {"/m0/0", -0.5},                 {"/times/0", -1.0}};
+  for (const auto& [pointer, value] : cases) {
+    json spec = base;
+    spec[json::json_pointer(pointer)] = value;
+    EXPECT_FALSE(schema_accepts(spec)) << pointer;
+    EXPECT_FALSE(cpp_accepts(spec)) << pointer;
+  }
+}
+
+}  // namespace
+}  // namespace millkin::pbm
