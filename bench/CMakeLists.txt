@@ -1,1 +1,2 @@
 # Benchmarks: runnable by anyone, never part of CI's pass/fail.
+add_subdirectory(pbm)

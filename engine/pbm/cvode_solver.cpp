@@ -16,6 +16,7 @@
 
 #include "pbm/eigen_linear_solver.hpp"
 #include "pbm/kinetics.hpp"
+#include "pbm/structured_linear_solver.hpp"
 
 namespace millkin::pbm {
 
@@ -23,6 +24,7 @@ namespace {
 
 struct CallbackData {
   const Problem* problem;
+  StructuredJacobian structured;  // filled instead of the dense matrix when the structured solver is used
   bool floor_hit = false;
   std::string callback_error;  // an exception caught inside a callback (C code cannot carry it)
   std::string cvode_message;   // the last message of CVODE's error handler
@@ -78,6 +80,25 @@ int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N
     e -= (e.sum() / mass) * positive;
   }
   return 0;
+}
+
+// The Jacobian for the structured linear solver: its pieces only; the dense matrix stays zero.
+int structured_jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix, void* user_data, N_Vector, N_Vector,
+                                 N_Vector) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  try {
+    const Eigen::VectorXd m = as_eigen(y);
+    if (!evaluate_structured_jacobian(*data->problem, m, data->structured)) {
+      data->callback_error = "the effectiveness factor's Jacobian is not rank one here";
+      return -1;
+    }
+    const bool finite = data->structured.k.allFinite() &&
+                        (!data->structured.rank_one || (data->structured.w.allFinite() && data->structured.c.allFinite()));
+    return finite ? 0 : 1;
+  } catch (const std::exception& e) {
+    data->callback_error = e.what();
+    return -1;
+  }
 }
 
 void error_handler(int, const char* module, const char* function, char* msg, void* user_data) {
@@ -144,14 +165,28 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
     N_VConst(1.0, s.constraints);  // 1.0: component must stay >= 0
     check(CVodeSetConstraints(s.cvode, s.constraints), "CVodeSetConstraints", data);
   }
-  s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
-  if (options.linear_solver == LinearSolver::EigenLU)
-    s.linear_solver = check_created(make_eigen_dense_linear_solver(s.context), "make_eigen_dense_linear_solver");
-  else
-    s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
-  check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
-  if (options.jacobian == JacobianKind::Analytic)
-    check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
+  const bool structured = options.linear_solver == LinearSolver::Structured ||
+                          (options.linear_solver == LinearSolver::Auto && options.jacobian == JacobianKind::Analytic &&
+                           has_rank_one_structure(p));
+  if (structured) {
+    if (options.jacobian != JacobianKind::Analytic || !has_rank_one_structure(p))
+      throw std::invalid_argument("CVODE: the structured linear solver needs the analytic Jacobian and a rank-one dF");
+    // CVODE needs a matrix to drive a direct solver; this one is never filled (see structured_linear_solver.hpp).
+    s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
+    s.linear_solver = check_created(make_structured_linear_solver(s.context, p, s.cvode, &data.structured),
+                                    "make_structured_linear_solver");
+    check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
+    check(CVodeSetJacFn(s.cvode, structured_jacobian_callback), "CVodeSetJacFn", data);
+  } else {
+    s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
+    if (options.linear_solver == LinearSolver::EigenLU)
+      s.linear_solver = check_created(make_eigen_dense_linear_solver(s.context), "make_eigen_dense_linear_solver");
+    else
+      s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
+    check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
+    if (options.jacobian == JacobianKind::Analytic)
+      check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
+  }
 
   Solution sol;
   sol.times = times;
@@ -187,6 +222,7 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   check(CVodeGetNumNonlinSolvConvFails(s.cvode, &value), "CVodeGetNumNonlinSolvConvFails", data);
   sol.stats.nonlinear_convergence_failures = value;
   sol.stats.method = "cvode-bdf";
+  sol.stats.linear_solver = structured ? "structured" : options.linear_solver == LinearSolver::EigenLU ? "eigen-lu" : "sundials-dense";
   sol.stats.jacobian = options.jacobian == JacobianKind::Analytic ? "analytic" : "difference-quotient";
   sol.floor_hit = data.floor_hit;
   sol.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

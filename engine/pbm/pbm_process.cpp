@@ -41,6 +41,7 @@ ResultArray vector_array(std::string name, std::vector<double> values, std::stri
 json stats_json(const SolverStats& s) {
   return {{"method", s.method},
           {"jacobian", s.jacobian},
+          {"linear_solver", s.linear_solver},
           {"steps", s.steps},
           {"rhs_evals", s.rhs_evals},
           {"jacobian_evals", s.jacobian_evals},

@@ -12,6 +12,7 @@ namespace millkin::pbm {
 
 struct SolverStats {
   std::string method;         // "exact-reid", "exact-matrix-exponential", "cvode-bdf"
+  std::string linear_solver;  // "structured", "sundials-dense", "eigen-lu" or "" (exact path)
   std::string jacobian;       // "analytic", "difference-quotient" or "" (exact path)
   long steps = 0;
   long rhs_evals = 0;         // including those spent on a difference-quotient Jacobian

@@ -13,9 +13,12 @@ enum class Method { Auto, Exact, Cvode };
 enum class JacobianKind { Analytic, DifferenceQuotient };
 // How CVODE keeps m >= 0 and sum m = 1: projection onto the simplex after each step (default), CVODE's
 // inequality constraints (CVodeSetConstraints; it may refuse very stiff extremes), or nothing.
-// The dense direct solver of CVODE's Newton iteration: SUNLinSol_Dense, or the same LU with partial
-// pivoting done by Eigen's blocked factorisation (eigen_linear_solver.hpp), faster for large N.
-enum class LinearSolver { SundialsDense, EigenLU };
+// The linear solver of CVODE's Newton iteration. Auto (default): Structured when the Jacobian is analytic
+// and dF rank one (power law, fines-fraction table, LTINV), O(N^2) per step (structured_linear_solver.hpp);
+// SundialsDense otherwise (dense SUNMatrix + SUNLinSol_Dense). EigenLU: the same dense LU with partial
+// pivoting done by Eigen's blocked factorisation (eigen_linear_solver.hpp), faster than SUNLinSol_Dense for
+// large N.
+enum class LinearSolver { Auto, SundialsDense, EigenLU, Structured };
 enum class Positivity { Projection, Constraints, None };
 
 struct SolverOptions {
@@ -25,7 +28,7 @@ struct SolverOptions {
   long max_steps = 100000;  // CVodeSetMaxNumSteps, per output interval
   JacobianKind jacobian = JacobianKind::Analytic;
   Positivity positivity = Positivity::Projection;
-  LinearSolver linear_solver = LinearSolver::SundialsDense;
+  LinearSolver linear_solver = LinearSolver::Auto;
 };
 
 // times: non-negative, strictly increasing. Throws std::invalid_argument for bad times, std::runtime_error

@@ -444,8 +444,12 @@ SolverOptions read_solver(Reader& r, const json& spec) {
     o.positivity = *pos == "projection" ? Positivity::Projection
                    : *pos == "constraints" ? Positivity::Constraints
                                            : Positivity::None;
-  if (const auto ls = r.choice(j, ptr, "linear_solver", {"sundials_dense", "eigen_lu"}, std::string("sundials_dense")))
-    o.linear_solver = *ls == "eigen_lu" ? LinearSolver::EigenLU : LinearSolver::SundialsDense;
+  if (const auto ls = r.choice(j, ptr, "linear_solver", {"auto", "sundials_dense", "eigen_lu", "structured"},
+                              std::string("auto")))
+    o.linear_solver = *ls == "eigen_lu"         ? LinearSolver::EigenLU
+                      : *ls == "sundials_dense" ? LinearSolver::SundialsDense
+                      : *ls == "structured"     ? LinearSolver::Structured
+                                                : LinearSolver::Auto;
   return o;
 }
 

@@ -1,0 +1,3 @@
+# PBM benchmarks: bench/pbm/run.sh builds and runs them (not part of CI).
+add_executable(pbm-bench pbm_bench.cpp)
+target_link_libraries(pbm-bench PRIVATE millkin_pbm)

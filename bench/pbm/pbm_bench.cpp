@@ -1,0 +1,154 @@
+// PBM benchmarks (not part of CI); bench/pbm/run.sh runs them all and prints markdown tables.
+//   pbm-bench scaling OUT_DIR N1,N2,...   writes OUT_DIR/problem_N.json (the exact problem, for the scipy
+//                                         peer) and OUT_DIR/millkin_N.json (answer, median times)
+//   pbm-bench accuracy                    prints the accuracy-versus-cost table
+// The problem: Austin S (A 0.8, alpha 1, mu 3 mm, Lambda 3), Austin B (phi 0.6, gamma 1, beta 3.5), power-law
+// F (kappa 1, omega 1), feed in class 1, sizes 4 mm down to 4 mm / 2^12 (~1 um): N sets the grid ratio.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pbm/breakage_distribution.hpp"
+#include "pbm/breakage_rate.hpp"
+#include "pbm/solver.hpp"
+
+namespace {
+
+using namespace millkin::pbm;
+using nlohmann::json;
+
+constexpr double kTop = 4e-3;
+constexpr double kOctaves = 12.0;  // size range 2^12
+const std::vector<double> kTimes = {1, 2, 5, 10, 20, 50};
+
+Problem bench_problem(std::size_t n_classes, double kappa = 1.0, double omega = 1.0) {
+  const double ratio = std::pow(2.0, kOctaves / static_cast<double>(n_classes - 1));
+  const SizeGrid grid = SizeGrid::geometric(kTop, ratio, n_classes);
+  AustinRateParams rate;
+  rate.A = 0.8;
+  rate.alpha = 1.0;
+  rate.mu = 3e-3;
+  rate.Lambda = 3.0;
+  AustinDistributionParams dist;
+  dist.phi = 0.6;
+  dist.gamma = 1.0;
+  dist.beta = 3.5;
+  Eigen::VectorXd m0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n_classes));
+  m0[0] = 1.0;
+  std::shared_ptr<const EffectivenessFactor> F;
+  if (kappa != 0.0) F = std::make_shared<PowerLawEffectiveness>(grid.representative_sizes(), kappa, omega);
+  return make_problem(grid, austin_rates(rate, grid), austin_breakage_matrix(dist, grid), F, m0);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Median wall time of `repeats` solves, and the last solution.
+std::pair<double, Solution> timed_solve(const Problem& p, const SolverOptions& o, int repeats) {
+  std::vector<double> seconds;
+  Solution sol;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    sol = solve(p, kTimes, o);
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return {median(seconds), sol};
+}
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+int scaling(const std::string& out_dir, const std::string& list) {
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto n = static_cast<std::size_t>(std::stoul(item));
+    const Problem p = bench_problem(n);
+    json problem = {{"N", n}, {"kappa", 1.0}, {"omega", 1.0}, {"rtol", 1e-6}, {"atol", 1e-10}, {"times", kTimes},
+                    {"x", p.grid.representative_sizes()}, {"S", to_vector(p.S)}, {"m0", to_vector(p.m0)}};
+    json b = json::array();
+    for (Eigen::Index i = 0; i < p.b.rows(); ++i) b.push_back(to_vector(p.b.row(i).transpose()));
+    problem["b"] = b;
+    std::ofstream(out_dir + "/problem_" + item + ".json") << problem.dump();
+
+    SolverOptions o;
+    o.rtol = 1e-6;
+    o.atol = 1e-10;
+    const int repeats = n <= 60 ? 21 : n <= 240 ? 7 : 3;
+    json result = {{"N", n}};
+    for (const auto ls : {LinearSolver::SundialsDense, LinearSolver::EigenLU, LinearSolver::Structured}) {
+      o.linear_solver = ls;
+      const auto [seconds, sol] = timed_solve(p, o, repeats);
+      const std::string key = ls == LinearSolver::EigenLU      ? "eigen_lu"
+                              : ls == LinearSolver::Structured ? "structured"
+                                                               : "sundials_dense";
+      result[key] = {{"median_s", seconds},           {"steps", sol.stats.steps},
+                     {"rhs_evals", sol.stats.rhs_evals}, {"jacobian_evals", sol.stats.jacobian_evals},
+                     {"linear_setups", sol.stats.linear_setups}};
+      result["m_final"] = to_vector(sol.m.col(sol.m.cols() - 1));
+    }
+    std::ofstream(out_dir + "/millkin_" + item + ".json") << result.dump();
+    std::fprintf(stderr, "millkin N=%zu done\n", n);
+  }
+  return 0;
+}
+
+// Cumulative passing at the sieves of the ratio-2 grid (shared by every grid here) at every output time.
+Eigen::MatrixXd passing_on_coarse_sieves(const Solution& s, std::size_t n_classes) {
+  const std::size_t stride = (n_classes - 1) / static_cast<std::size_t>(kOctaves);
+  Eigen::MatrixXd P(static_cast<Eigen::Index>(kOctaves) + 1, s.m.cols());
+  for (Eigen::Index t = 0; t < s.m.cols(); ++t) {
+    const Eigen::VectorXd full = cumulative_passing(s.m.col(t));
+    for (Eigen::Index k = 0; k < P.rows(); ++k) P(k, t) = full[k * static_cast<Eigen::Index>(stride)];
+  }
+  return P;
+}
+
+int accuracy() {
+  const std::size_t reference_n = 8 * static_cast<std::size_t>(kOctaves) + 1;  // ratio 2^(1/8)
+  SolverOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol = 1e-16;
+  const Eigen::MatrixXd reference = passing_on_coarse_sieves(solve(bench_problem(reference_n), kTimes, tight), reference_n);
+  std::printf("| grid ratio | N | rtol | atol | median time (ms) | steps | max error of m vs same grid at rtol 1e-12 "
+              "| max error in passing vs fine-grid reference |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [label, per_octave] : std::vector<std::pair<const char*, std::size_t>>{{"2", 1}, {"2^(1/2)", 2}, {"2^(1/4)", 4}}) {
+    const std::size_t n = per_octave * static_cast<std::size_t>(kOctaves) + 1;
+    const Problem p = bench_problem(n);
+    const Solution same_grid_reference = solve(p, kTimes, tight);
+    for (double rtol : {1e-3, 1e-4, 1e-6, 1e-8, 1e-10}) {
+      SolverOptions o;
+      o.rtol = rtol;
+      o.atol = rtol * 1e-4;
+      const auto [seconds, sol] = timed_solve(p, o, 9);
+      const double error = (passing_on_coarse_sieves(sol, n) - reference).cwiseAbs().maxCoeff();
+      const double solver_error = (sol.m - same_grid_reference.m).cwiseAbs().maxCoeff();
+      std::printf("| %s | %zu | %.0e | %.0e | %.3f | %ld | %.2e | %.2e |\n", label, n, rtol, o.atol, 1e3 * seconds,
+                  sol.stats.steps, solver_error, error);
+    }
+  }
+  std::printf("\nReference: ratio 2^(1/8) (N = %zu), rtol 1e-12, atol 1e-16; error = max over the 13 ratio-2 sieves "
+              "and the %zu output times of |P - P_ref|.\n",
+              reference_n, kTimes.size());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "scaling" && argc == 4) return scaling(argv[2], argv[3]);
+  if (mode == "accuracy") return accuracy();
+  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench accuracy\n");
+  return 2;
+}

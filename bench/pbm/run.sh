@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs every PBM benchmark and prints markdown tables:
+#   bench/pbm/run.sh [BUILD_DIR]        (default build; configures it if missing)
+# Needs /usr/bin/python3 with scipy (Debian python3-scipy). Not part of CI.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${1:-$root/build}"
+[ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j2 --target pbm-bench >/dev/null
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+sizes="${PBM_BENCH_SIZES:-30,60,120,240,480}"
+echo "## millkin vs scipy solve_ivp(BDF), non-linear PBM (kappa 1, omega 1), rtol 1e-6, atol 1e-10"
+echo
+"$build/bench/pbm/pbm-bench" scaling "$out" "$sizes"
+/usr/bin/python3 "$here/scipy_peer.py" "$out" "$sizes"
+echo
+echo "## Accuracy versus cost (millkin CVODE, analytic Jacobian, default linear solver)"
+echo
+"$build/bench/pbm/pbm-bench" accuracy
