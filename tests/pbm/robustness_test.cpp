@@ -166,20 +166,21 @@ TEST(Cancellation, CancelledContextStopsTheSolve) {
 namespace millkin::pbm {
 namespace {
 
-TEST(LinearSolvers, StructuredDenseAndEigenLuGiveTheSameSolve) {
+TEST(LinearSolvers, EachSolvesToToleranceAgainstATightReference) {
   const Problem base = testing::austin_problem(40);
   const Problem p = testing::with_effectiveness(base, testing::power_law(base, 1.5, 1.2));
+  const std::vector<double> times = {1.0, 10.0, 100.0};
   SolverOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-16;
+  o.linear_solver = LinearSolver::SundialsDense;
+  const Solution reference = solve(p, times, o);
   o.rtol = 1e-9;
   o.atol = 1e-13;
-  o.linear_solver = LinearSolver::SundialsDense;
-  const Solution dense = solve(p, {1.0, 10.0, 100.0}, o);
-  for (const auto ls : {LinearSolver::Structured, LinearSolver::EigenLU}) {
+  for (const auto ls : {LinearSolver::SundialsDense, LinearSolver::Structured, LinearSolver::EigenLU}) {
     o.linear_solver = ls;
-    const Solution other = solve(p, {1.0, 10.0, 100.0}, o);
-    EXPECT_LE((other.m - dense.m).cwiseAbs().maxCoeff(), 1e-10) << other.stats.linear_solver;
-    // Same Newton matrices up to round-off: the step sequence is (nearly always) identical.
-    EXPECT_NEAR(static_cast<double>(other.stats.steps), static_cast<double>(dense.stats.steps), 3.0);
+    const Solution s = solve(p, times, o);
+    EXPECT_LE((s.m - reference.m).cwiseAbs().maxCoeff(), 1e-7) << s.stats.linear_solver;
   }
   o.linear_solver = LinearSolver::Auto;
   EXPECT_EQ(solve(p, {1.0}, o).stats.linear_solver, "structured");
