@@ -1,5 +1,6 @@
 #include "pbm/spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -103,15 +104,6 @@ class Reader {
         if (v.get<std::string>() == o) return o;
     error(where, "must be one of " + list);
     return std::nullopt;
-  }
-
-  std::optional<bool> boolean(const json& obj, const std::string& pointer, const std::string& key) {
-    if (!obj.contains(key)) return std::nullopt;
-    if (!obj.at(key).is_boolean()) {
-      error(pointer + "/" + key, "must be true or false");
-      return std::nullopt;
-    }
-    return obj.at(key).get<bool>();
   }
 
   // An array of numbers each in [lo, hi]; length in [min_len, max_len]. Empty optional when invalid.
