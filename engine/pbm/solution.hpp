@@ -12,10 +12,12 @@ namespace millkin::pbm {
 
 struct SolverStats {
   std::string method;         // "exact-reid", "exact-matrix-exponential", "cvode-bdf"
+  std::string linear_solver;  // "structured", "sundials-dense", "eigen-lu" or "" (exact path)
   std::string jacobian;       // "analytic", "difference-quotient" or "" (exact path)
   long steps = 0;
   long rhs_evals = 0;         // including those spent on a difference-quotient Jacobian
   long jacobian_evals = 0;
+  long linear_setups = 0;     // factorisations of I - gamma J
   long error_test_failures = 0;
   long nonlinear_iterations = 0;
   long nonlinear_convergence_failures = 0;
