@@ -32,6 +32,9 @@ TEST(SettledBed, StaysAtRestFor1e5Steps) {
   const SettleResult settled = settle_bed(s, insert_random(s), dt, {});
   ASSERT_TRUE(settled.at_rest) << "rms speed " << settled.rms_speed;
   Simulation sim(make_simulation_config(s, dt, false), make_particles(s, settled.bed), Ball{});
+  // A stored bed keeps positions only: the tangential springs start from zero and re-develop within a
+  // few contact times, with sub-percent slips. Creep is measured after that.
+  sim.run(20000);
   const Particles start = sim.particles();
   double mean_z0 = 0.0;
   for (const double z : start.z) mean_z0 += z / static_cast<double>(start.size());
@@ -49,8 +52,8 @@ TEST(SettledBed, StaysAtRestFor1e5Steps) {
   const double d = 0.002;
   std::printf("1e5 steps (%.3f s): max displacement %.3g d, mean height change %.3g d\n", sim.time(), max_move / d,
               (mean_z - mean_z0) / d);
-  EXPECT_LT(max_move, 0.02 * d) << "no particle creeps more than 2% of a diameter";
-  EXPECT_LT(std::fabs(mean_z - mean_z0), 0.002 * d) << "the bed does not sink or rise";
+  EXPECT_LT(max_move, 0.01 * d) << "no particle creeps more than 1% of a diameter";
+  EXPECT_LT(std::fabs(mean_z - mean_z0), 0.0005 * d) << "the bed does not sink or rise";
   EXPECT_LT(top, settled.bed.top()) << "no escapes";
   for (const double z : p.z) EXPECT_GT(z, 0.0);
   EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / (1200 * start.mass[0])), 0.0001);
