@@ -27,7 +27,7 @@ Scene base_scene(double E_glass, double fine_fraction) {
                   "steel": {"youngs_modulus": 2.1e11, "poisson_ratio": 0.3, "density": 7800}},
     "interaction_default": {"restitution": 0.6, "friction": 0.4},
     "classes": [{"diameter": 0.002, "material": "glass", "mass_fraction": 1.0}],
-    "bed": {"size": [0.024, 0.024], "height": 0.008, "seed": 3, "plate_material": "steel", "cache_dir": "bench/out/dem/beds",
+    "bed": {"size": [0.032, 0.032], "height": 0.006, "seed": 3, "plate_material": "steel", "cache_dir": "bench/out/dem/beds",
             "settle": {"rest_speed": 0.002}},
     "ball": {"diameter": 0.02, "material": "steel", "speed": 2.0},
     "end": {"max_time": 0.01},

@@ -85,10 +85,11 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     }
   }
   // Carry the spring history and open events of pairs present in both lists (rows sorted by partner).
+  std::vector<std::uint8_t> new_touching(new_j.size(), 0);
   std::vector<double> new_xi(with_history ? 3 * new_j.size() : 0, 0.0);
   std::vector<ContactTrack> new_track(with_tracks ? new_j.size() : 0);
   const bool had = row_start.size() == static_cast<std::size_t>(n) + 1;
-  if (had && (with_history || with_tracks)) {
+  if (had) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int32_t i = 0; i < n; ++i) {
       std::int32_t a = row_start[i];
@@ -96,6 +97,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
       for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
         while (a < a_end && j[a] < new_j[b]) ++a;
         if (a < a_end && j[a] == new_j[b]) {
+          new_touching[b] = touching[a];
           if (with_history && !xi.empty())
             for (int k = 0; k < 3; ++k) new_xi[3 * b + k] = xi[3 * a + k];
           if (with_tracks && !track.empty()) new_track[b] = track[a];
@@ -107,6 +109,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
   j.swap(new_j);
   sx.swap(new_sx);
   sy.swap(new_sy);
+  touching.swap(new_touching);
   xi.swap(new_xi);
   track.swap(new_track);
 }
@@ -145,7 +148,7 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
 }
 
 std::size_t NeighborList::bytes() const {
-  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + sx.capacity() + sy.capacity() + xi.capacity() * 8 +
+  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + sx.capacity() + sy.capacity() + xi.capacity() * 8 +
                   track.capacity() * sizeof(ContactTrack);
   return b;
 }

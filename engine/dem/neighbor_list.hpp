@@ -28,6 +28,7 @@ class NeighborList {
   std::vector<std::int32_t> row_start;  // N + 1
   std::vector<std::int32_t> j;          // partner by slot
   std::vector<std::int8_t> sx, sy;      // periodic image of j: d = x_i - x_j - sx Lx
+  std::vector<std::uint8_t> touching;   // 1 while the pair overlaps: the only per-slot state a far pair reads
   std::vector<double> xi;               // tangential spring, 3 per slot (when friction)
   std::vector<ContactTrack> track;      // open contact events, per slot (when recording)
 

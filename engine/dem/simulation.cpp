@@ -203,6 +203,7 @@ void Simulation::compute_forces() {
   const std::int8_t* __restrict nsx = list_.sx.data();
   const std::int8_t* __restrict nsy = list_.sy.data();
   double* __restrict hist = list_.xi.data();
+  std::uint8_t* __restrict touching = list_.touching.data();
   ContactTrack* tracks = list_.track.data();
   const bool walls = !cfg_.box.periodic;
 
@@ -222,17 +223,21 @@ void Simulation::compute_forces() {
         const double rs = ri + rad[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
-          if constexpr (kFriction) {
-            double* h = hist + 3 * static_cast<std::size_t>(s);
-            if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;
-          }
-          if constexpr (kRecord) {
-            if (tracks[s].active)
-              events.push_back(finish_contact(tracks[s], ContactKind::ParticleParticle, i, j, p_.klass[i],
-                                              p_.klass[j], time_));
+          if (touching[s]) {  // separation: end the spring and the event
+            touching[s] = 0;
+            if constexpr (kFriction) {
+              double* h = hist + 3 * static_cast<std::size_t>(s);
+              h[0] = h[1] = h[2] = 0.0;
+            }
+            if constexpr (kRecord) {
+              if (tracks[s].active)
+                events.push_back(finish_contact(tracks[s], ContactKind::ParticleParticle, i, j, p_.klass[i],
+                                                p_.klass[j], time_));
+            }
           }
           continue;
         }
+        touching[s] = 1;
         const double d = std::sqrt(d2), inv_d = 1.0 / d;
         const double rj = rad[j], mj = mass[j];
         ContactInput in;

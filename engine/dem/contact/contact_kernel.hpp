@@ -32,7 +32,7 @@ struct ContactOutput {
 };
 
 template <NormalModel kModel, bool kFriction, bool kRolling>
-inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, double dt, bool clip, double xi[3],
+[[gnu::always_inline]] inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, double dt, bool clip, double xi[3],
                              ContactOutput& out) {
   const double* n = in.n;
   const double vn = in.v_rel[0] * n[0] + in.v_rel[1] * n[1] + in.v_rel[2] * n[2];
@@ -47,7 +47,7 @@ inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, 
     out.elastic_energy = 0.4 * f_el * in.delta;          // (8/15) E* sqrt(R*) delta^{5/2}
     if constexpr (kFriction) {
       S_t = 8.0 * c.G_star * root;                       // S_t = 8 G* sqrt(R* delta)
-      c_t = d * std::sqrt(S_t * in.m_star);
+      c_t = c_n * c.sqrt_St_over_Sn;                     // -2 sqrt(5/6) beta sqrt(S_t m*), one sqrt less
     }
   } else {
     f_el = c.k_n * in.delta;

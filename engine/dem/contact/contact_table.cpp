@@ -1,5 +1,7 @@
 #include "dem/contact/contact_table.hpp"
 
+#include <cmath>
+
 #include "dem/contact/effective_properties.hpp"
 #include "dem/contact/linear_normal.hpp"
 #include "dem/contact/viscous_damping.hpp"
@@ -19,6 +21,7 @@ ContactTable::ContactTable(NormalModel model, const std::vector<MaterialProps>& 
       c.E_star = effective_modulus(ma.E, ma.nu, mb.E, mb.nu);
       c.G_star = effective_shear_modulus(ma.E, ma.nu, mb.E, mb.nu);
       c.beta = damping_beta(p.restitution);
+      c.sqrt_St_over_Sn = std::sqrt(4.0 * c.G_star / c.E_star);
       c.k_n = linear.k_n;
       c.k_t = linear.k_n * linear.tangential_ratio;
       c.zeta = linear_damping_ratio(p.restitution);

@@ -24,6 +24,7 @@ struct PairCoefficients {
   double E_star = 0.0;        // Pa (Hertz)
   double G_star = 0.0;        // Pa (Mindlin)
   double beta = 0.0;          // damping (Hertz), method.md §3.1
+  double sqrt_St_over_Sn = 0.0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*) (Hertz-Mindlin)
   double k_n = 0.0;           // N/m (linear)
   double k_t = 0.0;           // N/m (linear)
   double zeta = 0.0;          // damping ratio (linear)
