@@ -66,7 +66,7 @@ int scaling(std::size_t max_particles) {
   const double dt = choose_time_step(s, time_step_limit(s));
   const PreparedBed tile_bed = prepare_bed(s, dt, {});
   std::printf("# scaling: tile of %zu particles (%s), Hertz-Mindlin with friction, ball 20 mm at 2 m/s, dt %.3g s, "
-              "1000 steps from first touch, events on; median of 3\n",
+              "300 steps from first touch, events on; median of 3\n",
               tile_bed.bed.size(), tile_bed.source.c_str(), dt);
   std::printf("| particles | threads | wall s | particle-steps/s | cost per particle-step vs best (1 thread) |\n");
   std::printf("|---:|---:|---:|---:|---:|\n");
@@ -84,14 +84,14 @@ int scaling(std::size_t max_particles) {
     Scene sk = s;
     sk.bed.Lx *= k;
     sk.bed.Ly *= k;
-    sk.end.max_steps = 1000;
+    sk.end.max_steps = 300;
     sk.ball.gap = 0.0;  // touching at the start: every step is an impact step
     for (int threads = 1; threads <= std::min(2, max_threads); ++threads) {
       omp_set_num_threads(threads);
       std::vector<double> walls;
       for (int rep = 0; rep < 3; ++rep) walls.push_back(run_impact(sk, bed, dt).performance.wall_s);
       const double w = median(walls);
-      const double rate = static_cast<double>(bed.size()) * 1000.0 / w;
+      const double rate = static_cast<double>(bed.size()) * 300.0 / w;
       if (threads == 1) best = std::max(best, rate);
       rows.push_back({bed.size(), threads, w, rate});
     }
@@ -112,12 +112,12 @@ int accuracy() {
   // so only the impact phase sees the softening and the step.
   const double E_real = 7e10;
   Scene settle_scene = base_scene(E_real / 1000.0, 0.3);
-  settle_scene.bed.Lx = settle_scene.bed.Ly = 0.03;
-  settle_scene.bed.height = 0.006;
+  settle_scene.bed.Lx = settle_scene.bed.Ly = 0.025;
+  settle_scene.bed.height = 0.004;
   const double dt_settle = choose_time_step(settle_scene, time_step_limit(settle_scene));
   const PreparedBed bed = prepare_bed(settle_scene, dt_settle, {});
   std::printf("# accuracy: binary bed of %zu particles (2 mm + 1 mm, 30%% fines), ball 20 mm steel at 2 m/s, until the "
-              "ball has rebounded and the bed is at rest (max 10 ms); 1 thread\n",
+              "ball has rebounded and the bed is at rest (max 4 ms); 1 thread\n",
               bed.bed.size());
   std::printf("| E glass | dt / t_R | dt s | steps | wall s | ball-particle | coarse p-p | fine p-p | coarse sum W J/kg | "
               "fine sum W J/kg | fine collisions W > 0.1 J/kg | rebound vz m/s |\n");
@@ -126,14 +126,15 @@ int accuracy() {
   for (const double soft : {1.0, 10.0, 100.0, 1000.0})
     for (const double frac : {0.05, 0.1, 0.2, 0.4}) {
       Scene s = base_scene(E_real / soft, 0.3);
-      s.bed.Lx = s.bed.Ly = 0.03;
-      s.bed.height = 0.006;
+      s.bed.Lx = s.bed.Ly = 0.025;
+      s.bed.height = 0.004;
+      s.end.max_time = 0.004;
       s.time_step.rayleigh_fraction = frac;
       s.time_step.contact_fraction = 1.0;  // the Rayleigh fraction is the variable here
       const TimeStepLimit L = time_step_limit(s);
       s.time_step.dt = frac * L.rayleigh_time;
       s.time_step.check = false;
-      if (soft == 1.0 && frac > 0.1) continue;  // real E: the slow end, two steps are enough to see the trend
+      if (soft == 1.0 && frac < 0.1) continue;  // real E at 0.05 t_R: 10 min on this machine; 0.1-0.4 show the trend
       const ImpactResult r = run_impact(s, bed.bed, s.time_step.dt);
       const Aggregates& a = *r.aggregates;
       double fine_hi = 0.0;

@@ -35,7 +35,7 @@ double LogHistogram::total() const {
 Aggregates aggregate_events(const ImpactRecord& r, int bins_per_decade) {
   Aggregates a;
   const std::size_t nc = r.class_diameter.size();
-  a.classes.resize(nc);
+  a.classes = std::vector<ClassAggregate>(nc);
   for (auto& c : a.classes) {
     c.impact_energy = LogHistogram(1e-8, 1e4, bins_per_decade);
     c.normal_force = LogHistogram(1e-6, 1e6, bins_per_decade);

@@ -158,6 +158,7 @@ BedParticles insert_random(const Scene& s) {
 
 SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx) {
   SettleResult out;
+  loose = spatially_sorted(loose, scene.min_diameter());
   Ball none;
   Simulation sim(make_simulation_config(scene, dt, false), make_particles(scene, loose), none);
   const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));

@@ -52,7 +52,7 @@ RadiusLevels RadiusLevels::from_radii(const std::vector<double>& radius) {
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
   for (const double r : sorted)
     if (L.r_max.empty() || r <= 0.5 * L.r_max.back()) L.r_max.push_back(r);
-  L.members.resize(L.r_max.size());
+  L.members = std::vector<std::vector<std::int32_t>>(L.r_max.size());
   for (std::size_t i = 0; i < radius.size(); ++i) {
     std::size_t lv = 0;
     while (lv + 1 < L.r_max.size() && radius[i] <= L.r_max[lv + 1]) ++lv;

@@ -60,8 +60,9 @@ ImpactResult run_impact(const Scene& scene, const JobContext& ctx) {
   return r;
 }
 
-ImpactResult run_impact(const Scene& scene, const BedParticles& bed, double dt, const JobContext& ctx) {
+ImpactResult run_impact(const Scene& scene, const BedParticles& given_bed, double dt, const JobContext& ctx) {
   ImpactResult r;
+  const BedParticles bed = spatially_sorted(given_bed, scene.min_diameter());
   double r_min = 0.0;
   if (bed.size()) r_min = *std::min_element(bed.radius.begin(), bed.radius.end());
   r.limit = time_step_limit(scene, r_min);

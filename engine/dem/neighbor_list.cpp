@@ -20,7 +20,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
   skin_ = skin;
   level_r_max_ = levels.r_max;
   const std::size_t n_levels = levels.r_max.size();
-  grids_.resize(n_levels);
+  if (grids_.size() != n_levels) grids_ = std::vector<CellGrid>(n_levels);
   for (std::size_t lv = 0; lv < n_levels; ++lv)
     grids_[lv].build(box, p.x.data(), p.y.data(), p.z.data(), levels.members[lv], 2.0 * levels.r_max[lv] + skin);
 

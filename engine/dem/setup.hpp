@@ -18,6 +18,11 @@ struct BedParticles {
 };
 
 Particles make_particles(const Scene& scene, const BedParticles& bed);
+
+// The bed reordered along a Morton (Z-order) curve of cells `cell` wide, so that particles close in space
+// are close in memory: the pair loop then reads its partners from cache. Indices of an ImpactRecord refer
+// to this order.
+BedParticles spatially_sorted(const BedParticles& bed, double cell);
 SimulationConfig make_simulation_config(const Scene& scene, double dt, bool record_events);
 
 }  // namespace millkin::dem

@@ -50,9 +50,9 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   // the work (badly so on a loaded machine). Deterministic: depends only on N and OMP_NUM_THREADS.
   threads_ = cfg_.threads > 0 ? cfg_.threads
                               : static_cast<int>(std::clamp<std::size_t>(n / 2000, 1, static_cast<std::size_t>(omp_get_max_threads())));
-  thread_force_.resize(static_cast<std::size_t>(threads_));
-  for (auto& b : thread_force_) b.assign(6 * n, 0.0);
-  thread_events_.resize(thread_force_.size());
+  // Sized by construction: GCC 12's vector::resize path trips a false UBSan "unreachable" report.
+  thread_force_ = std::vector<std::vector<double>>(static_cast<std::size_t>(threads_), std::vector<double>(6 * n, 0.0));
+  thread_events_ = std::vector<std::vector<ContactEvent>>(thread_force_.size());
   boundary_touch_.assign(n, 0);
   if (friction_) boundary_xi_.assign(3 * kBoundaries * n, 0.0);
   if (rec) boundary_track_.assign(kBoundaries * n, ContactTrack{});
@@ -165,7 +165,7 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
   double dummy[3] = {0, 0, 0};
   double* xi = kFriction ? &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + wall) * 3] : dummy;
   ContactOutput out;
-  evaluate_contact<kModel, kFriction, kRolling>(c, in, cfg_.dt, cfg_.table.clip_normal_force(), xi, out);
+  evaluate_contact<kModel, kFriction, kRolling, kRecord>(c, in, cfg_.dt, cfg_.table.clip_normal_force(), xi, out);
   p_.fx[i] += out.f[0];
   p_.fy[i] += out.f[1];
   p_.fz[i] += out.f[2];
@@ -268,7 +268,7 @@ void Simulation::compute_forces() {
         double dummy[3];
         double* h = kFriction ? hist + 3 * static_cast<std::size_t>(s) : dummy;
         ContactOutput out;
-        evaluate_contact<kModel, kFriction, kRolling>(table.pair(mat[i], mat[j]), in, dt, clip, h, out);
+        evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(mat[i], mat[j]), in, dt, clip, h, out);
         double* bj = buf + 6 * static_cast<std::size_t>(j);
         for (int k = 0; k < 3; ++k) {
           fi[k] += out.f[k];
@@ -389,7 +389,7 @@ void Simulation::compute_forces() {
     double dummy[3] = {0, 0, 0};
     double* h = kFriction ? &boundary_xi_[slot * 3] : dummy;
     ContactOutput out;
-    evaluate_contact<kModel, kFriction, kRolling>(table.pair(mat[j], ball_.material), in, dt, clip, h, out);
+    evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(mat[j], ball_.material), in, dt, clip, h, out);
     p_.fx[j] += out.f[0];
     p_.fy[j] += out.f[1];
     p_.fz[j] += out.f[2];
@@ -420,7 +420,7 @@ void Simulation::compute_forces() {
     in.r_i = rb;
     in.r_j = 0.0;
     ContactOutput out;
-    evaluate_contact<kModel, kFriction, kRolling>(table.pair(ball_.material, cfg_.plate_material), in, dt, clip,
+    evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(ball_.material, cfg_.plate_material), in, dt, clip,
                                                   ball_plate_xi_, out);
     for (int k = 0; k < 3; ++k) {
       ball_.f[k] += out.f[k];

@@ -31,7 +31,8 @@ struct ContactOutput {
   double dissipation_power;   // W, damping + friction + rolling
 };
 
-template <NormalModel kModel, bool kFriction, bool kRolling>
+// kEnergy: also fill elastic_energy and dissipation_power (only event recording reads them).
+template <NormalModel kModel, bool kFriction, bool kRolling, bool kEnergy = true>
 [[gnu::always_inline]] inline void evaluate_contact(const PairCoefficients& c, const ContactInput& in, double dt, bool clip, double xi[3],
                              ContactOutput& out) {
   const double* n = in.n;
@@ -44,7 +45,7 @@ template <NormalModel kModel, bool kFriction, bool kRolling>
     f_el = (2.0 / 3.0) * S_n * in.delta;                 // (4/3) E* sqrt(R*) delta^{3/2}
     const double d = -2.0 * std::sqrt(5.0 / 6.0) * c.beta;  // -2 sqrt(5/6) beta
     c_n = d * std::sqrt(S_n * in.m_star);
-    out.elastic_energy = 0.4 * f_el * in.delta;          // (8/15) E* sqrt(R*) delta^{5/2}
+    if constexpr (kEnergy) out.elastic_energy = 0.4 * f_el * in.delta;  // (8/15) E* sqrt(R*) delta^{5/2}
     if constexpr (kFriction) {
       S_t = 8.0 * c.G_star * root;                       // S_t = 8 G* sqrt(R* delta)
       c_t = c_n * c.sqrt_St_over_Sn;                     // -2 sqrt(5/6) beta sqrt(S_t m*), one sqrt less
@@ -52,7 +53,7 @@ template <NormalModel kModel, bool kFriction, bool kRolling>
   } else {
     f_el = c.k_n * in.delta;
     c_n = 2.0 * c.zeta * std::sqrt(c.k_n * in.m_star);   // c = 2 zeta sqrt(k m*)
-    out.elastic_energy = 0.5 * f_el * in.delta;
+    if constexpr (kEnergy) out.elastic_energy = 0.5 * f_el * in.delta;
     if constexpr (kFriction) {
       S_t = c.k_t;
       c_t = 2.0 * c.zeta * std::sqrt(c.k_t * in.m_star);
@@ -62,7 +63,7 @@ template <NormalModel kModel, bool kFriction, bool kRolling>
   if (clip && f_n < 0.0) f_n = 0.0;
   out.f_n = f_n;
   out.approach_speed = approach;
-  double power = c_n * approach * approach;
+  [[maybe_unused]] double power = c_n * approach * approach;
   for (int k = 0; k < 3; ++k) {
     out.f[k] = f_n * n[k];
     out.t_i[k] = 0.0;
@@ -78,9 +79,11 @@ template <NormalModel kModel, bool kFriction, bool kRolling>
     // d(delta)/dt) integrates to zero over a contact, so the friction impulse of a sliding impact is exactly
     // mu times the normal impulse, as in the rigid-body limit. |F_n total| would add the attractive tail of
     // an unclipped contact (+6.7% at e = 0.5).
-    const bool sliding = mindlin_tangential_force(S_t, c_t, c.mu_s, f_el, xi, v_t, f_t);
-    const double ftv = f_t[0] * v_t[0] + f_t[1] * v_t[1] + f_t[2] * v_t[2];
-    power += sliding ? -ftv : c_t * (v_t[0] * v_t[0] + v_t[1] * v_t[1] + v_t[2] * v_t[2]);
+    [[maybe_unused]] const bool sliding = mindlin_tangential_force(S_t, c_t, c.mu_s, f_el, xi, v_t, f_t);
+    if constexpr (kEnergy) {
+      const double ftv = f_t[0] * v_t[0] + f_t[1] * v_t[1] + f_t[2] * v_t[2];
+      power += sliding ? -ftv : c_t * (v_t[0] * v_t[0] + v_t[1] * v_t[1] + v_t[2] * v_t[2]);
+    }
     // torque = arm x force; the contact point is at -r_i n from i and +r_j n from j (force -f_t on j).
     const double nxf[3] = {n[1] * f_t[2] - n[2] * f_t[1], n[2] * f_t[0] - n[0] * f_t[2],
                            n[0] * f_t[1] - n[1] * f_t[0]};
@@ -94,14 +97,14 @@ template <NormalModel kModel, bool kFriction, bool kRolling>
     if (c.mu_r > 0.0) {
       double tau[3];
       rolling_resistance_torque(c.mu_r, f_el, in.R_star, in.w_rel, dt, in.inv_I_sum, tau);
-      power -= tau[0] * in.w_rel[0] + tau[1] * in.w_rel[1] + tau[2] * in.w_rel[2];
+      if constexpr (kEnergy) power -= tau[0] * in.w_rel[0] + tau[1] * in.w_rel[1] + tau[2] * in.w_rel[2];
       for (int k = 0; k < 3; ++k) {
         out.t_i[k] += tau[k];
         out.t_j[k] -= tau[k];
       }
     }
   }
-  out.dissipation_power = power;
+  if constexpr (kEnergy) out.dissipation_power = power;
 }
 
 }  // namespace millkin::dem

@@ -9,17 +9,12 @@ inline double mindlin_tangential_stiffness(double G_star, double R_star, double 
   return 8.0 * G_star * std::sqrt(R_star * delta);
 }
 
-// Rotates the spring xi onto the tangent plane of normal n, keeping its length (as LAMMPS granular does).
+// Projects the spring xi onto the tangent plane of normal n (removes the component along n). Without a
+// rescale to the old length, as LIGGGHTS does: the length lost is second order in the rotation per step,
+// and a rescale costs a square root and a division per contact per step.
 inline void project_onto_tangent_plane(double xi[3], const double n[3]) {
-  const double len2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-  if (len2 == 0.0) return;
   const double dn = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
   for (int k = 0; k < 3; ++k) xi[k] -= dn * n[k];
-  const double p2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-  if (p2 > 0.0) {
-    const double s = std::sqrt(len2 / p2);
-    for (int k = 0; k < 3; ++k) xi[k] *= s;
-  }
 }
 
 // F_t = -S_t xi - c_t v_t, capped at mu |F_n| (Coulomb). On sliding xi is rescaled to the cap: the spring
