@@ -1,6 +1,7 @@
 // dem-bench: the DEM engine's own benchmarks (not in CI).
 //   dem-bench scaling [MAX_PARTICLES]   particle-steps/s from 1k to 200k particles, 1 and 2 threads
-//   dem-bench accuracy                  E softening x time-step fraction -> runtime, collisions, spectra
+//   dem-bench accuracy [soft-only]      E softening x time-step fraction -> runtime, collisions, spectra
+//                                       (soft-only: E/10 .. E/1000, skipping the slow real-E rows)
 // A periodic settled bed tiles seamlessly, so the large beds of the scaling run are copies of one settled
 // ~1k-particle tile (settling 200k particles would cost more than the benchmark itself).
 #include <omp.h>
@@ -107,7 +108,7 @@ int scaling(std::size_t max_particles) {
   return 0;
 }
 
-int accuracy() {
+int accuracy(bool with_real_E) {
   // One binary bed (2 mm + 1 mm, 30% fines by mass), settled once with E/1000 and shared by every variant,
   // so only the impact phase sees the softening and the step.
   const double E_real = 7e10;
@@ -125,6 +126,7 @@ int accuracy() {
   omp_set_num_threads(1);
   for (const double soft : {1.0, 10.0, 100.0, 1000.0})
     for (const double frac : {0.05, 0.1, 0.2, 0.4}) {
+      if (soft == 1.0 && !with_real_E) continue;
       Scene s = base_scene(E_real / soft, 0.3);
       s.bed.Lx = s.bed.Ly = 0.025;
       s.bed.height = 0.004;
@@ -158,7 +160,7 @@ int accuracy() {
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "scaling") return scaling(argc > 2 ? std::stoul(argv[2]) : 200000);
-  if (mode == "accuracy") return accuracy();
-  std::fprintf(stderr, "usage: dem-bench scaling [MAX_PARTICLES] | accuracy\n");
+  if (mode == "accuracy") return accuracy(!(argc > 2 && std::string(argv[2]) == "soft-only"));
+  std::fprintf(stderr, "usage: dem-bench scaling [MAX_PARTICLES] | accuracy [soft-only]\n");
   return 2;
 }

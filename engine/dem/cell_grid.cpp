@@ -16,6 +16,11 @@ void CellGrid::build(const Box& box, const double* x, const double* y, const dou
   periodic_ = box.periodic;
   nx_ = std::max(1, static_cast<int>(box.Lx / cell));
   ny_ = std::max(1, static_cast<int>(box.Ly / cell));
+  // A sparse level (few particles in a wide box) gets coarser columns: the grid stays O(members).
+  while (static_cast<long>(nx_) * ny_ > 4 * static_cast<long>(members.size()) + 64) {
+    nx_ = std::max(1, nx_ / 2);
+    ny_ = std::max(1, ny_ / 2);
+  }
   cell_x_ = box.Lx / nx_;
   cell_y_ = box.Ly / ny_;
   cell_z_ = cell;

@@ -178,6 +178,7 @@ TEST(Conservation, FreeFallIsExactToRoundOff) {
   SimulationConfig c;
   c.box = Box{1.0, 1.0, true};
   c.dt = 1e-4;
+  c.plate = false;
   c.table = ContactTable(NormalModel::Hertz, {{1e9, 0.3, 2500}}, {{0.5, 0.3, 0.0}}, {}, false);
   Simulation sim(c, p, Ball{});
   sim.run(10000);  // 1 s
