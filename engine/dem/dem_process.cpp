@@ -1,8 +1,10 @@
 #include "dem/dem_process.hpp"
 
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
+#include "common/validation.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
 #include "dem/scene.hpp"
@@ -43,6 +45,11 @@ ResultArray class_spectra(const std::string& name, const Aggregates& ag, bool en
 
 void validate_spec(const nlohmann::json& spec) {
   const Scene scene = parse_scene(spec);
+  if (!scene.bed.from_file.empty() && !std::ifstream(scene.bed.from_file)) {
+    FieldErrors e;
+    e.add("/bed/from_file", "cannot be read: '" + scene.bed.from_file + "'");
+    e.throw_if_any();
+  }
   choose_time_step(scene, time_step_limit(scene));
 }
 

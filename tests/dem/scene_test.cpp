@@ -85,6 +85,10 @@ TEST(Scene, EachBadFieldIsNamedByItsPointer) {
       {"max_steps 0", "/end/max_steps", [](auto& j) { j["end"] = {{"max_steps", 0}}; }},
       {"history_every", "/record/history_every", [](auto& j) { j["record"] = {{"history_every", 0}}; }},
       {"dt above the limit", "/time_step/dt", [](auto& j) { j["time_step"] = {{"dt", 1e-3}}; }},
+      {"missing bed file", "/bed/from_file", [](auto& j) {
+         j["bed"].erase("mass");
+         j["bed"]["from_file"] = "/nonexistent/bed.txt";
+       }},
   };
   for (const auto& c : cases) {
     nlohmann::json j = valid_scene();
