@@ -16,6 +16,11 @@ void CellGrid::build(const Box& box, const double* x, const double* y, const dou
   periodic_ = box.periodic;
   nx_ = std::max(1, static_cast<int>(box.Lx / cell));
   ny_ = std::max(1, static_cast<int>(box.Ly / cell));
+  // A sparse level (few particles in a wide box) gets coarser columns: the grid stays O(members).
+  while (static_cast<long>(nx_) * ny_ > 4 * static_cast<long>(members.size()) + 64) {
+    nx_ = std::max(1, nx_ / 2);
+    ny_ = std::max(1, ny_ / 2);
+  }
   cell_x_ = box.Lx / nx_;
   cell_y_ = box.Ly / ny_;
   cell_z_ = cell;
@@ -52,7 +57,7 @@ RadiusLevels RadiusLevels::from_radii(const std::vector<double>& radius) {
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
   for (const double r : sorted)
     if (L.r_max.empty() || r <= 0.5 * L.r_max.back()) L.r_max.push_back(r);
-  L.members.resize(L.r_max.size());
+  L.members = std::vector<std::vector<std::int32_t>>(L.r_max.size());
   for (std::size_t i = 0; i < radius.size(); ++i) {
     std::size_t lv = 0;
     while (lv + 1 < L.r_max.size() && radius[i] <= L.r_max[lv + 1]) ++lv;
