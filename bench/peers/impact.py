@@ -1,0 +1,121 @@
+"""Step 2: one timed ball impact on the shared bed, in one code.
+
+usage: impact.py OUT_DIR CODE REPEAT
+  CODE = lammps-multi | lammps-bin | liggghts | millkin | millkin-events (contact events recorded)
+Writes OUT_DIR/runs/CODE-REPEAT/result.json: wall_s (run phase only), steps, particles and the
+history (t, bed translational and rotational KE, ball z and vz).
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+import bed
+import scene
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+SINGLE_THREAD = dict(os.environ, OMP_NUM_THREADS="1")
+LOOP_TIME = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def ball_start(positions, radii):
+    """Centre of the box, the ball's bottom BALL_GAP above the highest particle."""
+    top = float(np.max(positions[:, 2] + radii))
+    return [scene.BOX_XY / 2.0, scene.BOX_XY / 2.0, top + scene.BALL_DIAMETER / 2.0 + scene.BALL_GAP]
+
+
+def write_impact_data(bed_path, data_path):
+    """Bed + ball as a LAMMPS/LIGGGHTS data file; returns the ball's atom id."""
+    positions, radii, _ = bed.read_bed_file(bed_path)
+    ball = ball_start(positions, radii)
+    count = len(radii)
+    z_top = ball[2] + 2.0 * scene.BALL_DIAMETER  # room for the rebound
+    bed.write_lammps_data(data_path,
+                          np.vstack([positions, [ball]]),
+                          list(radii) + [scene.BALL_DIAMETER / 2.0],
+                          [bed.PARTICLE_TYPE] * count + [bed.BALL_TYPE],
+                          [scene.GLASS["rho"]] * count + [scene.STEEL["rho"]],
+                          scene.BOX_XY, z_top, "shared bed + ball")
+    return count + 1
+
+
+def common_variables(data, hist, ball_id):
+    return {"data": data, "hist": hist, "E1": scene.GLASS["E"], "E2": scene.STEEL["E"],
+            "nu": scene.GLASS["nu"], "mu": scene.FRICTION, "g": scene.GRAVITY, "dt": scene.DT,
+            "skin": scene.NEIGHBOR_SKIN, "v": scene.IMPACT_SPEED, "ball": ball_id,
+            "steps": scene.IMPACT_STEPS, "every": scene.HISTORY_EVERY}
+
+
+def run_peer(executable, template, variables, run_dir):
+    command = [executable, "-log", os.path.join(run_dir, "log.txt"), "-screen", "none",
+               "-in", os.path.join(HERE, template)]
+    if executable == "lmp":
+        command.insert(1, "-nocite")
+    for name, value in variables.items():
+        command += ["-var", name, repr(value) if isinstance(value, float) else str(value)]
+    subprocess.run(command, check=True, env=SINGLE_THREAD, cwd=run_dir)
+    with open(os.path.join(run_dir, "log.txt")) as f:
+        loops = LOOP_TIME.findall(f.read())
+    wall, procs, steps, atoms = loops[-1]
+    if int(procs) != 1:
+        raise RuntimeError(f"{executable} ran on {procs} processes; the benchmark is per core")
+    rows = np.loadtxt(variables["hist"], comments="#", ndmin=2)
+    return {"wall_s": float(wall), "steps": int(steps), "particles": int(atoms), "threads": 1,
+            # ke: the bed's kinetic energy, translational + rotational (as millkin reports it)
+            "history": {"t": rows[:, 0].tolist(), "ke": (rows[:, 1] + rows[:, 2]).tolist(),
+                        "ke_translational": rows[:, 1].tolist(), "ball_z": rows[:, 3].tolist(),
+                        "ball_vz": rows[:, 4].tolist()}}
+
+
+def run_lammps(neigh, bed_path, run_dir):
+    data = os.path.join(run_dir, "impact.data")
+    variables = common_variables(data, os.path.join(run_dir, "history.txt"), write_impact_data(bed_path, data))
+    glass, steel = scene.GLASS, scene.STEEL
+    variables.update({
+        "neigh": neigh,
+        "E12": 2.0 * glass["E"] * steel["E"] / (glass["E"] + steel["E"]),
+        "cor": scene.lammps_tsuji_restitution(scene.RESTITUTION),
+        "xgt": scene.lammps_tangential_damping_ratio(glass, steel),
+        "kn_wall": 4.0 / 3.0 * scene.effective_modulus(glass, glass),
+        "kt_wall": 8.0 * scene.effective_shear_modulus(glass, glass),
+    })
+    return run_peer("lmp", "lammps_impact.in", variables, run_dir)
+
+
+def run_liggghts(bed_path, run_dir):
+    data = os.path.join(run_dir, "impact.data")
+    variables = common_variables(data, os.path.join(run_dir, "history.txt"), write_impact_data(bed_path, data))
+    variables["e"] = scene.RESTITUTION
+    return run_peer("liggghts", "liggghts_impact.in", variables, run_dir)
+
+
+def main(out_dir, code, repeat):
+    out_dir = os.path.abspath(out_dir)
+    bed_path = os.path.join(out_dir, "bed.txt")
+    run_dir = os.path.join(out_dir, "runs", f"{code}-{repeat}")
+    os.makedirs(run_dir, exist_ok=True)
+    started = time.time()
+    if code in ("lammps-multi", "lammps-bin"):
+        result = run_lammps(code.split("-")[1], bed_path, run_dir)
+    elif code == "liggghts":
+        result = run_liggghts(bed_path, run_dir)
+    elif code in ("millkin", "millkin-events"):
+        import millkin_scene
+        result = millkin_scene.run(bed_path, run_dir, ball_start(*bed.read_bed_file(bed_path)[:2]),
+                                   record_events=code == "millkin-events")
+    else:
+        raise SystemExit(f"unknown code {code!r}")
+    result.update({"code": code, "repeat": int(repeat)})
+    with open(os.path.join(run_dir, "result.json"), "w") as f:
+        json.dump(result, f)
+    print(f"{code} #{repeat}: run phase {result['wall_s']:.2f} s "
+          f"({time.time() - started:.1f} s with start-up), {result['particles']} particles, {result['steps']} steps")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
