@@ -8,18 +8,15 @@ history (t, bed translational and rotational KE, ball z and vz).
 import json
 import os
 import re
-import subprocess
 import sys
 import time
 
 import numpy as np
 
 import bed
+import peer_run
 import scene
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-SINGLE_THREAD = dict(os.environ, OMP_NUM_THREADS="1")
 LOOP_TIME = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
@@ -45,22 +42,12 @@ def write_impact_data(bed_path, data_path):
 
 
 def common_variables(data, hist, ball_id):
-    return {"data": data, "hist": hist, "E1": scene.GLASS["E"], "E2": scene.STEEL["E"],
-            "nu": scene.GLASS["nu"], "mu": scene.FRICTION, "g": scene.GRAVITY, "dt": scene.DT,
-            "skin": scene.NEIGHBOR_SKIN, "v": scene.IMPACT_SPEED, "ball": ball_id,
-            "steps": scene.IMPACT_STEPS, "every": scene.HISTORY_EVERY}
+    return {"data": data, "hist": hist, "g": scene.GRAVITY, "dt": scene.DT, "skin": scene.NEIGHBOR_SKIN,
+            "v": scene.IMPACT_SPEED, "ball": ball_id, "steps": scene.IMPACT_STEPS, "every": scene.HISTORY_EVERY}
 
 
 def run_peer(executable, template, variables, run_dir):
-    command = [executable, "-log", os.path.join(run_dir, "log.txt"), "-screen", "none",
-               "-in", os.path.join(HERE, template)]
-    if executable == "lmp":
-        command.insert(1, "-nocite")
-    for name, value in variables.items():
-        command += ["-var", name, repr(value) if isinstance(value, float) else str(value)]
-    subprocess.run(command, check=True, env=SINGLE_THREAD, cwd=run_dir)
-    with open(os.path.join(run_dir, "log.txt")) as f:
-        loops = LOOP_TIME.findall(f.read())
+    loops = LOOP_TIME.findall(peer_run.run_input(executable, template, variables, run_dir))
     wall, procs, steps, atoms = loops[-1]
     if int(procs) != 1:
         raise RuntimeError(f"{executable} ran on {procs} processes; the benchmark is per core")
@@ -75,22 +62,14 @@ def run_peer(executable, template, variables, run_dir):
 def run_lammps(neigh, bed_path, run_dir):
     data = os.path.join(run_dir, "impact.data")
     variables = common_variables(data, os.path.join(run_dir, "history.txt"), write_impact_data(bed_path, data))
-    glass, steel = scene.GLASS, scene.STEEL
-    variables.update({
-        "neigh": neigh,
-        "E12": 2.0 * glass["E"] * steel["E"] / (glass["E"] + steel["E"]),
-        "cor": scene.lammps_tsuji_restitution(scene.RESTITUTION),
-        "xgt": scene.lammps_tangential_damping_ratio(glass, steel),
-        "kn_wall": 4.0 / 3.0 * scene.effective_modulus(glass, glass),
-        "kt_wall": 8.0 * scene.effective_shear_modulus(glass, glass),
-    })
+    variables.update(scene.lammps_model_variables(), neigh=neigh)
     return run_peer("lmp", "lammps_impact.in", variables, run_dir)
 
 
 def run_liggghts(bed_path, run_dir):
     data = os.path.join(run_dir, "impact.data")
     variables = common_variables(data, os.path.join(run_dir, "history.txt"), write_impact_data(bed_path, data))
-    variables["e"] = scene.RESTITUTION
+    variables.update(scene.liggghts_model_variables())
     return run_peer("liggghts", "liggghts_impact.in", variables, run_dir)
 
 

@@ -1,29 +1,31 @@
 """Step 1: make the shared settled bed once (LAMMPS, serial, deterministic for the seed).
 
-usage: prepare_bed.py OUT_DIR   -> OUT_DIR/bed.txt (+ the LAMMPS files it came from)
+usage: prepare_bed.py OUT_DIR   -> OUT_DIR/bed.txt (and OUT_DIR/settle/: the LAMMPS run it came from)
 """
 import os
-import subprocess
 import sys
 
 import numpy as np
 
 import bed
+import peer_run
 import scene
 
 
 def main(out_dir):
-    os.makedirs(out_dir, exist_ok=True)
+    out_dir = os.path.abspath(out_dir)
+    settle_dir = os.path.join(out_dir, "settle")
+    os.makedirs(settle_dir, exist_ok=True)
     radius = scene.PARTICLE_DIAMETER / 2.0
     positions, top = bed.random_loose_packing(scene.PARTICLE_COUNT, radius, scene.BOX_XY,
                                               scene.RSA_PACKING_FRACTION, scene.PACKING_SEED)
     count = len(positions)
-    loose = os.path.join(out_dir, "loose.data")
+    loose = os.path.join(settle_dir, "loose.data")
     bed.write_lammps_data(loose, positions, [radius] * count, [bed.PARTICLE_TYPE] * count,
                           [scene.GLASS["rho"]] * count, scene.BOX_XY, top * 1.2,
                           f"loose random column, seed {scene.PACKING_SEED}")
 
-    dump = os.path.join(out_dir, "settled.dump")
+    dump = os.path.join(settle_dir, "settled.dump")
     glass = scene.GLASS
     particle_mass = scene.sphere_mass(scene.PARTICLE_DIAMETER, glass)
     variables = {
@@ -34,15 +36,10 @@ def main(out_dir):
         "steps_fall": scene.SETTLE_STEPS * 3 // 4, "steps_rest": scene.SETTLE_STEPS // 4,
         "drag": particle_mass / 2.0e-3,  # relaxation time 2 ms
     }
-    command = ["lmp", "-nocite", "-log", os.path.join(out_dir, "settle.log"), "-screen", "none",
-               "-in", os.path.join(os.path.dirname(os.path.abspath(__file__)), "lammps_settle.in")]
-    for name, value in variables.items():
-        command += ["-var", name, repr(value) if isinstance(value, float) else str(value)]
-    subprocess.run(command, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
-
+    log = peer_run.run_input("lmp", "lammps_settle.in", variables, settle_dir)
     positions, radii, _ = bed.read_lammps_dump(dump)
     velocities_note = "velocities are zero: every code starts the impact from rest"
-    kinetic = _last_thermo_value(os.path.join(out_dir, "settle.log"), "c_ke")
+    kinetic = _last_thermo_value(log.splitlines(), "c_ke")
     bed.write_bed_file(os.path.join(out_dir, "bed.txt"), positions, radii, np.zeros(len(radii), int), [
         "millkin peer benchmark bed: settled by LAMMPS (bench/peers/prepare_bed.py)",
         f"{len(radii)} glass spheres d = {scene.PARTICLE_DIAMETER} m, box {scene.BOX_XY} m periodic in x, y, "
@@ -54,19 +51,18 @@ def main(out_dir):
           f"settled KE {kinetic:.3e} J -> {os.path.join(out_dir, 'bed.txt')}")
 
 
-def _last_thermo_value(log_path, column):
+def _last_thermo_value(lines, column):
     """Value of a thermo column on the last thermo line of a LAMMPS log."""
     header, value = None, None
-    with open(log_path) as f:
-        for line in f:
-            words = line.split()
-            if words[:1] == ["Step"]:
-                header = words
-            elif header and len(words) == len(header):
-                try:
-                    value = float(words[header.index(column)])
-                except ValueError:
-                    header = None
+    for line in lines:
+        words = line.split()
+        if words[:1] == ["Step"]:
+            header = words
+        elif header and len(words) == len(header):
+            try:
+                value = float(words[header.index(column)])
+            except ValueError:
+                header = None
     return value
 
 

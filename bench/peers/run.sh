@@ -3,7 +3,8 @@
 # ball-impact scene (bench/peers/scene.py), single core, same bed, contact law, dt and steps.
 #   usage: bench/peers/run.sh [REPEATS]      (default 3; not part of CI)
 #   env:   OUT=bench/out/peers  MILLKIN_RUN=path/to/millkin-run (skips the build)  PEERS_ONLY=1
-# Writes OUT/bed.txt once (regenerated deterministically when absent), OUT/runs/*, OUT/report.md.
+# Writes OUT/bed.txt once (regenerated deterministically when absent), OUT/contacts.md (the peers'
+# contact law checked one contact at a time), OUT/runs/*, OUT/report.md. Exit 1 if the codes disagree.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 OUT=${OUT:-bench/out/peers}
@@ -21,6 +22,7 @@ if [ -z "${PEERS_ONLY:-}" ]; then
 fi
 
 [ -f "$OUT/bed.txt" ] || $PY bench/peers/prepare_bed.py "$OUT"
+$PY bench/peers/check_contacts.py "$OUT" > "$OUT/contacts.md" || { cat "$OUT/contacts.md"; echo "contact-law check failed"; exit 1; }
 rm -rf "$OUT/runs"
 for rep in $(seq 0 $((REPEATS - 1))); do   # repeats interleaved so that machine noise hits every code
   for code in $codes; do
@@ -33,4 +35,6 @@ for rep in $(seq 0 $((REPEATS - 1))); do   # repeats interleaved so that machine
     fi
   done
 done
-$PY bench/peers/compare.py "$OUT"
+$PY bench/peers/compare.py "$OUT" && status=0 || status=$?
+echo; echo "Contact-law check of the peers' inputs ($OUT/contacts.md):"; echo; cat "$OUT/contacts.md"
+exit $status

@@ -81,6 +81,8 @@ def lammps_tsuji_restitution(e):
     two differ (alpha 0.34 vs 0.48 at e = 0.5), so the same 'e' would not be the same scene.
     Bisection on the fit, which decreases monotonically on (0, 1).
     """
+    if e == 1.0:
+        return 1.0  # Tsuji's fit gives alpha(1) = 3e-4, the nearest LAMMPS gets to undamped
     target = hertz_damping_alpha(e)
     if not lammps_tsuji_alpha(1.0) < target < lammps_tsuji_alpha(0.0):
         raise ValueError(f"restitution {e}: alpha {target:.4f} is outside what LAMMPS tsuji can express")
@@ -101,3 +103,27 @@ def lammps_tangential_damping_ratio(m1, m2):
 
 def sphere_mass(diameter, material):
     return material["rho"] * math.pi * diameter ** 3 / 6.0
+
+
+def lammps_model_variables(restitution=RESTITUTION):
+    """The -var values of lammps_contact_model.in for this scene."""
+    return {
+        "model": _here("lammps_contact_model.in"),
+        "E1": GLASS["E"], "E2": STEEL["E"], "nu": GLASS["nu"], "mu": FRICTION,
+        "E12": 2.0 * GLASS["E"] * STEEL["E"] / (GLASS["E"] + STEEL["E"]),
+        "cor": lammps_tsuji_restitution(restitution),
+        "xgt": lammps_tangential_damping_ratio(GLASS, STEEL),
+        "kn_wall": 4.0 / 3.0 * effective_modulus(GLASS, GLASS),
+        "kt_wall": 8.0 * effective_shear_modulus(GLASS, GLASS),
+    }
+
+
+def liggghts_model_variables(restitution=RESTITUTION):
+    """The -var values of liggghts_contact_model.in for this scene."""
+    return {"model": _here("liggghts_contact_model.in"), "E1": GLASS["E"], "E2": STEEL["E"],
+            "nu": GLASS["nu"], "mu": FRICTION, "e": restitution}
+
+
+def _here(name):
+    import os
+    return os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
