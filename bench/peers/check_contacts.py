@@ -59,7 +59,7 @@ def run_case(code, b1, b2, restitution, vx1, wall_material=False, tag=""):
         executable, template = "liggghts", "liggghts_contact.in"
     run_dir = os.path.join(OUT, f"{code}-{tag}")
     os.makedirs(run_dir, exist_ok=True)
-    log = peer_run.run_input(executable, template, variables, run_dir)
+    log, _ = peer_run.run_input(executable, template, variables, run_dir)
     rows, in_table = [], False
     for line in log.splitlines():
         words = line.split()

@@ -8,6 +8,7 @@ import json
 import os
 import subprocess
 
+import peer_run
 import scene
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -19,7 +20,7 @@ def material(m):
     return {"youngs_modulus": m["E"], "poisson_ratio": m["nu"], "density": m["rho"]}
 
 
-def impact_spec(bed_path, ball_position, record_events=False):
+def impact_spec(bed_path, ball_position, record_events=False, steps=scene.IMPACT_STEPS):
     return {
         "description": "millkin peer benchmark (bench/peers): ball impact on the shared settled bed",
         "materials": {"glass": material(scene.GLASS), "steel": material(scene.STEEL)},
@@ -31,26 +32,29 @@ def impact_spec(bed_path, ball_position, record_events=False):
                  "position": list(ball_position), "velocity": [0.0, 0.0, -scene.IMPACT_SPEED]},
         "gravity": scene.GRAVITY,
         "time_step": {"dt": scene.DT},
-        "end": {"max_steps": scene.IMPACT_STEPS, "at_rest": False},
+        "end": {"max_steps": steps, "at_rest": False},
         "neighbor": {"skin": scene.NEIGHBOR_SKIN / scene.PARTICLE_DIAMETER},
         "record": {"events": record_events, "aggregates": record_events, "event_table": False,
                    "history_every": scene.HISTORY_EVERY},
     }
 
 
-def run(bed_path, run_dir, ball_position, record_events=False):
+def run(bed_path, run_dir, ball_position, record_events=False, steps=scene.IMPACT_STEPS):
     spec_path = os.path.join(run_dir, "scene.json")
     with open(spec_path, "w") as f:
-        json.dump(impact_spec(bed_path, ball_position, record_events), f, indent=2)
+        json.dump(impact_spec(bed_path, ball_position, record_events, steps), f, indent=2)
+    cpu_before = peer_run.children_cpu_seconds()
     with open(os.path.join(run_dir, "stderr.txt"), "w") as err:
         done = subprocess.run([MILLKIN_RUN, "dem-impact", spec_path, "--json", "-"], check=True, stdout=subprocess.PIPE,
                               stderr=err, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    cpu = peer_run.children_cpu_seconds() - cpu_before
     with open(os.path.join(run_dir, "summary.json"), "w") as f:
         f.write(done.stdout)
     summary = json.loads(done.stdout)
     perf, history = summary["performance"], summary["history"]
     if perf["threads"] != 1:
         raise RuntimeError(f"millkin ran on {perf['threads']} threads; the benchmark is per core")
-    return {"wall_s": perf["wall_s"], "steps": perf["steps"], "particles": perf["particles"], "threads": 1,
+    return {"wall_s": perf["wall_s"], "cpu_s": cpu, "steps": perf["steps"], "particles": perf["particles"],
+            "threads": 1,
             "history": {"t": history["t"], "ke": history["ke"], "ball_z": history["ball_z"],
                         "ball_vz": history["ball_vz"]}}

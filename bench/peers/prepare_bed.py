@@ -36,7 +36,7 @@ def main(out_dir):
         "steps_fall": scene.SETTLE_STEPS * 3 // 4, "steps_rest": scene.SETTLE_STEPS // 4,
         "drag": particle_mass / 2.0e-3,  # relaxation time 2 ms
     }
-    log = peer_run.run_input("lmp", "lammps_settle.in", variables, settle_dir)
+    log, _ = peer_run.run_input("lmp", "lammps_settle.in", variables, settle_dir)
     positions, radii, _ = bed.read_lammps_dump(dump)
     velocities_note = "velocities are zero: every code starts the impact from rest"
     kinetic = _last_thermo_value(log.splitlines(), "c_ke")

@@ -24,6 +24,7 @@ fi
 [ -f "$OUT/bed.txt" ] || $PY bench/peers/prepare_bed.py "$OUT"
 $PY bench/peers/check_contacts.py "$OUT" > "$OUT/contacts.md" || { cat "$OUT/contacts.md"; echo "contact-law check failed"; exit 1; }
 rm -rf "$OUT/runs"
+for code in $codes; do $PY bench/peers/impact.py "$OUT" "$code" 0 startup >/dev/null; done  # start-up CPU cost
 for rep in $(seq 0 $((REPEATS - 1))); do   # repeats interleaved so that machine noise hits every code
   for code in $codes; do
     if ! $PY bench/peers/impact.py "$OUT" "$code" "$rep"; then
