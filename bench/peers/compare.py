@@ -7,7 +7,8 @@ launch without steps (impact.py ... startup), less disturbed by other load than 
 Agreement: peak bed kinetic energy (translational + rotational), the ball's rebound speed (its
 largest upward vz) and its lowest z, as means over the repeats, which form an ensemble (repeat k
 drops the ball k micrometres off centre in every code, see impact.py); and the bed KE history's RMS
-difference to LAMMPS multi on the same drop, relative to the peak. The single-drop outcome is
+difference to LAMMPS multi on the same drop, relative to the peak, and its largest relative
+difference between 0.5 and 2 ms (the ball in the bed, before the pinch). The single-drop outcome is
 chaotic (a few micrometres move the rebound by several percent), so codes are compared on the
 ensemble means, with a 5% tolerance: the peers differ by a few percent between themselves too.
 """
@@ -104,17 +105,19 @@ def agreement_table(runs):
     lines = [f"Ensemble of {len(repeats)} drops (repeat k: ball k um off centre, the same in every code); "
              "mean [min, max] over the ensemble, difference of the means to LAMMPS multi:", "",
              "| code | setting | peak bed KE (mJ) | vs ref | ball rebound vz (m/s) | vs ref | lowest ball z (mm) "
-             "| KE history RMS diff / peak, same drop |", "|---|---|---|---|---|---|---|---|"]
+             "| KE history RMS diff / peak, same drop | bed KE max diff before the pinch, same drop |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for c in codes:
         e, m = ensemble[c], mean[c]
         rms = [history_rms(by_repeat[c][k], by_repeat[REFERENCE][k]) for k in repeats]
+        early = [early_difference(by_repeat[c][k], by_repeat[REFERENCE][k]) for k in repeats]
         name, setting = SETTINGS[c]
         lines.append(
             f"| {name} | {setting} | {m['peak_ke'] * 1e3:.3f} [{min(e['peak_ke']) * 1e3:.3f}, "
             f"{max(e['peak_ke']) * 1e3:.3f}] | {rel(m['peak_ke'], ref['peak_ke']):+.1%} "
             f"| {m['rebound']:.3f} [{min(e['rebound']):.3f}, {max(e['rebound']):.3f}] "
             f"| {rel(m['rebound'], ref['rebound']):+.1%} | {m['lowest_z'] * 1e3:.3f} "
-            f"| {statistics.mean(rms):.1%} |")
+            f"| {statistics.mean(rms):.1%} | {max(early):.2%} |")
     ok = True
     summary = []
     for key, label in (("peak_ke", "peak bed KE"), ("rebound", "ball rebound speed")):
@@ -129,6 +132,13 @@ def agreement_table(runs):
         ok = False
         summary.append("- a code's ball never moved upwards: no rebound within the run")
     return lines + [""] + summary, ok
+
+
+def early_difference(o, ref, start=0.5e-3, end=2.0e-3):
+    """Largest relative bed-KE difference from the ball's entry to 2 ms, before chaos has grown."""
+    window = (ref["t"] >= start) & (ref["t"] <= end)
+    ke_on_ref = np.interp(ref["t"][window], o["t"], o["ke"])
+    return float(np.max(np.abs(ke_on_ref / ref["ke"][window] - 1.0)))
 
 
 def history_rms(o, ref):
