@@ -43,7 +43,7 @@ def hertz_max_overlap(E_star, R_star, m_star, v):
     return (15.0 * m_star * v * v / (16.0 * E_star * math.sqrt(R_star))) ** 0.4
 
 
-def run_case(code, b1, b2, restitution, vx1, wall_material=False, tag=""):
+def run_case(out, code, b1, b2, restitution, vx1, wall_material=False, tag=""):
     """Thermo rows (step z1 z2 vx1 vz1 vz2 wy1) of one two-body run."""
     other = b2 if b2 is not None else GLASS_SPHERE
     z1 = FAR / 2.0 if b2 is not None else b1["d"] / 2.0 + 1e-7
@@ -57,7 +57,7 @@ def run_case(code, b1, b2, restitution, vx1, wall_material=False, tag=""):
     else:
         variables.update(scene.liggghts_model_variables(restitution))
         executable, template = "liggghts", "liggghts_contact.in"
-    run_dir = os.path.join(OUT, f"{code}-{tag}")
+    run_dir = os.path.join(out, f"{code}-{tag}")
     os.makedirs(run_dir, exist_ok=True)
     log, _ = peer_run.run_input(executable, template, variables, run_dir)
     rows, in_table = [], False
@@ -87,8 +87,7 @@ def measured_restitution(rows, b2):
 
 
 def main(out_dir):
-    global OUT
-    OUT = os.path.join(os.path.abspath(out_dir), "contacts")
+    out = os.path.join(os.path.abspath(out_dir), "contacts")
     cases = [("glass sphere - plate", GLASS_SPHERE, None), ("glass - glass", GLASS_SPHERE, GLASS_SPHERE),
              ("steel ball - glass sphere", BALL, GLASS_SPHERE)]
     lines = ["| case | quantity | expected | LAMMPS | LIGGGHTS | tolerance |", "|---|---|---|---|---|---|"]
@@ -105,23 +104,23 @@ def main(out_dir):
 
     for k, (name, b1, b2) in enumerate(cases):
         E_star, R_star, m_star = pair_values(b1, b2)
-        overlaps = [measured_overlap(run_case(c, b1, b2, 1.0, 0.0, tag=f"{k}-elastic"), b1, b2)
+        overlaps = [measured_overlap(run_case(out, c, b1, b2, 1.0, 0.0, tag=f"{k}-elastic"), b1, b2)
                     for c in ("lammps", "liggghts")]
         row(name, "max overlap, e = 1 (um)", hertz_max_overlap(E_star, R_star, m_star, V), overlaps, 0.005, 1e6)
-        rest = [measured_restitution(run_case(c, b1, b2, scene.RESTITUTION, 0.0, tag=f"{k}-damped"), b2)
+        rest = [measured_restitution(run_case(out, c, b1, b2, scene.RESTITUTION, 0.0, tag=f"{k}-damped"), b2)
                 for c in ("lammps", "liggghts")]
         row(name, f"restitution for e = {scene.RESTITUTION}", scene.RESTITUTION, rest, 0.01)
 
     mu, e, radius = scene.FRICTION, scene.RESTITUTION, scene.PARTICLE_DIAMETER / 2.0
     assert V_T / V >= 3.5 * mu * (1.0 + e), "the oblique case must be in the sliding regime"
-    oblique = [run_case(c, GLASS_SPHERE, None, e, V_T, tag="oblique") for c in ("lammps", "liggghts")]
+    oblique = [run_case(out, c, GLASS_SPHERE, None, e, V_T, tag="oblique") for c in ("lammps", "liggghts")]
     row("oblique on the plate (sliding)", "loss of v_t (m/s)", mu * (1.0 + e) * V,
         [V_T - r[-1, 3] for r in oblique], None)
     row("oblique on the plate (sliding)", "rebound spin (rad/s)", 5.0 * mu * (1.0 + e) * V / (2.0 * radius),
         [r[-1, 6] for r in oblique], None)
 
     E_star, R_star, m_star = pair_values(GLASS_SPHERE, None)
-    as_material = measured_overlap(run_case("lammps", GLASS_SPHERE, None, 1.0, 0.0, wall_material=True,
+    as_material = measured_overlap(run_case(out, "lammps", GLASS_SPHERE, None, 1.0, 0.0, wall_material=True,
                                             tag="wall-material"), GLASS_SPHERE, None)
     expected = hertz_max_overlap(E_star, R_star, m_star, V)
     lines += ["", f"Not used, for the record: LAMMPS fix wall/gran with hertz/material gives a max overlap of "

@@ -5,6 +5,7 @@ The contact law is Hertz-Mindlin no-slip (method.md section 3.1); this module al
 it onto each peer's own parameters (see lammps_tsuji_restitution).
 """
 import math
+import os
 
 # Materials. E is softened about 700x from real glass / steel so that dt is practical;
 # both materials share one Poisson ratio so that every pair has the same ratio of
@@ -27,7 +28,7 @@ GRAVITY = 9.81
 DT = 1.0e-6              # same time step in all three codes
 IMPACT_STEPS = 10000
 HISTORY_EVERY = 20       # steps between history samples
-NEIGHBOR_SKIN = 0.2e-3   # 0.1 particle diameters, the same for both peers
+NEIGHBOR_SKIN = 0.2e-3   # 0.1 particle diameters, the same in all three codes
 
 # Bed preparation (LAMMPS): random sequential addition into a tall box, then settling.
 PACKING_SEED = 20261213
@@ -35,12 +36,6 @@ SETTLE_DT = 5.0e-6
 SETTLE_STEPS = 40000
 SETTLE_RESTITUTION = 0.1  # LAMMPS 'cor' while settling: a lossy bed settles faster
 RSA_PACKING_FRACTION = 0.25
-
-
-def rayleigh_time(radius, material):
-    """Rayleigh time of a sphere, method.md 3.2."""
-    shear = material["E"] / (2.0 * (1.0 + material["nu"]))
-    return math.pi * radius * math.sqrt(material["rho"] / shear) / (0.1631 * material["nu"] + 0.8766)
 
 
 def effective_modulus(m1, m2):
@@ -125,5 +120,4 @@ def liggghts_model_variables(restitution=RESTITUTION):
 
 
 def _here(name):
-    import os
     return os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
