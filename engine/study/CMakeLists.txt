@@ -1,2 +1,7 @@
-add_library(millkin_study STATIC study_process.cpp)
-target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage)
+# The effectiveness-factor study: spec, bed sweep, executors, fit and PBM comparison.
+add_library(millkin_study STATIC
+  impact_record_json.cpp
+  local_executor.cpp
+  slurm_executor.cpp
+  study_process.cpp)
+target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage Threads::Threads)

@@ -1,0 +1,50 @@
+#pragma once
+// Slurm job-array executor: one array task per impact. Task K runs
+//   millkin-run dem-impact task_K.json --json out_K.json
+// in a work directory; the study writes the task files and the sbatch script, submits it with
+// `sbatch --wait` (blocks until every array task has ended), then collects out_K.json in task order.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "study/impact_executor.hpp"
+
+namespace millkin::study {
+
+struct SlurmOptions {
+  std::filesystem::path work_dir;       // shared between the submit host and the nodes
+  std::string millkin_run = "millkin-run";  // path of the runner on the nodes
+  std::string partition;                // empty: the cluster's default
+  std::string time_limit = "00:30:00";  // per array task
+  int cpus_per_task = 1;                // also OMP_NUM_THREADS of each task
+  int max_concurrent = 0;               // the array's %limit; 0: no limit
+  std::string job_name = "millkin-study";
+  std::string submit_command = "sbatch --wait";  // the script path is appended
+};
+
+// Turns one task's --json output (the dem-impact summary) into its record.
+using ResultDecoder = std::function<dem::ImpactRecord(const nlohmann::json& summary)>;
+// The default decoder: the summary's "impact_record" member, in impact_record_json.hpp's format.
+dem::ImpactRecord decode_impact_summary(const nlohmann::json& summary);
+
+// The sbatch script of an array of n tasks (pure: no files touched).
+std::string sbatch_script(const SlurmOptions& options, std::size_t n_tasks);
+// Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.
+std::filesystem::path write_array_job(const SlurmOptions& options, const std::vector<ImpactTask>& tasks);
+// Reads out_K.json, K = 0 … n−1, in order; a missing or unreadable one throws naming the task and its log.
+std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& options, const std::vector<ImpactTask>& tasks,
+                                                     const ResultDecoder& decode);
+
+class SlurmExecutor final : public ImpactExecutor {
+ public:
+  explicit SlurmExecutor(SlurmOptions options, ResultDecoder decode = decode_impact_summary);
+  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) override;
+  // A whole batch is one array job: as wide as the cluster lets it be.
+  std::size_t parallelism() const override;
+
+ private:
+  SlurmOptions options_;
+  ResultDecoder decode_;
+};
+
+}  // namespace millkin::study

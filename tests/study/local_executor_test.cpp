@@ -1,0 +1,65 @@
+#include "study/local_executor.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+namespace millkin::study {
+namespace {
+
+// A runner whose k-th task finishes after a delay that *decreases* with k, so with several workers
+// the tasks complete in roughly reverse order; the record carries k so the order can be checked.
+dem::ImpactRecord slow_first(const nlohmann::json& scene, const JobContext&) {
+  const int k = scene.at("k").get<int>();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2 * (8 - k % 8)));
+  if (scene.value("fail", false)) throw std::runtime_error("task " + std::to_string(k) + " failed");
+  dem::ImpactRecord r;
+  r.ball_impact_speed = k;
+  return r;
+}
+
+std::vector<ImpactTask> tasks(int n) {
+  std::vector<ImpactTask> t;
+  for (int k = 0; k < n; ++k) t.push_back({std::to_string(k), {{"k", k}}});
+  return t;
+}
+
+TEST(LocalExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
+  for (std::size_t workers : {1u, 2u, 5u}) {
+    LocalExecutor exec(slow_first, workers);
+    EXPECT_EQ(exec.parallelism(), workers);
+    const auto records = exec.run(tasks(16), JobContext());
+    ASSERT_EQ(records.size(), 16u);
+    for (int k = 0; k < 16; ++k) EXPECT_EQ(records[k].ball_impact_speed, k) << "workers " << workers;
+  }
+}
+
+TEST(LocalExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
+  auto t = tasks(6);
+  t[4].scene["fail"] = true;
+  t[2].scene["fail"] = true;
+  LocalExecutor exec(slow_first, 3);
+  try {
+    exec.run(t, JobContext());
+    FAIL() << "expected the failure to surface";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "task 2 failed");
+  }
+}
+
+TEST(LocalExecutor, ReportsProgressAndHonoursCancel) {
+  std::vector<double> seen;
+  std::atomic<bool> cancel{false};
+  JobContext ctx([&](double f, std::string_view) { seen.push_back(f); }, &cancel);
+  LocalExecutor exec(slow_first, 1);
+  exec.run(tasks(4), ctx);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+  cancel = true;
+  EXPECT_THROW(exec.run(tasks(4), ctx), Cancelled);
+}
+
+}  // namespace
+}  // namespace millkin::study
