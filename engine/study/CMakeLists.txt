@@ -1,7 +1,12 @@
 # The effectiveness-factor study: spec, bed sweep, executors, fit and PBM comparison.
 add_library(millkin_study STATIC
+  bed_analysis.cpp
+  bed_sweep.cpp
+  fidelity.cpp
   impact_record_json.cpp
   local_executor.cpp
   slurm_executor.cpp
+  spec_reader.cpp
+  study_spec.cpp
   study_process.cpp)
 target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage Threads::Threads)

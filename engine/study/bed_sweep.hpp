@@ -1,0 +1,40 @@
+#pragma once
+// The DEM sweep over beds with replicates until the stopping rule is met (method.md §4.2):
+//   1. mono beds until the relative SE of their own k_i meets the reference rule (target/√2);
+//   2. every other bed until the SE of F_i = k_i(bed)/k_i(mono) meets the rule for each class it holds.
+// Each round submits the next replicates of every unfinished bed as one batch to the executor, so a
+// parallel executor is kept busy; the order of results (and so the answer) does not depend on timing.
+#include <functional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "breakage/impact_breakage_rate.hpp"
+#include "breakage/mechanistic_effectiveness.hpp"
+#include "breakage/stopping_rule.hpp"
+#include "study/bed_analysis.hpp"
+#include "study/impact_executor.hpp"
+#include "study/study_spec.hpp"
+
+namespace millkin::study {
+
+// The dem-impact scene of replicate r of bed b (its packing seed and impact point follow from b and r).
+using SceneBuilder = std::function<nlohmann::json(std::size_t bed, std::size_t replicate)>;
+
+struct BedResult {
+  breakage::ClassRateStats k;
+  BedAnalysis analysis;
+  std::vector<breakage::Estimate> F;  // per class; NaN where the bed holds none of the class
+  breakage::StopReason stop = breakage::StopReason::NotYet;
+  std::size_t replicates() const { return k.replicates(); }
+  BedResult(std::size_t classes) : k(classes), analysis(classes) {}
+};
+
+std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, std::size_t classes,
+                                     const breakage::BreakageModel& model, const breakage::StoppingRule& rule,
+                                     const SceneBuilder& scene, ImpactExecutor& executor, const JobContext& ctx);
+
+// Index of the mono bed of each class among beds (-1 where there is none).
+std::vector<int> mono_bed_of_class(const std::vector<BedSpec>& beds, std::size_t classes);
+
+}  // namespace millkin::study

@@ -1,0 +1,23 @@
+#pragma once
+// Fidelity presets: one word for the speed-versus-accuracy knobs of the DEM sweep. Each preset can be
+// overridden field by field in the spec. Their cost and error are measured in docs/study.md.
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "breakage/stopping_rule.hpp"
+
+namespace millkin::study {
+
+struct Fidelity {
+  std::string name;
+  double youngs_modulus_scale;  // E used = E given × this (softening lengthens dt and contact times)
+  double dt_fraction;           // dt = this × the DEM's automatic (stability) dt, ≤ 1
+  double lateral_scale;         // lateral bed size = given × this, bed mass scaled with the area (same height)
+  breakage::StoppingRule replicates;
+};
+
+// "draft" | "standard" | "reference"; nullopt otherwise.
+std::optional<Fidelity> fidelity_preset(std::string_view name);
+
+}  // namespace millkin::study

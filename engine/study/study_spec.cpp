@@ -1,0 +1,312 @@
+#include "study/study_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "study/spec_reader.hpp"
+
+namespace millkin::study {
+
+std::string_view to_string(BedFamily f) {
+  switch (f) {
+    case BedFamily::Mono: return "mono";
+    case BedFamily::Binary: return "binary";
+    case BedFamily::Ternary: return "ternary";
+    case BedFamily::Polydisperse: return "polydisperse";
+  }
+  return "";
+}
+
+namespace {
+
+constexpr std::size_t kMaxClasses = 12;
+constexpr double kFractionSumTolerance = 1e-6;
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+MaterialProperties parse_material(const SpecObject& o, MaterialProperties d) {
+  o.refuse_unknown({"youngs_modulus", "poisson_ratio", "density"});
+  return {o.number("youngs_modulus", d.youngs_modulus, {1e5, 1e13, false, false}),
+          o.number("poisson_ratio", d.poisson_ratio, {-1.0, 0.5, true, true}),
+          o.number("density", d.density, {1.0, 1e5, false, false})};
+}
+
+breakage::BreakageModel parse_breakage(const SpecObject& o) {
+  o.refuse_unknown({"f_mat", "x_w_min", "energy", "rate_form", "contacts"});
+  breakage::BreakageModel m;
+  m.material.f_mat = o.required_number("f_mat", Range::positive());
+  m.material.x_w_min = o.required_number("x_w_min", Range::non_negative());
+  breakage::parse_energy_definition(o.text("energy", "normal_kinetic", {"normal_kinetic", "elastic_work"}), m.energy);
+  breakage::parse_rate_form(o.text("rate_form", "rate", {"rate", "probability"}), m.form);
+  if (const auto* c = o.get("contacts")) {
+    m.contacts = breakage::ContactSelection::none();
+    if (!c->is_array() || c->empty()) {
+      o.error("contacts", "must be a non-empty array of contact kinds");
+    } else {
+      for (std::size_t k = 0; k < c->size(); ++k) {
+        const auto& e = (*c)[k];
+        if (!e.is_string() || !m.contacts.add(e.get<std::string>())) {
+          std::string known;
+          for (const auto& n : breakage::ContactSelection::known_names()) known += (known.empty() ? "" : ", ") + n;
+          o.error("contacts/" + std::to_string(k), "must be one of " + known);
+        }
+      }
+    }
+  }
+  return m;
+}
+
+DemSettings parse_dem(const SpecObject& o, FieldErrors& errors) {
+  o.refuse_unknown({"particle_material", "ball_material", "plate_material", "restitution", "friction",
+                    "rolling_friction", "ball", "lateral_size", "bed_mass", "bed_height", "impact_point", "seed",
+                    "max_time", "fidelity", "youngs_modulus_scale", "dt_fraction", "lateral_scale"});
+  DemSettings d;
+  if (auto m = o.object("particle_material", false)) d.particle = parse_material(*m, d.particle);
+  if (auto m = o.object("ball_material", false)) d.ball = parse_material(*m, d.ball);
+  if (auto m = o.object("plate_material", false)) d.plate = parse_material(*m, d.plate);
+  d.restitution = o.number("restitution", d.restitution, {0.01, 1.0, false, false});
+  d.friction = o.number("friction", d.friction, Range::closed(0.0, 2.0));
+  d.rolling_friction = o.number("rolling_friction", d.rolling_friction, Range::closed(0.0, 1.0));
+  if (auto b = o.object("ball", true)) {
+    b->refuse_unknown({"diameter", "impact_speed"});
+    d.ball_diameter = b->required_number("diameter", {1e-4, 1.0, false, false});
+    d.impact_speed = b->required_number("impact_speed", {0.0, 20.0, true, false});
+  }
+  d.lateral_size = o.required_number("lateral_size", {1e-4, 10.0, false, false});
+  const bool has_mass = o.has("bed_mass"), has_height = o.has("bed_height");
+  if (has_mass == has_height) {
+    errors.add(o.pointer_of("bed_mass"),
+               "give exactly one of bed_mass (kg; reference beds of the same mass, the default of method.md §4.2) "
+               "or bed_height (m; reference beds of the same height)");
+  } else if (has_mass) {
+    d.target = BedTarget::SameMass;
+    d.bed_mass = o.number("bed_mass", 0.0, Range::positive());
+  } else {
+    d.target = BedTarget::SameHeight;
+    d.bed_height = o.number("bed_height", 0.0, Range::positive());
+  }
+  d.random_impact_point = o.text("impact_point", "random", {"random", "centre"}) == "random";
+  d.seed = static_cast<std::uint64_t>(o.integer("seed", 1, 0, 1L << 40));
+  d.max_time = o.number("max_time", 0.0, Range::closed(0.0, 10.0));
+  const std::string preset = o.text("fidelity", "standard", {"draft", "standard", "reference"});
+  d.fidelity = *fidelity_preset(preset);
+  d.fidelity.youngs_modulus_scale = o.number("youngs_modulus_scale", d.fidelity.youngs_modulus_scale, {1e-6, 1.0, false, false});
+  d.fidelity.dt_fraction = o.number("dt_fraction", d.fidelity.dt_fraction, {0.0, 1.0, true, false});
+  d.fidelity.lateral_scale = o.number("lateral_scale", d.fidelity.lateral_scale, {0.1, 10.0, false, false});
+  return d;
+}
+
+breakage::StoppingRule parse_replicates(const SpecObject& o, breakage::StoppingRule r) {
+  o.refuse_unknown({"target_se_relative", "target_se_absolute", "min", "max"});
+  r.target_se_relative = o.number("target_se_relative", r.target_se_relative, Range::closed(0.0, 1.0));
+  r.target_se_absolute = o.number("target_se_absolute", r.target_se_absolute, Range::closed(0.0, 10.0));
+  r.min_replicates = static_cast<std::size_t>(o.integer("min", static_cast<long>(r.min_replicates), 2, 1000));
+  r.max_replicates = static_cast<std::size_t>(o.integer("max", static_cast<long>(r.max_replicates), 2, 1000));
+  if (r.max_replicates < r.min_replicates)
+    o.error("max", "must be >= min (" + std::to_string(r.min_replicates) + "), got " + std::to_string(r.max_replicates));
+  if (r.target_se_relative <= 0.0 && r.target_se_absolute <= 0.0)
+    o.error("target_se_relative", "one of target_se_relative or target_se_absolute must be > 0");
+  return r;
+}
+
+void check_fractions(const SpecObject& o, const std::string& key, const std::vector<double>& f, std::size_t n_classes,
+                     FieldErrors& errors) {
+  if (f.empty()) return;
+  if (f.size() != n_classes) {
+    errors.add(o.pointer_of(key), "must have one entry per class (" + std::to_string(n_classes) + "), got " +
+                                      std::to_string(f.size()));
+    return;
+  }
+  const double sum = std::accumulate(f.begin(), f.end(), 0.0);
+  if (std::fabs(sum - 1.0) > kFractionSumTolerance)
+    errors.add(o.pointer_of(key), "must sum to 1 within " + fmt(kFractionSumTolerance) + ", got " + fmt(sum));
+}
+
+std::vector<BedSpec> parse_beds(const SpecObject& o, std::size_t n_classes, FieldErrors& errors) {
+  o.refuse_unknown({"binary", "ternary", "polydisperse"});
+  std::vector<BedSpec> beds;
+  auto each = [&](const char* key, auto&& fn) {
+    const auto* arr = o.get(key);
+    if (!arr) return;
+    if (!arr->is_array()) {
+      o.error(key, "must be an array of beds");
+      return;
+    }
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      SpecObject b((*arr)[k], o.pointer_of(key) + "/" + std::to_string(k), errors);
+      if (b.valid()) fn(b);
+    }
+  };
+  const long last = static_cast<long>(n_classes) - 1;
+  each("binary", [&](const SpecObject& b) {
+    b.refuse_unknown({"coarse", "fine", "fines_fractions"});
+    const long c = b.integer("coarse", 0, 0, last), f = b.integer("fine", last, 0, last);
+    if (c >= f) b.error("fine", "must be a finer class (larger index) than coarse (" + std::to_string(c) + ")");
+    for (double x : b.numbers("fines_fractions", {0.0, 1.0, true, true}, 1, true)) {
+      BedSpec bed;
+      bed.family = BedFamily::Binary;
+      bed.binary_coarse = static_cast<int>(c);
+      bed.binary_fine = static_cast<int>(f);
+      bed.fines_fraction = x;
+      bed.mass_fractions.assign(n_classes, 0.0);
+      if (c >= 0 && c < f && f <= last) bed.mass_fractions[c] = 1.0 - x, bed.mass_fractions[f] = x;
+      bed.name = "binary-" + std::to_string(c) + "-" + std::to_string(f) + "-fines-" + fmt(x);
+      bed.pointer = b.pointer();
+      beds.push_back(std::move(bed));
+    }
+  });
+  each("ternary", [&](const SpecObject& b) {
+    b.refuse_unknown({"name", "mass_fractions"});
+    BedSpec bed;
+    bed.family = BedFamily::Ternary;
+    bed.mass_fractions = b.numbers("mass_fractions", Range::closed(0.0, 1.0), 1, true);
+    check_fractions(b, "mass_fractions", bed.mass_fractions, n_classes, errors);
+    const auto present = std::count_if(bed.mass_fractions.begin(), bed.mass_fractions.end(), [](double v) { return v > 0; });
+    if (!bed.mass_fractions.empty() && present != 3)
+      b.error("mass_fractions", "a ternary bed has exactly 3 classes with mass > 0, got " + std::to_string(present));
+    bed.name = b.text("name", "ternary-" + std::to_string(beds.size()));
+    bed.pointer = b.pointer();
+    beds.push_back(std::move(bed));
+  });
+  each("polydisperse", [&](const SpecObject& b) {
+    b.refuse_unknown({"name", "mass_fractions", "from_pbm_time"});
+    BedSpec bed;
+    bed.family = BedFamily::Polydisperse;
+    bed.name = b.text("name", "polydisperse-" + std::to_string(beds.size()));
+    bed.pointer = b.pointer();
+    if (b.has("mass_fractions") == b.has("from_pbm_time")) {
+      b.error("mass_fractions", "give exactly one of mass_fractions or from_pbm_time");
+    } else if (b.has("from_pbm_time")) {
+      bed.from_pbm_time = b.number("from_pbm_time", 0.0, Range::non_negative());
+    } else {
+      bed.mass_fractions = b.numbers("mass_fractions", Range::closed(0.0, 1.0), 1, true);
+      check_fractions(b, "mass_fractions", bed.mass_fractions, n_classes, errors);
+    }
+    beds.push_back(std::move(bed));
+  });
+  return beds;
+}
+
+std::optional<PbmSettings> parse_pbm(const SpecObject& o, FieldErrors& errors) {
+  o.refuse_unknown({"grid", "rates", "distribution", "m0", "times", "rtol"});
+  PbmSettings p{};
+  if (auto g = o.object("grid", true)) {
+    g->refuse_unknown({"top_size", "ratio", "classes", "upper_sizes"});
+    if (g->has("upper_sizes")) {
+      p.upper_sizes = g->numbers("upper_sizes", Range::positive(), 2, true);
+      for (std::size_t k = 1; k < p.upper_sizes.size(); ++k)
+        if (!(p.upper_sizes[k] < p.upper_sizes[k - 1]))
+          errors.add(g->pointer_of("upper_sizes") + "/" + std::to_string(k), "must be smaller than the previous size");
+    } else {
+      const double top = g->required_number("top_size", {1e-7, 1.0, false, false});
+      const double ratio = g->number("ratio", std::sqrt(2.0), {1.0, 10.0, true, false});
+      const long n = g->integer("classes", 20, 2, 1000);
+      for (long i = 0; i < n && std::isfinite(top); ++i) p.upper_sizes.push_back(top / std::pow(ratio, double(i)));
+    }
+  }
+  if (auto r = o.object("rates", true)) {
+    r->refuse_unknown({"A", "alpha", "mu", "Lambda", "x0"});
+    p.A = r->required_number("A", Range::positive());
+    p.alpha = r->number("alpha", 1.0, Range::closed(-3.0, 5.0));
+    p.mu = r->number("mu", 0.0, Range::non_negative());
+    p.Lambda = r->number("Lambda", 3.0, Range::closed(0.0, 10.0));
+    p.x0 = r->number("x0", 1e-3, Range::positive());
+  }
+  if (auto d = o.object("distribution", true)) {
+    d->refuse_unknown({"phi", "gamma", "beta", "delta"});
+    p.phi = d->number("phi", 0.6, Range::closed(0.0, 1.0));
+    p.gamma = d->number("gamma", 1.0, {0.0, 10.0, true, false});
+    p.beta = d->number("beta", 3.5, {0.0, 20.0, true, false});
+    p.delta = d->number("delta", 0.0, Range::closed(-5.0, 5.0));
+  }
+  p.m0 = o.numbers("m0", Range::closed(0.0, 1.0), 2, true);
+  if (!p.m0.empty() && !p.upper_sizes.empty() && p.m0.size() != p.upper_sizes.size())
+    o.error("m0", "must have one entry per grid class (" + std::to_string(p.upper_sizes.size()) + "), got " +
+                      std::to_string(p.m0.size()));
+  p.times = o.numbers("times", Range::non_negative(), 1, true);
+  for (std::size_t k = 1; k < p.times.size(); ++k)
+    if (!(p.times[k] > p.times[k - 1]))
+      errors.add(o.pointer_of("times") + "/" + std::to_string(k), "must be larger than the previous time");
+  p.rtol = o.number("rtol", p.rtol, {1e-12, 1e-2, false, false});
+  return p;
+}
+
+ExecutorSettings parse_executor(const SpecObject& o) {
+  o.refuse_unknown({"kind", "workers", "work_dir", "millkin_run", "partition", "time_limit", "cpus_per_task",
+                    "max_concurrent", "submit_command"});
+  ExecutorSettings e;
+  e.slurm = o.text("kind", "local", {"local", "slurm"}) == "slurm";
+  e.workers = static_cast<std::size_t>(o.integer("workers", 1, 1, 256));
+  auto& s = e.slurm_options;
+  s.work_dir = o.text("work_dir", "study-slurm");
+  s.millkin_run = o.text("millkin_run", s.millkin_run);
+  s.partition = o.text("partition", "");
+  s.time_limit = o.text("time_limit", s.time_limit);
+  s.cpus_per_task = static_cast<int>(o.integer("cpus_per_task", 1, 1, 1024));
+  s.max_concurrent = static_cast<int>(o.integer("max_concurrent", 0, 0, 100000));
+  s.submit_command = o.text("submit_command", s.submit_command);
+  return e;
+}
+
+}  // namespace
+
+StudySpec parse_study_spec(const nlohmann::json& j) {
+  FieldErrors errors;
+  SpecObject root(j, "", errors);
+  errors.throw_if_any();
+  root.refuse_unknown({"class_diameters", "breakage", "dem", "replicates", "beds", "fit", "pbm", "executor"});
+  StudySpec s;
+  s.class_diameters = root.numbers("class_diameters", {1e-6, 1.0, false, false}, 2, true);
+  if (s.class_diameters.size() > kMaxClasses)
+    root.error("class_diameters", "at most " + std::to_string(kMaxClasses) + " classes, got " + std::to_string(s.class_diameters.size()));
+  for (std::size_t k = 1; k < s.class_diameters.size(); ++k)
+    if (!(s.class_diameters[k] < s.class_diameters[k - 1]))
+      errors.add("/class_diameters/" + std::to_string(k), "must be smaller than the previous (coarse to fine)");
+  if (auto b = root.object("breakage", true)) s.breakage = parse_breakage(*b);
+  if (auto d = root.object("dem", true)) s.dem = parse_dem(*d, errors);
+  s.replicates = s.dem.fidelity.replicates;
+  if (auto r = root.object("replicates", false)) s.replicates = parse_replicates(*r, s.replicates);
+  const std::size_t n = s.class_diameters.size();
+  if (auto b = root.object("beds", true)) s.beds = parse_beds(*b, n, errors);
+  if (auto f = root.object("fit", false)) {
+    f->refuse_unknown({"kappa0", "omega0", "weighted"});
+    s.fit.kappa0 = f->number("kappa0", s.fit.kappa0, Range::closed(-4.0, 4.0));
+    s.fit.omega0 = f->number("omega0", s.fit.omega0, Range::closed(0.0, 3.0));
+    s.fit.weighted = f->boolean("weighted", s.fit.weighted);
+  }
+  if (auto p = root.object("pbm", false)) s.pbm = parse_pbm(*p, errors);
+  if (auto e = root.object("executor", false)) s.executor = parse_executor(*e);
+  for (const auto& bed : s.beds)
+    if (bed.from_pbm_time && !s.pbm)
+      errors.add(bed.pointer + "/from_pbm_time", "needs the spec's pbm section (the PSD comes from its LTINV solution)");
+  errors.throw_if_any();
+
+  // Mono beds of every class that any bed holds: the references k_i of F_i.
+  std::vector<bool> used(n, false);
+  for (const auto& bed : s.beds) {
+    if (bed.from_pbm_time) used.assign(n, true);
+    for (std::size_t i = 0; i < bed.mass_fractions.size(); ++i) used[i] = used[i] || bed.mass_fractions[i] > 0.0;
+  }
+  std::vector<BedSpec> all;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!used[i]) continue;
+    BedSpec mono;
+    mono.family = BedFamily::Mono;
+    mono.name = "mono-" + std::to_string(i);
+    mono.mass_fractions.assign(n, 0.0);
+    mono.mass_fractions[i] = 1.0;
+    mono.pointer = "/class_diameters/" + std::to_string(i);
+    all.push_back(std::move(mono));
+  }
+  all.insert(all.end(), s.beds.begin(), s.beds.end());
+  s.beds = std::move(all);
+  return s;
+}
+
+}  // namespace millkin::study
