@@ -2,6 +2,7 @@
 add_library(millkin_study STATIC
   bed_analysis.cpp
   bed_sweep.cpp
+  dem_scene.cpp
   fidelity.cpp
   impact_record_json.cpp
   local_executor.cpp

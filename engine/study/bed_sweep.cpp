@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "study/dem_scene.hpp"
+
 namespace millkin::study {
 
 using breakage::Estimate;
@@ -39,7 +41,8 @@ StopReason combine(StopReason a, StopReason b) {
 // Runs rounds over the listed beds until judge() says each is finished.
 void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& results, const std::vector<BedSpec>& beds,
                 const breakage::BreakageModel& model, const StoppingRule& rule, const SceneBuilder& scene,
-                ImpactExecutor& executor, const std::function<StopReason(std::size_t bed)>& judge, const JobContext& ctx) {
+                ImpactExecutor& executor, const std::vector<double>& class_diameters,
+                const std::function<StopReason(std::size_t bed)>& judge, const JobContext& ctx) {
   std::vector<std::size_t> open = which;
   const double budget = double(which.size() * rule.max_replicates);
   double done = 0.0;
@@ -57,9 +60,10 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
         task_bed.push_back(b);
       }
     }
-    const auto records = executor.run(tasks, ctx.sub(done / budget, (done + tasks.size()) / budget));
+    auto records = executor.run(tasks, ctx.sub(done / budget, (done + tasks.size()) / budget));
     done += double(tasks.size());
     for (std::size_t t = 0; t < records.size(); ++t) {
+      to_study_classes(records[t], present_classes(beds[task_bed[t]]), class_diameters);
       const auto k = breakage::impact_breakage(records[t], model);
       results[task_bed[t]].k.add(k.k);
       results[task_bed[t]].analysis.add(records[t], k);
@@ -75,9 +79,10 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
 
 }  // namespace
 
-std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, std::size_t classes,
+std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std::vector<double>& class_diameters,
                                      const breakage::BreakageModel& model, const StoppingRule& rule,
                                      const SceneBuilder& scene, ImpactExecutor& executor, const JobContext& ctx) {
+  const std::size_t classes = class_diameters.size();
   std::vector<BedResult> results(beds.size(), BedResult(classes));
   const auto mono = mono_bed_of_class(beds, classes);
   std::vector<std::size_t> monos, mixtures;
@@ -92,7 +97,7 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, std::size
   auto class_of_mono = [&](std::size_t b) {
     return std::size_t(std::find(mono.begin(), mono.end(), int(b)) - mono.begin());
   };
-  run_rounds(monos, results, beds, model, reference_rule, scene, executor,
+  run_rounds(monos, results, beds, model, reference_rule, scene, executor, class_diameters,
              [&](std::size_t b) {
                const std::size_t i = class_of_mono(b);
                return reference_rule.check(results[b].k.per_class()[i].estimate(), results[b].replicates());
@@ -116,7 +121,7 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, std::size
       if (beds[b].mass_fractions[i] > 0.0) s = combine(s, rule.check(results[b].F[i], results[b].replicates()));
     return s;
   };
-  run_rounds(mixtures, results, beds, model, rule, scene, executor, judge_mixture, ctx.sub(mono_share, 1.0));
+  run_rounds(mixtures, results, beds, model, rule, scene, executor, class_diameters, judge_mixture, ctx.sub(mono_share, 1.0));
   return results;
 }
 

@@ -18,7 +18,8 @@
 
 namespace millkin::study {
 
-// The dem-impact scene of replicate r of bed b (its packing seed and impact point follow from b and r).
+// The dem-impact scene of replicate r of bed b (its packing seed and impact point follow from b and r),
+// holding only the bed's present classes, in order (dem_scene.hpp).
 using SceneBuilder = std::function<nlohmann::json(std::size_t bed, std::size_t replicate)>;
 
 struct BedResult {
@@ -30,7 +31,8 @@ struct BedResult {
   BedResult(std::size_t classes) : k(classes), analysis(classes) {}
 };
 
-std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, std::size_t classes,
+// Records come back in the scene's class numbering (dem_scene.hpp) and are mapped to the study's.
+std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std::vector<double>& class_diameters,
                                      const breakage::BreakageModel& model, const breakage::StoppingRule& rule,
                                      const SceneBuilder& scene, ImpactExecutor& executor, const JobContext& ctx);
 

@@ -46,6 +46,10 @@ class SpecObject {
   std::optional<SpecObject> object(const std::string& key, bool required) const;
   void refuse_unknown(std::initializer_list<const char*> known) const;
   void error(const std::string& key, const std::string& reason) const { errors_.add(pointer_of(key), reason); }
+  // An error at element `index` of the array `key`.
+  void error(const std::string& key, std::size_t index, const std::string& reason) const {
+    errors_.add(pointer_of(key) + "/" + std::to_string(index), reason);
+  }
 
  private:
   const nlohmann::json* obj_;

@@ -54,7 +54,7 @@ breakage::BreakageModel parse_breakage(const SpecObject& o) {
         if (!e.is_string() || !m.contacts.add(e.get<std::string>())) {
           std::string known;
           for (const auto& n : breakage::ContactSelection::known_names()) known += (known.empty() ? "" : ", ") + n;
-          o.error("contacts/" + std::to_string(k), "must be one of " + known);
+          o.error("contacts", k, "must be one of " + known);
         }
       }
     }

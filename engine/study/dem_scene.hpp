@@ -1,0 +1,28 @@
+#pragma once
+// The dem-impact scene of one replicate of one bed, from the study's shared DEM settings. Only the
+// classes the bed holds enter the scene (so a coarse mono bed is not stepped at the time step of a
+// fine class it does not contain); scene class k is study class present_classes(bed)[k], and
+// to_study_classes() maps a record back.
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/contact_event.hpp"
+#include "study/study_spec.hpp"
+
+namespace millkin::study {
+
+// Study class indices with mass > 0, coarse to fine.
+std::vector<int> present_classes(const BedSpec& bed);
+
+// Packing seed and impact seed of replicate r of bed b: distinct, reproducible, independent of run order.
+std::uint64_t packing_seed(std::uint64_t base, std::size_t bed, std::size_t replicate);
+
+nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::size_t bed_index, std::size_t replicate);
+
+// Rewrites the classes of a record made from dem_scene_for(bed) into study class indices; class_diameter
+// becomes the study's list.
+void to_study_classes(dem::ImpactRecord& record, const std::vector<int>& present, const std::vector<double>& class_diameters);
+
+}  // namespace millkin::study

@@ -1,0 +1,115 @@
+#include "study/bed_sweep.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "mock_dem.hpp"
+#include "study/dem_scene.hpp"
+#include "study/local_executor.hpp"
+#include "study_spec_example.hpp"
+
+namespace millkin::study {
+namespace {
+
+struct Sweep {
+  StudySpec spec;
+  std::vector<BedResult> results;
+};
+
+Sweep sweep(std::size_t workers, double target = 0.05) {
+  auto j = testing::small_study();
+  j["replicates"]["target_se_relative"] = target;
+  Sweep s{parse_study_spec(j), {}};
+  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, workers);
+  const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(s.spec, s.spec.beds[b], b, r); };
+  s.results = run_bed_sweep(s.spec.beds, s.spec.class_diameters, s.spec.breakage, s.spec.replicates, scene, exec, JobContext());
+  return s;
+}
+
+TEST(BedSweep, MonoBedsHaveFOneAndEveryBedMeetsTheTargetOrTheCap) {
+  const Sweep s = sweep(1);
+  for (std::size_t b = 0; b < s.spec.beds.size(); ++b) {
+    const auto& bed = s.spec.beds[b];
+    const auto& res = s.results[b];
+    if (bed.family == BedFamily::Mono) {
+      const auto i = present_classes(bed).front();
+      EXPECT_EQ(res.F[i].mean, 1.0);
+      EXPECT_EQ(res.F[i].se, 0.0);
+      const auto k = res.k.per_class()[i].estimate();
+      if (res.stop == breakage::StopReason::TargetReached) {
+        EXPECT_LE(k.se, 0.05 / std::sqrt(2.0) * k.mean + 1e-15);
+      }
+      continue;
+    }
+    EXPECT_GE(res.replicates(), s.spec.replicates.min_replicates);
+    ASSERT_NE(res.stop, breakage::StopReason::NotYet);
+    for (int i : present_classes(bed)) {
+      ASSERT_TRUE(std::isfinite(res.F[i].mean)) << bed.name << " class " << i;
+      if (res.stop == breakage::StopReason::TargetReached) {
+        EXPECT_LE(res.F[i].se, 0.05 * res.F[i].mean) << bed.name;
+      } else {
+        EXPECT_EQ(res.replicates(), s.spec.replicates.max_replicates);
+      }
+    }
+  }
+  // The mock cushions coarse particles: F_coarse < 1 in a half-fines bed, and the fines accelerate.
+  const auto& half = s.results[4];
+  ASSERT_EQ(s.spec.beds[4].fines_fraction, 0.5);
+  EXPECT_LT(half.F[0].mean + 3 * half.F[0].se, 1.0);
+  EXPECT_GT(half.F[2].mean - 3 * half.F[2].se, 1.0);
+}
+
+TEST(BedSweep, TighterTargetNeedsMoreReplicates) {
+  const Sweep loose = sweep(1, 0.2), tight = sweep(1, 0.03);
+  std::size_t n_loose = 0, n_tight = 0;
+  for (const auto& r : loose.results) n_loose += r.replicates();
+  for (const auto& r : tight.results) n_tight += r.replicates();
+  EXPECT_GT(n_tight, 2 * n_loose);
+}
+
+// Reports a fixed batch width whatever its thread count, so the sweep submits the same tasks.
+class FixedWidth final : public ImpactExecutor {
+ public:
+  explicit FixedWidth(std::size_t threads)
+      : inner_([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, threads) {}
+  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& t, const JobContext& c) override { return inner_.run(t, c); }
+  std::size_t parallelism() const override { return 4; }
+
+ private:
+  LocalExecutor inner_;
+};
+
+TEST(BedSweep, ResultsAreBitIdenticalWhateverTheThreadCount) {
+  const StudySpec spec = parse_study_spec(testing::small_study());
+  const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
+  FixedWidth one(1), three(3);
+  const auto a = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, one, JobContext());
+  const auto b = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, three, JobContext());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].replicates(), b[k].replicates());
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(a[k].k.per_class()[i].mean(), b[k].k.per_class()[i].mean());
+      EXPECT_EQ(a[k].k.per_class()[i].variance(), b[k].k.per_class()[i].variance());
+    }
+  }
+}
+
+TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
+  const StudySpec spec = parse_study_spec(testing::small_study());
+  const auto& binary = spec.beds[3];
+  const auto scene = dem_scene_for(spec, binary, 3, 0);
+  ASSERT_EQ(scene.at("classes").size(), 2u);
+  EXPECT_EQ(scene["classes"][1]["diameter"], 0.001);
+  EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-3);  // draft softening
+  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
+  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 4, 0)["bed"]["seed"]);
+  dem::ImpactRecord r = testing::mock_impact(scene);
+  to_study_classes(r, present_classes(binary), spec.class_diameters);
+  EXPECT_EQ(r.class_diameter.size(), 3u);
+  EXPECT_EQ(r.particle_class.back(), 2);
+  EXPECT_EQ(r.events.front().class_a, 0);
+}
+
+}  // namespace
+}  // namespace millkin::study
