@@ -2,12 +2,16 @@
 add_library(millkin_study STATIC
   bed_analysis.cpp
   bed_sweep.cpp
+  dem_runner.cpp
   dem_scene.cpp
+  effectiveness_fit.cpp
   fidelity.cpp
   impact_record_json.cpp
   local_executor.cpp
+  pbm_comparison.cpp
   slurm_executor.cpp
   spec_reader.cpp
   study_spec.cpp
-  study_process.cpp)
+  study_process.cpp
+  study_runner.cpp)
 target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage Threads::Threads)

@@ -118,7 +118,10 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std
     results[b].F = breakage::mechanistic_effectiveness(results[b].k.per_class(), reference, present(beds[b]));
     StopReason s = StopReason::TargetReached;
     for (std::size_t i = 0; i < classes; ++i)
-      if (beds[b].mass_fractions[i] > 0.0) s = combine(s, rule.check(results[b].F[i], results[b].replicates()));
+      // A class the bed holds too little of to get a particle, or whose reference never breaks, has no F
+      // to converge: it is reported as NaN and does not hold the bed back.
+      if (beds[b].mass_fractions[i] > 0.0 && !std::isnan(results[b].F[i].mean))
+        s = combine(s, rule.check(results[b].F[i], results[b].replicates()));
     return s;
   };
   run_rounds(mixtures, results, beds, model, rule, scene, executor, class_diameters, judge_mixture, ctx.sub(mono_share, 1.0));

@@ -1,12 +1,104 @@
 #include "study/study_process.hpp"
 
-#include <stdexcept>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
 
-// PLACEHOLDER until the study engine lands: refuses to run rather than pretend.
+#include "study/dem_runner.hpp"
+#include "study/local_executor.hpp"
+#include "study/slurm_executor.hpp"
+#include "study/study_runner.hpp"
+#include "study/study_spec.hpp"
+
 namespace millkin::study {
-void validate_spec(const nlohmann::json&) { throw std::logic_error("study process is not implemented yet"); }
-ProcessResult run_process(const nlohmann::json&, const JobContext&) {
-  throw std::logic_error("study process is not implemented yet");
+
+void validate_spec(const nlohmann::json& spec) { parse_study_spec(spec); }
+
+ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx) {
+  StudySpec spec = parse_study_spec(spec_json);
+  std::unique_ptr<ImpactExecutor> executor;
+  if (spec.executor.slurm) executor = std::make_unique<SlurmExecutor>(spec.executor.slurm_options);
+  else executor = std::make_unique<LocalExecutor>(dem_impact_runner(), spec.executor.workers);
+  return study_result(run_study(std::move(spec), *executor, ctx));
 }
-std::string text_report(const ProcessResult&) { return {}; }
+
+namespace {
+
+std::string pm(const nlohmann::json& e) {
+  if (e.is_null()) return "      —       ";
+  char b[64];
+  if (e["se"].is_null()) std::snprintf(b, sizeof b, "%6.3f ±   ?  ", e["mean"].get<double>());
+  else std::snprintf(b, sizeof b, "%6.3f ± %5.3f", e["mean"].get<double>(), e["se"].get<double>());
+  return b;
+}
+
+std::string num(const nlohmann::json& v, const char* format = "%.4g") {
+  if (!v.is_number()) return "—";
+  char b[64];
+  std::snprintf(b, sizeof b, format, v.get<double>());
+  return b;
+}
+
+}  // namespace
+
+std::string text_report(const ProcessResult& result) {
+  const auto& j = result.summary;
+  std::ostringstream o;
+  const auto& classes = j.at("classes");
+  o << "Mechanistic effectiveness factors F_i = k_i(bed) / k_i(mono bed of class i), mean ± standard error\n";
+  o << "fidelity " << j["settings"]["fidelity"].get<std::string>() << ", E × "
+    << num(j["settings"]["youngs_modulus_scale"]) << ", dt × " << num(j["settings"]["dt_fraction"])
+    << ", reference " << j["settings"]["reference"].get<std::string>() << ", energy "
+    << j["settings"]["energy"].get<std::string>() << ", " << j["settings"]["rate_form"].get<std::string>() << " form\n\n";
+  o << "bed                              reps  stop            ";
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    char h[64];
+    std::snprintf(h, sizeof h, "  F_c%zu (%.3g mm) ", i, classes[i].get<double>() * 1e3);
+    o << h;
+  }
+  o << "\n";
+  for (const auto& b : j.at("beds")) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%-32.32s %4d  %-15s ", b["name"].get<std::string>().c_str(), b["replicates"].get<int>(),
+                  b["stop"].get<std::string>().c_str());
+    o << line;
+    for (const auto& f : b["F"]) o << "  " << pm(f) << " ";
+    o << "\n";
+  }
+  o << "\nfit of F_i = (Σ_q (x_q/x_i)^ω m_q)^κ to the binary beds: ";
+  if (j["fit"].contains("kappa"))
+    o << "κ = " << num(j["fit"]["kappa"]) << " ± " << num(j["fit"]["kappa_se"]) << ", ω = " << num(j["fit"]["omega"])
+      << " ± " << num(j["fit"]["omega_se"]) << " (RMSE " << num(j["fit"]["rmse"]) << ", R² " << num(j["fit"]["r_squared"])
+      << ", " << j["fit"]["points"].get<int>() << " points)\n";
+  else
+    o << j["fit"].value("note", "") << "\n";
+  if (j.contains("prediction")) {
+    const auto& p = j["prediction"];
+    o << "prediction of the ternary / polydisperse beds: RMSE " << num(p["rmse"]) << ", max |error| "
+      << num(p["max_abs_error"]) << ", within 2 se: " << num(p["within_2se"], "%.2f") << "\n";
+    for (const auto& q : p["points"])
+      o << "  " << q["bed"].get<std::string>() << " class " << q["class"].get<int>() << ": DEM " << num(q["F_dem"], "%.3f")
+        << " ± " << num(q["se_dem"], "%.3f") << ", model " << num(q["F_model"], "%.3f") << "\n";
+  }
+  if (j.contains("pbm") && j["pbm"].contains("times")) {
+    const auto& p = j["pbm"];
+    o << "\nPBM with the fitted F against LTINV (sizes in mm)\n      t    x50 LTINV  x50 non-lin   x90 LTINV  x90 non-lin\n";
+    for (std::size_t t = 0; t < p["times"].size(); ++t) {
+      auto mm = [](const nlohmann::json& v) { return v.is_number() ? nlohmann::json(v.get<double>() * 1e3) : v; };
+      char line[128];
+      std::snprintf(line, sizeof line, "%7.4g  %11s  %11s  %10s  %11s\n", p["times"][t].get<double>(),
+                    num(mm(p["ltinv"]["x50"][t])).c_str(), num(mm(p["nonlinear"]["x50"][t])).c_str(),
+                    num(mm(p["ltinv"]["x90"][t])).c_str(), num(mm(p["nonlinear"]["x90"][t])).c_str());
+      o << line;
+    }
+  } else if (j.contains("pbm")) {
+    o << j["pbm"].value("note", "") << "\n";
+  }
+  const auto& perf = j["performance"];
+  o << "\n" << perf["impacts"].get<int>() << " impacts, sweep " << num(perf["sweep_s"], "%.1f") << " s ("
+    << num(perf["per_impact_s"], "%.2f") << " s per impact), total " << num(perf["total_s"], "%.1f") << " s\n";
+  return o.str();
+}
+
 }  // namespace millkin::study

@@ -193,48 +193,24 @@ std::vector<BedSpec> parse_beds(const SpecObject& o, std::size_t n_classes, Fiel
   return beds;
 }
 
-std::optional<PbmSettings> parse_pbm(const SpecObject& o, FieldErrors& errors) {
-  o.refuse_unknown({"grid", "rates", "distribution", "m0", "times", "rtol"});
-  PbmSettings p{};
-  if (auto g = o.object("grid", true)) {
-    g->refuse_unknown({"top_size", "ratio", "classes", "upper_sizes"});
-    if (g->has("upper_sizes")) {
-      p.upper_sizes = g->numbers("upper_sizes", Range::positive(), 2, true);
-      for (std::size_t k = 1; k < p.upper_sizes.size(); ++k)
-        if (!(p.upper_sizes[k] < p.upper_sizes[k - 1]))
-          errors.add(g->pointer_of("upper_sizes") + "/" + std::to_string(k), "must be smaller than the previous size");
-    } else {
-      const double top = g->required_number("top_size", {1e-7, 1.0, false, false});
-      const double ratio = g->number("ratio", std::sqrt(2.0), {1.0, 10.0, true, false});
-      const long n = g->integer("classes", 20, 2, 1000);
-      for (long i = 0; i < n && std::isfinite(top); ++i) p.upper_sizes.push_back(top / std::pow(ratio, double(i)));
+std::optional<pbm::PbmSpec> parse_pbm(const nlohmann::json& j, FieldErrors& errors) {
+  if (!j.is_object()) {
+    errors.add("/pbm", "must be an object (a pbm spec without effectiveness and fit)");
+    return std::nullopt;
+  }
+  bool ok = true;
+  for (const char* set_here : {"effectiveness", "fit"})
+    if (j.contains(set_here)) {
+      errors.add(std::string("/pbm/") + set_here, "is set by the study (fitted power law, and LTINV), remove it");
+      ok = false;
     }
+  if (!ok) return std::nullopt;
+  try {
+    return pbm::parse_pbm_spec(j);
+  } catch (const ValidationError& e) {
+    for (const auto& f : e.errors()) errors.add("/pbm" + f.pointer, f.reason);
   }
-  if (auto r = o.object("rates", true)) {
-    r->refuse_unknown({"A", "alpha", "mu", "Lambda", "x0"});
-    p.A = r->required_number("A", Range::positive());
-    p.alpha = r->number("alpha", 1.0, Range::closed(-3.0, 5.0));
-    p.mu = r->number("mu", 0.0, Range::non_negative());
-    p.Lambda = r->number("Lambda", 3.0, Range::closed(0.0, 10.0));
-    p.x0 = r->number("x0", 1e-3, Range::positive());
-  }
-  if (auto d = o.object("distribution", true)) {
-    d->refuse_unknown({"phi", "gamma", "beta", "delta"});
-    p.phi = d->number("phi", 0.6, Range::closed(0.0, 1.0));
-    p.gamma = d->number("gamma", 1.0, {0.0, 10.0, true, false});
-    p.beta = d->number("beta", 3.5, {0.0, 20.0, true, false});
-    p.delta = d->number("delta", 0.0, Range::closed(-5.0, 5.0));
-  }
-  p.m0 = o.numbers("m0", Range::closed(0.0, 1.0), 2, true);
-  if (!p.m0.empty() && !p.upper_sizes.empty() && p.m0.size() != p.upper_sizes.size())
-    o.error("m0", "must have one entry per grid class (" + std::to_string(p.upper_sizes.size()) + "), got " +
-                      std::to_string(p.m0.size()));
-  p.times = o.numbers("times", Range::non_negative(), 1, true);
-  for (std::size_t k = 1; k < p.times.size(); ++k)
-    if (!(p.times[k] > p.times[k - 1]))
-      errors.add(o.pointer_of("times") + "/" + std::to_string(k), "must be larger than the previous time");
-  p.rtol = o.number("rtol", p.rtol, {1e-12, 1e-2, false, false});
-  return p;
+  return std::nullopt;
 }
 
 ExecutorSettings parse_executor(const SpecObject& o) {
@@ -280,10 +256,10 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
     s.fit.omega0 = f->number("omega0", s.fit.omega0, Range::closed(0.0, 3.0));
     s.fit.weighted = f->boolean("weighted", s.fit.weighted);
   }
-  if (auto p = root.object("pbm", false)) s.pbm = parse_pbm(*p, errors);
+  if (j.contains("pbm")) s.pbm = parse_pbm(j.at("pbm"), errors);
   if (auto e = root.object("executor", false)) s.executor = parse_executor(*e);
   for (const auto& bed : s.beds)
-    if (bed.from_pbm_time && !s.pbm)
+    if (bed.from_pbm_time && !j.contains("pbm"))
       errors.add(bed.pointer + "/from_pbm_time", "needs the spec's pbm section (the PSD comes from its LTINV solution)");
   errors.throw_if_any();
 

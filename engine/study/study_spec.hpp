@@ -10,6 +10,7 @@
 
 #include "breakage/impact_breakage_rate.hpp"
 #include "breakage/stopping_rule.hpp"
+#include "pbm/spec.hpp"
 #include "study/fidelity.hpp"
 #include "study/slurm_executor.hpp"
 
@@ -55,15 +56,6 @@ struct BedSpec {
   std::string pointer;                        // where it came from in the spec
 };
 
-struct PbmSettings {
-  std::vector<double> upper_sizes;  // m, explicit grid (from top_size/ratio/classes when given so)
-  double A, alpha, mu, Lambda, x0;  // Austin S
-  double phi, gamma, beta, delta;   // Austin B
-  std::vector<double> m0;
-  std::vector<double> times;
-  double rtol = 1e-8;
-};
-
 struct FitSettings {
   double kappa0 = 0.5, omega0 = 1.0;
   bool weighted = true;  // weight each F point by 1/se
@@ -82,7 +74,9 @@ struct StudySpec {
   breakage::StoppingRule replicates;
   std::vector<BedSpec> beds;  // mono beds first (one per class in use), then binary, ternary, polydisperse
   FitSettings fit;
-  std::optional<PbmSettings> pbm;
+  // A pbm-process spec (api/schemas/pbm.schema.json) without "effectiveness" and "fit": the study runs
+  // it with the fitted power law and with F = 1 (LTINV).
+  std::optional<pbm::PbmSpec> pbm;
   ExecutorSettings executor;
 };
 

@@ -1,0 +1,185 @@
+#include "study/study_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "study/dem_scene.hpp"
+
+namespace millkin::study {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json estimate_json(const breakage::Estimate& e) {
+  if (!std::isfinite(e.mean)) return nullptr;
+  return {{"mean", e.mean}, {"se", std::isfinite(e.se) ? nlohmann::json(e.se) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json stats_json(const std::vector<breakage::RunningStats>& s) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& v : s) a.push_back(v.count() ? estimate_json(v.estimate()) : nlohmann::json(nullptr));
+  return a;
+}
+
+nlohmann::json nan_as_null(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+  return a;
+}
+
+}  // namespace
+
+StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyOutcome out;
+  for (auto& bed : spec.beds)
+    if (bed.from_pbm_time)
+      bed.mass_fractions = map_psd_to_classes(spec.pbm->problem.grid, ltinv_psd_at(*spec.pbm, *bed.from_pbm_time),
+                                              spec.class_diameters);
+
+  const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
+  const double sweep_share = spec.pbm ? 0.9 : 0.98;
+  out.beds = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, executor,
+                           ctx.sub(0.0, sweep_share));
+  out.sweep_seconds = seconds_since(t0);
+  for (const auto& r : out.beds) out.impacts += r.replicates();
+
+  const auto observations = binary_observations(spec.beds, out.beds, spec.fit.weighted);
+  if (observations.size() < 2) {
+    out.fit_note = "fewer than 2 binary F values: no fit";
+  } else {
+    try {
+      out.fit = pbm::fit_power_law_effectiveness(spec.class_diameters, observations, {spec.fit.kappa0, spec.fit.omega0});
+    } catch (const std::exception& e) {
+      out.fit_note = std::string("fit failed: ") + e.what();
+    }
+  }
+  if (out.fit) {
+    const double kappa = out.fit->parameter("kappa").value, omega = out.fit->parameter("omega").value;
+    out.prediction = predict_mixtures(spec.class_diameters, spec.beds, out.beds, kappa, omega);
+    if (spec.pbm) out.pbm = compare_with_ltinv(*spec.pbm, kappa, omega, ctx.sub(sweep_share, 1.0));
+  } else if (spec.pbm) {
+    out.pbm_note = "no fitted (kappa, omega): the PBM comparison was not run";
+  }
+  ctx.report(1.0, "study finished");
+  out.spec = std::move(spec);
+  out.total_seconds = seconds_since(t0);
+  return out;
+}
+
+ProcessResult study_result(const StudyOutcome& o) {
+  const StudySpec& s = o.spec;
+  const std::size_t nc = s.class_diameters.size(), nb = s.beds.size();
+  ProcessResult res;
+  nlohmann::json& j = res.summary;
+  j["classes"] = s.class_diameters;
+  j["settings"] = {
+      {"fidelity", s.dem.fidelity.name},
+      {"youngs_modulus_scale", s.dem.fidelity.youngs_modulus_scale},
+      {"dt_fraction", s.dem.fidelity.dt_fraction},
+      {"lateral_size", s.dem.lateral_size * s.dem.fidelity.lateral_scale},
+      {"reference", s.dem.target == BedTarget::SameMass ? "same_mass" : "same_height"},
+      {"energy", breakage::to_string(s.breakage.energy)},
+      {"rate_form", breakage::to_string(s.breakage.form)},
+      {"contacts", s.breakage.contacts.names()},
+      {"replicates", {{"target_se_relative", s.replicates.target_se_relative},
+                      {"target_se_absolute", s.replicates.target_se_absolute},
+                      {"min", s.replicates.min_replicates},
+                      {"max", s.replicates.max_replicates}}},
+  };
+  nlohmann::json beds = nlohmann::json::array();
+  std::vector<double> F_mean(nb * nc), F_se(nb * nc), k_mean(nb * nc), k_se(nb * nc), hist;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto& bed = s.beds[b];
+    const auto& r = o.beds[b];
+    nlohmann::json F = nlohmann::json::array();
+    for (std::size_t i = 0; i < nc; ++i) {
+      F.push_back(estimate_json(r.F[i]));
+      F_mean[b * nc + i] = r.F[i].mean, F_se[b * nc + i] = r.F[i].se;
+      const auto& ks = r.k.per_class()[i];
+      const bool has = bed.mass_fractions[i] > 0.0;
+      k_mean[b * nc + i] = has ? ks.mean() : NAN, k_se[b * nc + i] = has ? ks.standard_error() : NAN;
+    }
+    nlohmann::json k = stats_json(r.k.per_class());
+    for (std::size_t i = 0; i < nc; ++i)
+      if (!(bed.mass_fractions[i] > 0.0)) k[i] = nullptr;
+    const auto h = r.analysis.force_histogram_per_impact();
+    hist.insert(hist.end(), h.begin(), h.end());
+    nlohmann::json entry = {
+        {"name", bed.name},
+        {"family", to_string(bed.family)},
+        {"mass_fractions", bed.mass_fractions},
+        {"replicates", r.replicates()},
+        {"stop", breakage::to_string(r.stop)},
+        {"k", k},
+        {"F", F},
+        {"analysis",
+         {{"collisions_per_impact", r.analysis.collisions_per_impact()},
+          {"energy_per_impact_J", stats_json(r.analysis.energy())},
+          {"specific_energy_J_per_kg", stats_json(r.analysis.specific_energy())},
+          {"energy_rate_W", stats_json(r.analysis.energy_rate())},
+          {"dissipated_per_impact_J", r.analysis.dissipated_per_impact()},
+          {"dissipated_fraction_of_ball_energy", r.analysis.dissipated_fraction_of_ball_energy()}}},
+    };
+    if (bed.family == BedFamily::Binary) entry["fines_fraction"] = bed.fines_fraction;
+    if (bed.from_pbm_time) entry["from_pbm_time"] = *bed.from_pbm_time;
+    beds.push_back(entry);
+  }
+  j["beds"] = beds;
+  if (o.fit) {
+    const auto& f = *o.fit;
+    j["fit"] = {{"kappa", f.parameter("kappa").value}, {"kappa_se", f.parameter("kappa").standard_error},
+                {"omega", f.parameter("omega").value}, {"omega_se", f.parameter("omega").standard_error},
+                {"rmse", f.rmse},  {"r_squared", f.r_squared}, {"points", f.residual_count},
+                {"converged", f.converged}, {"message", f.message}};
+  } else {
+    j["fit"] = {{"note", o.fit_note}};
+  }
+  if (o.prediction) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : o.prediction->points)
+      pts.push_back({{"bed", p.bed}, {"class", p.class_index}, {"F_dem", p.F_dem}, {"se_dem", p.se_dem}, {"F_model", p.F_model}});
+    j["prediction"] = {{"rmse", o.prediction->rmse}, {"max_abs_error", o.prediction->max_abs_error},
+                       {"within_2se", o.prediction->within_2se}, {"points", pts}};
+  }
+  if (o.pbm) {
+    const auto& c = *o.pbm;
+    j["pbm"] = {{"kappa", c.kappa}, {"omega", c.omega}, {"times", c.ltinv.times},
+                {"ltinv", {{"x10", nan_as_null(c.ltinv_measures.x10)}, {"x50", nan_as_null(c.ltinv_measures.x50)},
+                           {"x90", nan_as_null(c.ltinv_measures.x90)}, {"method", c.ltinv.stats.method}}},
+                {"nonlinear", {{"x10", nan_as_null(c.nonlinear_measures.x10)}, {"x50", nan_as_null(c.nonlinear_measures.x50)},
+                               {"x90", nan_as_null(c.nonlinear_measures.x90)}, {"method", c.nonlinear.stats.method},
+                               {"floor_hit", c.nonlinear.floor_hit},
+                               {"mass_balance_error", c.nonlinear.mass_balance_error}}}};
+    const auto to_vec = [](const Eigen::MatrixXd& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
+    // Eigen is column-major: m(i, t) stored with i fastest, i.e. row-major [time][class].
+    const std::size_t n = static_cast<std::size_t>(c.ltinv.m.rows()), nt = c.ltinv.times.size();
+    res.arrays.push_back({"pbm/times", {nt}, c.ltinv.times, "time unit of the pbm rates", "output times of the PBM solves"});
+    res.arrays.push_back({"pbm/sizes", {n}, s.pbm->problem.grid.representative_sizes(), "m", "representative sizes"});
+    res.arrays.push_back({"pbm/ltinv_mass_fraction", {nt, n}, to_vec(c.ltinv.m), "1", "m_i(t), LTINV, [time][class]"});
+    res.arrays.push_back({"pbm/nonlinear_mass_fraction", {nt, n}, to_vec(c.nonlinear.m), "1",
+                          "m_i(t), non-linear with the fitted power-law F, [time][class]"});
+  } else if (!o.pbm_note.empty()) {
+    j["pbm"] = {{"note", o.pbm_note}};
+  }
+  j["performance"] = {{"impacts", o.impacts}, {"sweep_s", o.sweep_seconds}, {"total_s", o.total_seconds},
+                      {"per_impact_s", o.impacts ? o.sweep_seconds / o.impacts : 0.0}};
+
+  res.arrays.push_back({"study/F_mean", {nb, nc}, F_mean, "1", "mechanistic F per bed and class, [bed][class]"});
+  res.arrays.push_back({"study/F_se", {nb, nc}, F_se, "1", "standard error of F, [bed][class]"});
+  res.arrays.push_back({"study/k_mean", {nb, nc}, k_mean, "1", "specific breakage rate per ball impact, [bed][class]"});
+  res.arrays.push_back({"study/k_se", {nb, nc}, k_se, "1", "standard error of k, [bed][class]"});
+  res.arrays.push_back({"study/class_diameters", {nc}, s.class_diameters, "m", "class diameters"});
+  const std::size_t nbins = ForceHistogram::kBins;
+  res.arrays.push_back({"study/force_histogram", {nb, nc, nbins}, hist, "1",
+                        "events per impact by class and max normal force bin, [bed][class][bin]"});
+  std::vector<double> edges;
+  for (std::size_t k = 0; k <= nbins; ++k) edges.push_back(ForceHistogram::lower_edge(static_cast<int>(k)));
+  res.arrays.push_back({"study/force_bin_edges", {nbins + 1}, edges, "N", "log-spaced bin edges of the force histogram"});
+  return res;
+}
+
+}  // namespace millkin::study

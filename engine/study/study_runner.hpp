@@ -1,0 +1,36 @@
+#pragma once
+// The whole study (method.md §4.3): DEM sweep → F table → fit (κ, ω) on the binary beds → prediction
+// of the ternary and polydisperse beds → non-linear PBM with that F against LTINV.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/job_context.hpp"
+#include "common/process_result.hpp"
+#include "pbm/fit_report.hpp"
+#include "study/bed_sweep.hpp"
+#include "study/effectiveness_fit.hpp"
+#include "study/impact_executor.hpp"
+#include "study/pbm_comparison.hpp"
+#include "study/study_spec.hpp"
+
+namespace millkin::study {
+
+struct StudyOutcome {
+  StudySpec spec;  // with from_pbm beds filled in
+  std::vector<BedResult> beds;
+  std::optional<pbm::FitReport> fit;
+  std::string fit_note;  // why there is no fit, when there is none
+  std::optional<PredictionSummary> prediction;
+  std::optional<PbmComparison> pbm;
+  std::string pbm_note;
+  double sweep_seconds = 0.0, total_seconds = 0.0;
+  std::size_t impacts = 0;
+};
+
+StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx);
+
+// JSON summary and result arrays of an outcome (the server writes the arrays to HDF5).
+ProcessResult study_result(const StudyOutcome& outcome);
+
+}  // namespace millkin::study
