@@ -1,13 +1,14 @@
 #include "study/dem_runner.hpp"
 
-#include <stdexcept>
+#include "dem/impact.hpp"
+#include "dem/scene.hpp"
 
 namespace millkin::study {
 
-// PLACEHOLDER until the DEM engine's programmatic impact API is merged: refuses rather than pretends.
 ImpactRunner dem_impact_runner() {
-  return [](const nlohmann::json&, const JobContext&) -> dem::ImpactRecord {
-    throw std::logic_error("the DEM engine is not merged into this build yet");
+  return [](const nlohmann::json& scene_json, const JobContext& ctx) {
+    const dem::Scene scene = dem::parse_scene(scene_json);
+    return dem::run_impact(scene, ctx).record;  // prepares (or reuses from the cache) the bed, then drops the ball
   };
 }
 

@@ -12,7 +12,7 @@ std::vector<int> present_classes(const BedSpec& bed) {
   return p;
 }
 
-std::uint64_t packing_seed(std::uint64_t base, std::size_t bed, std::size_t replicate) {
+std::uint64_t derived_seed(std::uint64_t base, std::size_t bed, std::size_t replicate) {
   // splitmix64 of the three, kept below 2^62 so every JSON reader takes it as an integer.
   std::uint64_t z = base * 0x9E3779B97F4A7C15ull + (bed + 1) * 0xBF58476D1CE4E5B9ull + (replicate + 1) * 0x94D049BB133111EBull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -34,12 +34,13 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
   for (int i : present_classes(bed))
     classes.push_back({{"diameter", spec.class_diameters[i]}, {"material", "particle"}, {"mass_fraction", bed.mass_fractions[i]}});
   nlohmann::json bed_json = {{"size", {lateral, lateral}}, {"plate_material", "plate"},
-                             {"seed", packing_seed(d.seed, bed_index, replicate)}};
+                             {"seed", derived_seed(d.seed, bed_index, replicate / f.impacts_per_packing)}};
+  if (!d.bed_cache_dir.empty()) bed_json["cache_dir"] = d.bed_cache_dir;
   // Same height as the given lateral size: the bed mass scales with the area.
   if (d.target == BedTarget::SameMass) bed_json["mass"] = d.bed_mass * f.lateral_scale * f.lateral_scale;
   else bed_json["height"] = d.bed_height;
   nlohmann::json ball = {{"diameter", d.ball_diameter}, {"material", "ball"}, {"speed", d.impact_speed},
-                         {"impact_seed", packing_seed(d.seed + 1, bed_index, replicate)}};
+                         {"impact_seed", derived_seed(d.seed + 1, bed_index, replicate)}};
   if (d.random_impact_point) ball["point"] = "random";
   else ball["point"] = {0.5 * lateral, 0.5 * lateral};
   // Softening applies to every body, so the particle/ball stiffness ratio stays as given.

@@ -16,8 +16,10 @@ namespace millkin::study {
 // Study class indices with mass > 0, coarse to fine.
 std::vector<int> present_classes(const BedSpec& bed);
 
-// Packing seed and impact seed of replicate r of bed b: distinct, reproducible, independent of run order.
-std::uint64_t packing_seed(std::uint64_t base, std::size_t bed, std::size_t replicate);
+// A seed for (base, bed, index): distinct, reproducible, independent of run order. Replicate r of bed b
+// packs with index r / impacts_per_packing (so that many replicates share a settled, cached bed) and
+// aims the ball with index r.
+std::uint64_t derived_seed(std::uint64_t base, std::size_t bed, std::size_t index);
 
 nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::size_t bed_index, std::size_t replicate);
 

@@ -14,6 +14,7 @@ struct Fidelity {
   double youngs_modulus_scale;  // E used = E given × this (softening lengthens dt and contact times)
   double dt_fraction;           // dt = this × the DEM's automatic (stability) dt, ≤ 1
   double lateral_scale;         // lateral bed size = given × this, bed mass scaled with the area (same height)
+  int impacts_per_packing;      // replicates sharing one settled packing (at other impact points)
   breakage::StoppingRule replicates;
 };
 

@@ -65,7 +65,8 @@ breakage::BreakageModel parse_breakage(const SpecObject& o) {
 DemSettings parse_dem(const SpecObject& o, FieldErrors& errors) {
   o.refuse_unknown({"particle_material", "ball_material", "plate_material", "restitution", "friction",
                     "rolling_friction", "ball", "lateral_size", "bed_mass", "bed_height", "impact_point", "seed",
-                    "max_time", "fidelity", "youngs_modulus_scale", "dt_fraction", "lateral_scale"});
+                    "max_time", "fidelity", "youngs_modulus_scale", "dt_fraction", "lateral_scale",
+                    "impacts_per_packing", "bed_cache_dir"});
   DemSettings d;
   if (auto m = o.object("particle_material", false)) d.particle = parse_material(*m, d.particle);
   if (auto m = o.object("ball_material", false)) d.ball = parse_material(*m, d.ball);
@@ -99,6 +100,9 @@ DemSettings parse_dem(const SpecObject& o, FieldErrors& errors) {
   d.fidelity.youngs_modulus_scale = o.number("youngs_modulus_scale", d.fidelity.youngs_modulus_scale, {1e-6, 1.0, false, false});
   d.fidelity.dt_fraction = o.number("dt_fraction", d.fidelity.dt_fraction, {0.0, 1.0, true, false});
   d.fidelity.lateral_scale = o.number("lateral_scale", d.fidelity.lateral_scale, {0.1, 10.0, false, false});
+  d.fidelity.impacts_per_packing =
+      static_cast<int>(o.integer("impacts_per_packing", d.fidelity.impacts_per_packing, 1, 1000));
+  d.bed_cache_dir = o.text("bed_cache_dir", "");
   return d;
 }
 

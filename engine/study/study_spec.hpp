@@ -40,6 +40,7 @@ struct DemSettings {
   bool random_impact_point = true;
   std::uint64_t seed = 1;  // replicate r of bed b uses a seed derived from (seed, b, r)
   double max_time = 0.0;   // s of impact simulated; 0: the DEM's own end criterion
+  std::string bed_cache_dir;  // where settled beds are kept ("": the DEM's default)
   Fidelity fidelity;       // preset with the spec's overrides applied
 };
 

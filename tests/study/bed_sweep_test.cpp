@@ -101,8 +101,11 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   const auto scene = dem_scene_for(spec, binary, 3, 0);
   ASSERT_EQ(scene.at("classes").size(), 2u);
   EXPECT_EQ(scene["classes"][1]["diameter"], 0.001);
-  EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-3);  // draft softening
-  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
+  EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-4);  // draft softening
+  // Draft: 4 impacts per packing, so replicates 0-3 share a bed and differ in the impact point.
+  EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 3)["bed"]["seed"]);
+  EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 3)["ball"]["impact_seed"]);
+  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 4)["bed"]["seed"]);
   EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 4, 0)["bed"]["seed"]);
   dem::ImpactRecord r = testing::mock_impact(scene);
   to_study_classes(r, present_classes(binary), spec.class_diameters);

@@ -13,7 +13,7 @@
 namespace millkin::study::testing {
 
 inline dem::ImpactRecord mock_impact(const nlohmann::json& scene) {
-  std::mt19937_64 rng(scene.at("bed").at("seed").get<std::uint64_t>());
+  std::mt19937_64 rng(scene.at("bed").at("seed").get<std::uint64_t>() ^ scene.at("ball").at("impact_seed").get<std::uint64_t>());
   const auto& classes = scene.at("classes");
   const double rho = scene.at("materials").at("particle").at("density").get<double>();
   dem::ImpactRecord r;
