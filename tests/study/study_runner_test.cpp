@@ -1,0 +1,84 @@
+#include "study/study_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "common/validation.hpp"
+
+#include "mock_dem.hpp"
+#include "study/local_executor.hpp"
+#include "study/study_process.hpp"
+#include "study_spec_example.hpp"
+
+namespace millkin::study {
+namespace {
+
+nlohmann::json with_pbm() {
+  auto j = testing::small_study();
+  j["beds"]["polydisperse"] = {{{"name", "from-pbm"}, {"from_pbm_time", 2.0}}};
+  j["pbm"] = nlohmann::json::parse(R"({
+    "grid": {"top_size": 0.0056, "ratio": 1.4142135623730951, "classes": 10},
+    "breakage_rate": {"form": "austin", "A": 0.5, "alpha": 1.0},
+    "breakage_distribution": {"form": "austin", "phi": 0.6, "gamma": 1.0, "beta": 3.5},
+    "m0": [1, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+    "times": [0, 1, 5, 10]
+  })");
+  return j;
+}
+
+// The whole chain on the mock DEM: sweep, fit, prediction, PBM against LTINV, summary, arrays, report.
+TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
+  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  const auto outcome = run_study(parse_study_spec(with_pbm()), exec, JobContext());
+  ASSERT_TRUE(outcome.fit.has_value()) << outcome.fit_note;
+  ASSERT_TRUE(outcome.prediction.has_value());
+  EXPECT_EQ(outcome.prediction->points.size(), 6u);  // ternary 3 classes + PBM-derived bed 3 classes
+  ASSERT_TRUE(outcome.pbm.has_value());
+  // The PBM-derived bed took its composition from the LTINV PSD at t = 2: all three classes, summing to 1.
+  const auto& poly = outcome.spec.beds.back();
+  EXPECT_EQ(poly.name, "from-pbm");
+  double sum = 0.0;
+  for (double f : poly.mass_fractions) {
+    sum += f;
+    EXPECT_GT(f, 0.0);
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+
+  const ProcessResult res = study_result(outcome);
+  EXPECT_EQ(res.summary["beds"].size(), outcome.spec.beds.size());
+  EXPECT_TRUE(res.summary["fit"].contains("kappa"));
+  EXPECT_EQ(res.summary["pbm"]["times"].size(), 4u);
+  for (const auto& a : res.arrays) {
+    std::size_t n = 1;
+    for (auto d : a.shape) n *= d;
+    EXPECT_EQ(n, a.values.size()) << a.name;
+  }
+  const std::string report = text_report(res);
+  EXPECT_NE(report.find("κ = "), std::string::npos) << report;
+  EXPECT_NE(report.find("binary-0-2-fines-0.5"), std::string::npos);
+  EXPECT_NE(report.find("x50 LTINV"), std::string::npos);
+}
+
+TEST(StudyProcess, ValidateRefusesPbmEffectivenessSetByTheUser) {
+  auto j = with_pbm();
+  j["pbm"]["effectiveness"] = {{"form", "none"}};
+  j["pbm"]["times"] = {1.0, 0.5};
+  try {
+    validate_spec(j);
+    FAIL() << "expected a ValidationError";
+  } catch (const ValidationError& e) {
+    bool named = false;
+    for (const auto& f : e.errors()) named = named || f.pointer == "/pbm/effectiveness";
+    EXPECT_TRUE(named);
+  }
+  j["pbm"].erase("effectiveness");
+  try {
+    validate_spec(j);
+    FAIL() << "expected a ValidationError";
+  } catch (const ValidationError& e) {
+    ASSERT_FALSE(e.errors().empty());
+    EXPECT_EQ(e.errors()[0].pointer.rfind("/pbm/times", 0), 0u) << e.errors()[0].pointer;  // prefixed by /pbm
+  }
+}
+
+}  // namespace
+}  // namespace millkin::study
