@@ -240,7 +240,8 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
   FieldErrors errors;
   SpecObject root(j, "", errors);
   errors.throw_if_any();
-  root.refuse_unknown({"class_diameters", "breakage", "dem", "replicates", "beds", "fit", "pbm", "executor"});
+  root.refuse_unknown({"$schema", "description", "class_diameters", "breakage", "dem", "replicates", "beds", "fit", "pbm",
+                       "executor"});
   StudySpec s;
   s.class_diameters = root.numbers("class_diameters", {1e-6, 1.0, false, false}, 2, true);
   if (s.class_diameters.size() > kMaxClasses)

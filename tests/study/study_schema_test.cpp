@@ -1,0 +1,83 @@
+// api/schemas/study.schema.json against the examples and against the C++ validation on bad specs.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+
+#include "common/validation.hpp"
+#include "study/study_spec.hpp"
+#include "study_spec_example.hpp"
+
+namespace millkin::study {
+namespace {
+
+nlohmann::json load(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+class StudySchema : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    schema_json_ = load(std::string(MILLKIN_SOURCE_DIR) + "/api/schemas/study.schema.json");
+    valijson::SchemaParser parser;
+    valijson::adapters::NlohmannJsonAdapter adapter(schema_json_);
+    parser.populateSchema(adapter, schema_);
+  }
+  bool valid(const nlohmann::json& doc) {
+    valijson::Validator validator;
+    valijson::adapters::NlohmannJsonAdapter adapter(doc);
+    return validator.validate(schema_, adapter, nullptr);
+  }
+  static bool engine_accepts(const nlohmann::json& doc) {
+    try {
+      parse_study_spec(doc);
+      return true;
+    } catch (const ValidationError&) {
+      return false;
+    }
+  }
+  nlohmann::json schema_json_;
+  valijson::Schema schema_;
+};
+
+TEST_F(StudySchema, ExamplesAreValidForBothTheSchemaAndTheEngine) {
+  for (const char* name : {"study-example.json", "study-paper.json"}) {
+    const auto doc = load(std::string(MILLKIN_SOURCE_DIR) + "/examples/" + name);
+    EXPECT_TRUE(valid(doc)) << name;
+    EXPECT_TRUE(engine_accepts(doc)) << name;
+  }
+  EXPECT_TRUE(valid(testing::small_study()));
+}
+
+TEST_F(StudySchema, SchemaAndEngineRefuseTheSameBadFields) {
+  std::vector<nlohmann::json> bad;
+  auto j = testing::small_study();
+  j["surprise"] = 1;
+  bad.push_back(j);
+  j = testing::small_study();
+  j["breakage"]["f_mat"] = 0.0;
+  bad.push_back(j);
+  j = testing::small_study();
+  j["dem"]["fidelity"] = "ultra";
+  bad.push_back(j);
+  j = testing::small_study();
+  j["dem"]["bed_height"] = 0.01;  // both mass and height
+  bad.push_back(j);
+  j = testing::small_study();
+  j["beds"]["binary"][0]["fines_fractions"] = {0.0};
+  bad.push_back(j);
+  j = testing::small_study();
+  j["breakage"]["contacts"] = {"ball_ball"};
+  bad.push_back(j);
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    EXPECT_FALSE(valid(bad[k])) << "case " << k;
+    EXPECT_FALSE(engine_accepts(bad[k])) << "case " << k;
+  }
+}
+
+}  // namespace
+}  // namespace millkin::study
