@@ -30,9 +30,10 @@ BASE = {
 }
 
 
-def variant(name, dem=None, replicates=None):
+def variant(name, dem=None, replicates=None, breakage=None):
     spec = copy.deepcopy(BASE)
     spec["dem"].update(dem or {})
+    spec["breakage"].update(breakage or {})
     spec["replicates"].update(replicates or {})
     return name, spec
 
@@ -46,6 +47,9 @@ VARIANTS = [
     variant("dt x0.5", dem={"dt_fraction": 0.5}),
     variant("L x1.5 (same height)", dem={"lateral_scale": 1.5}),
     variant("1 impact/packing", dem={"impacts_per_packing": 1}),
+    variant("contacts: ball_particle only", breakage={"contacts": ["ball_particle"]}),
+    variant("contacts: no particle_plate", breakage={"contacts": ["ball_particle", "particle_particle"]}),
+    variant("energy: elastic_work", breakage={"energy": "elastic_work"}),
     variant("preset draft", dem={"fidelity": "draft"}, replicates=None),
     variant("preset standard", dem={"fidelity": "standard"}),
 ]
