@@ -7,12 +7,16 @@
 #include <string>
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <cvode/cvode_proj.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "pbm/eigen_linear_solver.hpp"
 #include "pbm/kinetics.hpp"
+#include "pbm/structured_linear_solver.hpp"
 
 namespace millkin::pbm {
 
@@ -20,6 +24,7 @@ namespace {
 
 struct CallbackData {
   const Problem* problem;
+  StructuredJacobian structured;  // filled instead of the dense matrix when the structured solver is used
   bool floor_hit = false;
   std::string callback_error;  // an exception caught inside a callback (C code cannot carry it)
   std::string cvode_message;   // the last message of CVODE's error handler
@@ -54,6 +59,42 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user
     const auto n = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(J));
     Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(J), n, n) = jac;  // both column-major
     return 0;
+  } catch (const std::exception& e) {
+    data->callback_error = e.what();
+    return -1;
+  }
+}
+
+// Projection onto the simplex {m >= 0, sum m = 1} after every step (CVodeSetProjFn): negative round-off is
+// set to 0 and the positive part rescaled to unit mass. BDF alone keeps sum(m) only to the Newton tolerance,
+// and its tiny negative undershoots would otherwise persist; the correction is of the order of that
+// tolerance, so accuracy is unchanged. The error estimate loses its component along the mass direction.
+int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N_Vector err, void*) {
+  const auto y = as_eigen(ycur);
+  const Eigen::VectorXd positive = y.cwiseMax(0.0);
+  const double mass = positive.sum();
+  if (!(mass > 0.0)) return 1;  // recoverable: CVODE retries with a smaller step
+  as_eigen(corr) = positive / mass - y;
+  if (err) {
+    auto e = as_eigen(err);
+    e -= (e.sum() / mass) * positive;
+  }
+  return 0;
+}
+
+// The Jacobian for the structured linear solver: its pieces only; the dense matrix stays zero.
+int structured_jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix, void* user_data, N_Vector, N_Vector,
+                                 N_Vector) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  try {
+    const Eigen::VectorXd m = as_eigen(y);
+    if (!evaluate_structured_jacobian(*data->problem, m, data->structured)) {
+      data->callback_error = "the effectiveness factor's Jacobian is not rank one here";
+      return -1;
+    }
+    const bool finite = data->structured.k.allFinite() &&
+                        (!data->structured.rank_one || (data->structured.w.allFinite() && data->structured.c.allFinite()));
+    return finite ? 0 : 1;
   } catch (const std::exception& e) {
     data->callback_error = e.what();
     return -1;
@@ -117,16 +158,35 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   check(CVodeSetUserData(s.cvode, &data), "CVodeSetUserData", data);
   check(CVodeSStolerances(s.cvode, options.rtol, options.atol), "CVodeSStolerances", data);
   check(CVodeSetMaxNumSteps(s.cvode, options.max_steps), "CVodeSetMaxNumSteps", data);
-  if (options.nonnegative) {
+  if (options.positivity == Positivity::Projection) {
+    check(CVodeSetProjFn(s.cvode, simplex_projection), "CVodeSetProjFn", data);
+  } else if (options.positivity == Positivity::Constraints) {
     s.constraints = check_created(N_VNew_Serial(n, s.context), "N_VNew_Serial");
     N_VConst(1.0, s.constraints);  // 1.0: component must stay >= 0
     check(CVodeSetConstraints(s.cvode, s.constraints), "CVodeSetConstraints", data);
   }
-  s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
-  s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
-  check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
-  if (options.jacobian == JacobianKind::Analytic)
-    check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
+  const bool structured = options.linear_solver == LinearSolver::Structured ||
+                          (options.linear_solver == LinearSolver::Auto && options.jacobian == JacobianKind::Analytic &&
+                           has_rank_one_structure(p));
+  if (structured) {
+    if (options.jacobian != JacobianKind::Analytic || !has_rank_one_structure(p))
+      throw std::invalid_argument("CVODE: the structured linear solver needs the analytic Jacobian and a rank-one dF");
+    // CVODE needs a matrix to drive a direct solver; this one is never filled (see structured_linear_solver.hpp).
+    s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
+    s.linear_solver = check_created(make_structured_linear_solver(s.context, p, s.cvode, &data.structured),
+                                    "make_structured_linear_solver");
+    check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
+    check(CVodeSetJacFn(s.cvode, structured_jacobian_callback), "CVodeSetJacFn", data);
+  } else {
+    s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
+    if (options.linear_solver == LinearSolver::EigenLU)
+      s.linear_solver = check_created(make_eigen_dense_linear_solver(s.context), "make_eigen_dense_linear_solver");
+    else
+      s.linear_solver = check_created(SUNLinSol_Dense(s.y, s.matrix, s.context), "SUNLinSol_Dense");
+    check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
+    if (options.jacobian == JacobianKind::Analytic)
+      check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
+  }
 
   Solution sol;
   sol.times = times;
@@ -136,6 +196,9 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
     ctx.throw_if_cancelled();
     if (times[k] > t0) {
       double t_reached = t0;
+      // Step exactly to the output time: outputs are step values, not interpolants, so they keep the
+      // projection's mass balance and sign.
+      check(CVodeSetStopTime(s.cvode, times[k]), "CVodeSetStopTime", data);
       check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
     }
     sol.m.col(static_cast<Eigen::Index>(k)) = as_eigen(s.y);
@@ -150,6 +213,8 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   sol.stats.rhs_evals = value + dq_rhs;
   check(CVodeGetNumJacEvals(s.cvode, &value), "CVodeGetNumJacEvals", data);
   sol.stats.jacobian_evals = value;
+  check(CVodeGetNumLinSolvSetups(s.cvode, &value), "CVodeGetNumLinSolvSetups", data);
+  sol.stats.linear_setups = value;
   check(CVodeGetNumErrTestFails(s.cvode, &value), "CVodeGetNumErrTestFails", data);
   sol.stats.error_test_failures = value;
   check(CVodeGetNumNonlinSolvIters(s.cvode, &value), "CVodeGetNumNonlinSolvIters", data);
@@ -157,6 +222,7 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   check(CVodeGetNumNonlinSolvConvFails(s.cvode, &value), "CVodeGetNumNonlinSolvConvFails", data);
   sol.stats.nonlinear_convergence_failures = value;
   sol.stats.method = "cvode-bdf";
+  sol.stats.linear_solver = structured ? "structured" : options.linear_solver == LinearSolver::EigenLU ? "eigen-lu" : "sundials-dense";
   sol.stats.jacobian = options.jacobian == JacobianKind::Analytic ? "analytic" : "difference-quotient";
   sol.floor_hit = data.floor_hit;
   sol.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

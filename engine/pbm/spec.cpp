@@ -1,5 +1,6 @@
 #include "pbm/spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -103,15 +104,6 @@ class Reader {
         if (v.get<std::string>() == o) return o;
     error(where, "must be one of " + list);
     return std::nullopt;
-  }
-
-  std::optional<bool> boolean(const json& obj, const std::string& pointer, const std::string& key) {
-    if (!obj.contains(key)) return std::nullopt;
-    if (!obj.at(key).is_boolean()) {
-      error(pointer + "/" + key, "must be true or false");
-      return std::nullopt;
-    }
-    return obj.at(key).get<bool>();
   }
 
   // An array of numbers each in [lo, hi]; length in [min_len, max_len]. Empty optional when invalid.
@@ -432,7 +424,7 @@ SolverOptions read_solver(Reader& r, const json& spec) {
   const std::string ptr = "/solver";
   const json& j = spec.at("solver");
   if (!r.object(j, ptr)) return o;
-  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "nonnegative"});
+  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "positivity", "linear_solver"});
   if (const auto m = r.choice(j, ptr, "method", {"auto", "exact", "cvode"}, std::string("auto")))
     o.method = *m == "exact" ? Method::Exact : *m == "cvode" ? Method::Cvode : Method::Auto;
   o.rtol = r.number(j, ptr, "rtol", 1e-14, 1e-2, false).value_or(o.rtol);
@@ -440,7 +432,16 @@ SolverOptions read_solver(Reader& r, const json& spec) {
   o.max_steps = r.integer(j, ptr, "max_steps", 1, 100000000, false).value_or(o.max_steps);
   if (const auto jac = r.choice(j, ptr, "jacobian", {"analytic", "difference_quotient"}, std::string("analytic")))
     o.jacobian = *jac == "analytic" ? JacobianKind::Analytic : JacobianKind::DifferenceQuotient;
-  o.nonnegative = r.boolean(j, ptr, "nonnegative").value_or(true);
+  if (const auto pos = r.choice(j, ptr, "positivity", {"projection", "constraints", "none"}, std::string("projection")))
+    o.positivity = *pos == "projection" ? Positivity::Projection
+                   : *pos == "constraints" ? Positivity::Constraints
+                                           : Positivity::None;
+  if (const auto ls = r.choice(j, ptr, "linear_solver", {"auto", "sundials_dense", "eigen_lu", "structured"},
+                              std::string("auto")))
+    o.linear_solver = *ls == "eigen_lu"         ? LinearSolver::EigenLU
+                      : *ls == "sundials_dense" ? LinearSolver::SundialsDense
+                      : *ls == "structured"     ? LinearSolver::Structured
+                                                : LinearSolver::Auto;
   return o;
 }
 
