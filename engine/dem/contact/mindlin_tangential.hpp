@@ -9,21 +9,19 @@ inline double mindlin_tangential_stiffness(double G_star, double R_star, double 
   return 8.0 * G_star * std::sqrt(R_star * delta);
 }
 
-// Rotates the spring xi onto the tangent plane of normal n, keeping its length (as LAMMPS granular does).
+// Projects the spring xi onto the tangent plane of normal n (removes the component along n). Without a
+// rescale to the old length, as LIGGGHTS does: the length lost is second order in the rotation per step,
+// and a rescale costs a square root and a division per contact per step.
 inline void project_onto_tangent_plane(double xi[3], const double n[3]) {
-  const double len2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-  if (len2 == 0.0) return;
   const double dn = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
   for (int k = 0; k < 3; ++k) xi[k] -= dn * n[k];
-  const double p2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
-  if (p2 > 0.0) {
-    const double s = std::sqrt(len2 / p2);
-    for (int k = 0; k < 3; ++k) xi[k] *= s;
-  }
 }
 
-// F_t = -S_t xi - c_t v_t, capped at mu |F_n| (Coulomb). On sliding xi is rescaled so that the spring alone
-// carries the capped force minus damping: xi = -(F_t + c_t v_t) / S_t. Returns true when sliding.
+// F_t = -S_t xi - c_t v_t, capped at mu |F_n| (Coulomb). On sliding xi is rescaled to the cap: the spring
+// alone carries the sliding force, xi = -F_t / S_t (as MercuryDPM does). Folding the damping into xi instead
+// (xi = -(F_t + c_t v_t) / S_t, LAMMPS granular) makes the spring point backwards during fast sliding, so
+// the contact falls below the cap when F_n grows: the friction impulse then comes out 6% short of
+// mu (1 + e) m v_n in the rigid-body sliding test. Returns true when sliding.
 // xi must already include this step's increment v_t dt.
 inline bool mindlin_tangential_force(double S_t, double c_t, double mu, double f_n_abs, double xi[3],
                                      const double v_t[3], double f_t[3]) {
@@ -34,7 +32,7 @@ inline bool mindlin_tangential_force(double S_t, double c_t, double mu, double f
   const double scale = cap / std::sqrt(f2);
   for (int k = 0; k < 3; ++k) {
     f_t[k] *= scale;
-    xi[k] = S_t > 0.0 ? -(f_t[k] + c_t * v_t[k]) / S_t : 0.0;
+    xi[k] = S_t > 0.0 ? -f_t[k] / S_t : 0.0;
   }
   return true;
 }
