@@ -1,1 +1,22 @@
 # The job service (issue 5). Depends on engine/, never the other way.
+add_library(millkin_server STATIC
+  checksum.cpp
+  clock.cpp
+  sqlite_db.cpp
+  job_store.cpp
+  result_file.cpp
+  schema_validator.cpp
+  resource_limits.cpp
+  job_runner.cpp
+  local_executor.cpp
+  metrics.cpp
+  problem.cpp
+  http_api.cpp
+  server.cpp
+  server_main.cpp)
+target_include_directories(millkin_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(millkin_server PRIVATE MILLKIN_DEFAULT_API_DIR="${PROJECT_SOURCE_DIR}/api")
+target_link_libraries(millkin_server PUBLIC millkin_engine PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
+
+add_executable(millkin-server main.cpp)
+target_link_libraries(millkin-server PRIVATE millkin_server)

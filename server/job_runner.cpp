@@ -1,0 +1,109 @@
+#include "server/job_runner.hpp"
+
+#include <cmath>
+#include <mutex>
+
+#include "common/validation.hpp"
+#include "server/checksum.hpp"
+#include "server/result_file.hpp"
+
+namespace millkin::server {
+
+namespace {
+
+// Engines may report thousands of times; the store is written when the whole percent or the message
+// changes, at most every 100 ms for message-only changes.
+class ProgressThrottle {
+ public:
+  ProgressThrottle(JobStore& store, std::string id) : store_(store), id_(std::move(id)) {}
+  void operator()(double fraction, std::string_view message) {
+    const int percent = static_cast<int>(std::floor(std::clamp(fraction, 0.0, 1.0) * 100.0));
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard lock(mutex_);
+    const bool percent_moved = percent != last_percent_;
+    const bool message_moved = message != last_message_ && now - last_write_ > std::chrono::milliseconds(100);
+    if (!percent_moved && !message_moved) return;
+    last_percent_ = percent;
+    last_message_ = std::string(message);
+    last_write_ = now;
+    store_.set_progress(id_, percent, last_message_);
+  }
+
+ private:
+  JobStore& store_;
+  std::string id_;
+  std::mutex mutex_;  // an engine may report from several threads
+  int last_percent_ = -1;
+  std::string last_message_;
+  std::chrono::steady_clock::time_point last_write_{};
+};
+
+}  // namespace
+
+JobRunner::JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, std::filesystem::path data_dir,
+                     Metrics& metrics, std::chrono::seconds job_timeout)
+    : store_(store), registry_(registry), data_dir_(std::move(data_dir)), metrics_(metrics),
+      job_timeout_(job_timeout) {}
+
+std::string JobRunner::result_relative_path(const std::string& job_id) { return "results/" + job_id + ".h5"; }
+
+const ProcessInfo* JobRunner::find(const std::string& id) const {
+  for (const auto& p : registry_)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
+void JobRunner::run(const std::string& job_id, RunControl& control) {
+  if (!store_.start(job_id)) return;  // cancelled while queued
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto job = store_.get(job_id);
+  const ProcessInfo* process = job ? find(job->process) : nullptr;
+  if (!process) {
+    store_.finish_failed(job_id, "process '" + (job ? job->process : std::string("?")) +
+                                     "' is not available on this server");
+    metrics_.job_finished("failed", 0);
+    return;
+  }
+  auto throttle = std::make_shared<ProgressThrottle>(store_, job_id);
+  JobContext ctx([throttle](double f, std::string_view msg) { (*throttle)(f, msg); }, &control.cancel);
+  std::string end = "failed";
+  try {
+    const nlohmann::json spec = nlohmann::json::parse(job->spec);
+    ProcessResult result = process->run(spec, ctx);
+    const std::string relative = result_relative_path(job_id);
+    write_result_file(data_dir_ / relative, result,
+                      {job_id, job->process, job->engine_version, job->input_hash, job->spec});
+    const std::string checksum = file_checksum(data_dir_ / relative);
+    if (store_.finish_successful(job_id, result.summary.dump(), describe_arrays(result).dump(), relative, checksum))
+      end = "successful";
+    else {  // cancelled after the engine's last safe point: the user asked for no result
+      store_.finish_cancelled(job_id);
+      std::filesystem::remove(data_dir_ / relative);
+      end = "dismissed";
+    }
+  } catch (const Cancelled&) {
+    switch (control.reason.load()) {
+      case StopReason::kShutdown:
+        store_.requeue(job_id, "interrupted by a server shutdown; runs again at the next start");
+        end = "requeued";
+        break;
+      case StopReason::kTimeout:
+        store_.finish_failed(job_id, "stopped: exceeded the server's job time limit of " +
+                                         std::to_string(job_timeout_.count()) + " s");
+        break;
+      default:
+        store_.finish_cancelled(job_id);
+        end = "dismissed";
+    }
+  } catch (const ValidationError& e) {
+    store_.finish_failed(job_id, e.what());
+  } catch (const std::exception& e) {
+    store_.finish_failed(job_id, std::string("engine error: ") + e.what());
+  } catch (...) {
+    store_.finish_failed(job_id, "engine error: unknown exception");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (end != "requeued") metrics_.job_finished(end, seconds);
+}
+
+}  // namespace millkin::server

@@ -1,0 +1,35 @@
+#pragma once
+// Runs one accepted job from the store to its end state: engine run with progress and cancel, HDF5
+// result file, checksum, and the final status with its reason.
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "processes.hpp"
+#include "server/job_store.hpp"
+#include "server/metrics.hpp"
+#include "server/run_control.hpp"
+
+namespace millkin::server {
+
+class JobRunner {
+ public:
+  JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, std::filesystem::path data_dir,
+            Metrics& metrics, std::chrono::seconds job_timeout);
+  void run(const std::string& job_id, RunControl& control);
+  std::chrono::seconds job_timeout() const { return job_timeout_; }
+
+  // Where a job's result file lives, relative to the data directory.
+  static std::string result_relative_path(const std::string& job_id);
+
+ private:
+  const ProcessInfo* find(const std::string& id) const;
+  JobStore& store_;
+  const std::vector<ProcessInfo>& registry_;
+  std::filesystem::path data_dir_;
+  Metrics& metrics_;
+  std::chrono::seconds job_timeout_;
+};
+
+}  // namespace millkin::server

@@ -1,0 +1,302 @@
+#include "server/job_store.hpp"
+
+#include "server/clock.hpp"
+
+namespace millkin::server {
+
+bool status::is_known(const std::string& s) {
+  return s == kAccepted || s == kRunning || s == kSuccessful || s == kFailed || s == kDismissed;
+}
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS jobs (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT NOT NULL UNIQUE,
+  process TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('accepted','running','successful','failed','dismissed')),
+  progress INTEGER NOT NULL DEFAULT 0 CHECK (progress BETWEEN 0 AND 100),
+  message TEXT NOT NULL DEFAULT '',
+  spec TEXT NOT NULL,
+  input_hash TEXT NOT NULL,
+  engine_version TEXT NOT NULL,
+  created TEXT NOT NULL,
+  started TEXT,
+  finished TEXT,
+  updated TEXT NOT NULL,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  summary TEXT,
+  arrays TEXT,
+  result_path TEXT,
+  result_checksum TEXT,
+  reused_from TEXT
+);
+CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs (status, seq);
+CREATE INDEX IF NOT EXISTS jobs_by_input ON jobs (input_hash);
+CREATE TABLE IF NOT EXISTS idempotency_keys (
+  key TEXT PRIMARY KEY,
+  body_hash TEXT NOT NULL,
+  job_id TEXT,
+  created TEXT NOT NULL
+);
+)sql";
+
+constexpr const char* kColumns =
+    "seq, id, process, status, progress, message, spec, input_hash, engine_version, created, started, "
+    "finished, updated, attempts, summary, arrays, result_path, result_checksum, reused_from";
+
+JobRecord read_job(const Statement& s) {
+  JobRecord j;
+  j.seq = s.integer(0);
+  j.id = s.text(1);
+  j.process = s.text(2);
+  j.status = s.text(3);
+  j.progress = static_cast<int>(s.integer(4));
+  j.message = s.text(5);
+  j.spec = s.text(6);
+  j.input_hash = s.text(7);
+  j.engine_version = s.text(8);
+  j.created = s.text(9);
+  j.started = s.optional_text(10);
+  j.finished = s.optional_text(11);
+  j.updated = s.text(12);
+  j.attempts = static_cast<int>(s.integer(13));
+  j.summary = s.optional_text(14);
+  j.arrays = s.optional_text(15);
+  j.result_path = s.optional_text(16);
+  j.result_checksum = s.optional_text(17);
+  j.reused_from = s.optional_text(18);
+  return j;
+}
+
+}  // namespace
+
+JobStore::JobStore(const std::filesystem::path& db_file) : db_(db_file) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  db_.exec(kSchema);
+  tx.commit();
+}
+
+void JobStore::insert(const JobRecord& j) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto s = db_.prepare(
+      "INSERT INTO jobs (id, process, status, progress, message, spec, input_hash, engine_version, created, "
+      "started, finished, updated, attempts, summary, arrays, result_path, result_checksum, reused_from) "
+      "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  s.bind(1, j.id).bind(2, j.process).bind(3, j.status).bind(4, std::int64_t{j.progress}).bind(5, j.message);
+  s.bind(6, j.spec).bind(7, j.input_hash).bind(8, j.engine_version).bind(9, j.created).bind(10, j.started);
+  s.bind(11, j.finished).bind(12, j.updated).bind(13, std::int64_t{j.attempts}).bind(14, j.summary);
+  s.bind(15, j.arrays).bind(16, j.result_path).bind(17, j.result_checksum).bind(18, j.reused_from);
+  s.run();
+  tx.commit();
+}
+
+std::optional<JobRecord> JobStore::get(const std::string& id) {
+  std::lock_guard lock(db_.mutex());
+  auto s = db_.prepare(std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
+std::vector<JobRecord> JobStore::list(const JobFilter& f) {
+  std::lock_guard lock(db_.mutex());
+  auto s = db_.prepare(std::string("SELECT ") + kColumns +
+                       " FROM jobs WHERE seq > ?1 AND (?2 IS NULL OR status = ?2) AND (?3 IS NULL OR process = ?3)"
+                       " ORDER BY seq LIMIT ?4");
+  s.bind(1, f.after_seq).bind(2, f.status).bind(3, f.process).bind(4, std::int64_t{f.limit});
+  std::vector<JobRecord> out;
+  while (s.step()) out.push_back(read_job(s));
+  return out;
+}
+
+std::map<std::string, long> JobStore::count_by_status() {
+  std::lock_guard lock(db_.mutex());
+  auto s = db_.prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  std::map<std::string, long> out;
+  while (s.step()) out[s.text(0)] = static_cast<long>(s.integer(1));
+  return out;
+}
+
+bool JobStore::start(const std::string& id) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  const std::string now = now_rfc3339();
+  auto s = db_.prepare(
+      "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, attempts = attempts + 1 "
+      "WHERE id = ?2 AND status = 'accepted'");
+  s.bind(1, now).bind(2, id).run();
+  const bool started = db_.changes() == 1;
+  tx.commit();
+  return started;
+}
+
+void JobStore::set_progress(const std::string& id, int percent, const std::string& message) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto s = db_.prepare(
+      "UPDATE jobs SET progress = ?1, message = ?2, updated = ?3 WHERE id = ?4 AND status = 'running'");
+  s.bind(1, std::int64_t{percent}).bind(2, message).bind(3, now_rfc3339()).bind(4, id).run();
+  tx.commit();
+}
+
+bool JobStore::finish_successful(const std::string& id, const std::string& summary, const std::string& arrays,
+                                 const std::string& result_path, const std::string& checksum) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  const std::string now = now_rfc3339();
+  auto s = db_.prepare(
+      "UPDATE jobs SET status = 'successful', progress = 100, message = 'done', finished = ?1, updated = ?1, "
+      "summary = ?2, arrays = ?3, result_path = ?4, result_checksum = ?5 WHERE id = ?6 AND status = 'running'");
+  s.bind(1, now).bind(2, summary).bind(3, arrays).bind(4, result_path).bind(5, checksum).bind(6, id).run();
+  const bool done = db_.changes() == 1;
+  tx.commit();
+  return done;
+}
+
+bool JobStore::finish_failed(const std::string& id, const std::string& reason) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  const std::string now = now_rfc3339();
+  auto s = db_.prepare(
+      "UPDATE jobs SET status = 'failed', message = ?1, finished = ?2, updated = ?2 "
+      "WHERE id = ?3 AND status IN ('accepted', 'running')");
+  s.bind(1, reason).bind(2, now).bind(3, id).run();
+  const bool done = db_.changes() == 1;
+  tx.commit();
+  return done;
+}
+
+void JobStore::finish_cancelled(const std::string& id) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  const std::string now = now_rfc3339();
+  auto s = db_.prepare(
+      "UPDATE jobs SET message = 'cancelled while running', finished = ?1, updated = ?1 "
+      "WHERE id = ?2 AND status = 'dismissed' AND finished IS NULL");
+  s.bind(1, now).bind(2, id).run();
+  tx.commit();
+}
+
+void JobStore::requeue(const std::string& id, const std::string& message) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto s = db_.prepare(
+      "UPDATE jobs SET status = 'accepted', progress = 0, message = ?1, started = NULL, updated = ?2 "
+      "WHERE id = ?3 AND status = 'running'");
+  s.bind(1, message).bind(2, now_rfc3339()).bind(3, id).run();
+  tx.commit();
+}
+
+std::optional<std::string> JobStore::dismiss(const std::string& id) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto q = db_.prepare("SELECT status FROM jobs WHERE id = ?");
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  const std::string was = q.text(0);
+  const std::string now = now_rfc3339();
+  std::string message;
+  std::optional<std::string> finished = now;
+  if (was == status::kAccepted) {
+    message = "cancelled before it started";
+  } else if (was == status::kRunning) {
+    message = "cancel requested; the engine stops at its next safe point";
+    finished.reset();  // set by the worker once the engine has stopped
+  } else if (was == status::kSuccessful || was == status::kFailed) {
+    message = "dismissed by request (was " + was + ")";
+  } else {
+    return was;  // already dismissed: nothing changes
+  }
+  auto u = db_.prepare(
+      "UPDATE jobs SET status = 'dismissed', message = ?1, finished = COALESCE(finished, ?2), updated = ?3 "
+      "WHERE id = ?4");
+  u.bind(1, message).bind(2, finished).bind(3, now).bind(4, id).run();
+  tx.commit();
+  return was;
+}
+
+std::optional<JobRecord> JobStore::find_reusable(const std::string& input_hash, const std::string& spec,
+                                                 const std::string& engine_version) {
+  std::lock_guard lock(db_.mutex());
+  // The hash narrows the search; comparing the spec text itself rules out a hash collision.
+  auto s = db_.prepare(std::string("SELECT ") + kColumns +
+                       " FROM jobs WHERE input_hash = ?1 AND spec = ?2 AND engine_version = ?3 AND "
+                       "status = 'successful' AND result_path IS NOT NULL ORDER BY seq LIMIT 1");
+  s.bind(1, input_hash).bind(2, spec).bind(3, engine_version);
+  if (!s.step()) return std::nullopt;
+  return read_job(s);
+}
+
+RecoveryReport JobStore::recover(int max_attempts) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  RecoveryReport report;
+  const std::string now = now_rfc3339();
+  {
+    auto s = db_.prepare("SELECT id, attempts FROM jobs WHERE status = 'running' ORDER BY seq");
+    std::vector<std::pair<std::string, int>> running;
+    while (s.step()) running.emplace_back(s.text(0), static_cast<int>(s.integer(1)));
+    for (const auto& [id, attempts] : running) {
+      const bool again = attempts < max_attempts;
+      const std::string message =
+          again ? "the server stopped while this job was running (attempt " + std::to_string(attempts) +
+                      "); queued to run again"
+                : "the server stopped while this job was running, " + std::to_string(attempts) +
+                      " attempt(s) of " + std::to_string(max_attempts) + " used; not retried";
+      auto u = db_.prepare(
+          again ? "UPDATE jobs SET status = 'accepted', progress = 0, started = NULL, message = ?1, updated = ?2 "
+                  "WHERE id = ?3"
+                : "UPDATE jobs SET status = 'failed', message = ?1, finished = ?2, updated = ?2 WHERE id = ?3");
+      u.bind(1, message).bind(2, now).bind(3, id).run();
+      (again ? report.requeued : report.failed).push_back(id);
+    }
+  }
+  // Keys claimed by a request the crash interrupted never got a job: free them.
+  db_.exec("DELETE FROM idempotency_keys WHERE job_id IS NULL");
+  // A job whose running task was cancelled but never acknowledged gets its finish time now.
+  auto c = db_.prepare("UPDATE jobs SET finished = ?1, updated = ?1 WHERE status = 'dismissed' AND finished IS NULL");
+  c.bind(1, now).run();
+  auto q = db_.prepare("SELECT id FROM jobs WHERE status = 'accepted' ORDER BY seq");
+  while (q.step()) report.queued.push_back(q.text(0));
+  tx.commit();
+  return report;
+}
+
+KeyClaim JobStore::claim_key(const std::string& key, const std::string& body_hash) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto q = db_.prepare("SELECT body_hash, job_id FROM idempotency_keys WHERE key = ?");
+  q.bind(1, key);
+  if (q.step()) {
+    if (q.text(0) != body_hash) return {KeyOutcome::kDifferentBody, {}};
+    const auto job = q.optional_text(1);
+    if (!job) return {KeyOutcome::kInProgress, {}};
+    return {KeyOutcome::kReplay, *job};
+  }
+  auto i = db_.prepare("INSERT INTO idempotency_keys (key, body_hash, job_id, created) VALUES (?, ?, NULL, ?)");
+  i.bind(1, key).bind(2, body_hash).bind(3, now_rfc3339()).run();
+  tx.commit();
+  return {KeyOutcome::kClaimed, {}};
+}
+
+void JobStore::bind_key(const std::string& key, const std::string& job_id) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto s = db_.prepare("UPDATE idempotency_keys SET job_id = ? WHERE key = ?");
+  s.bind(1, job_id).bind(2, key).run();
+  tx.commit();
+}
+
+void JobStore::release_key(const std::string& key) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  auto s = db_.prepare("DELETE FROM idempotency_keys WHERE key = ? AND job_id IS NULL");
+  s.bind(1, key).run();
+  tx.commit();
+}
+
+}  // namespace millkin::server

@@ -1,0 +1,73 @@
+#pragma once
+// The persistent queue and job table in SQLite. Every state change is one short write transaction, and
+// each change names the state it expects (WHERE status = ...), so concurrent workers, cancels and
+// recovery cannot overwrite one another.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/job_record.hpp"
+#include "server/sqlite_db.hpp"
+
+namespace millkin::server {
+
+struct JobFilter {
+  std::optional<std::string> status;
+  std::optional<std::string> process;
+  std::int64_t after_seq = 0;  // cursor: only jobs with seq > after_seq
+  int limit = 100;
+};
+
+struct RecoveryReport {
+  std::vector<std::string> requeued;  // were running when the server died; will run again
+  std::vector<std::string> failed;    // were running and out of attempts
+  std::vector<std::string> queued;    // every job now accepted, oldest first
+};
+
+enum class KeyOutcome { kClaimed, kReplay, kDifferentBody, kInProgress };
+struct KeyClaim {
+  KeyOutcome outcome;
+  std::string job_id;  // for kReplay
+};
+
+class JobStore {
+ public:
+  explicit JobStore(const std::filesystem::path& db_file);
+
+  void insert(const JobRecord& job);
+  std::optional<JobRecord> get(const std::string& id);
+  std::vector<JobRecord> list(const JobFilter& filter);
+  std::map<std::string, long> count_by_status();
+
+  // accepted -> running; false when the job is no longer accepted (dismissed while queued).
+  bool start(const std::string& id);
+  void set_progress(const std::string& id, int percent, const std::string& message);
+  bool finish_successful(const std::string& id, const std::string& summary, const std::string& arrays,
+                         const std::string& result_path, const std::string& checksum);
+  bool finish_failed(const std::string& id, const std::string& reason);
+  // A running job the user cancelled has stopped: record when.
+  void finish_cancelled(const std::string& id);
+  // running -> accepted (the server is shutting down and will run it at the next start).
+  void requeue(const std::string& id, const std::string& message);
+  // Cancels (accepted/running) or dismisses (finished) a job; returns the status it had, or nullopt if
+  // there is no such job.
+  std::optional<std::string> dismiss(const std::string& id);
+
+  std::optional<JobRecord> find_reusable(const std::string& input_hash, const std::string& spec,
+                                         const std::string& engine_version);
+
+  // At start-up, before any worker runs: jobs left running by a dead server run again (up to
+  // max_attempts starts in all) or fail with the reason.
+  RecoveryReport recover(int max_attempts);
+
+  KeyClaim claim_key(const std::string& key, const std::string& body_hash);
+  void bind_key(const std::string& key, const std::string& job_id);
+  void release_key(const std::string& key);
+
+ private:
+  Database db_;
+};
+
+}  // namespace millkin::server

@@ -1,0 +1,118 @@
+#include "server/server.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include <httplib.h>
+
+#include "server/http_api.hpp"
+#include "server/job_runner.hpp"
+#include "server/job_store.hpp"
+#include "server/local_executor.hpp"
+#include "server/metrics.hpp"
+#include "server/schema_validator.hpp"
+
+#ifndef MILLKIN_DEFAULT_API_DIR
+#define MILLKIN_DEFAULT_API_DIR "api"
+#endif
+
+namespace millkin::server {
+
+namespace {
+
+// One server per data directory: recovery re-queues "running" jobs, which is only right when no other
+// live server is running them. The lock dies with the process, SIGKILL included.
+int lock_data_dir(const std::filesystem::path& dir) {
+  const auto file = dir / "server.lock";
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + file.string());
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw std::runtime_error("another millkin-server is using the data directory " + dir.string());
+  }
+  return fd;
+}
+
+}  // namespace
+
+Server::Server(ServerConfig config, const std::vector<ProcessInfo>& registry)
+    : config_(std::move(config)), registry_(registry) {
+  if (config_.api_dir.empty()) config_.api_dir = MILLKIN_DEFAULT_API_DIR;
+  if (config_.schema_dir.empty()) config_.schema_dir = config_.api_dir / "schemas";
+  if (config_.workers == 0) config_.workers = std::max(1u, std::thread::hardware_concurrency());
+  std::filesystem::create_directories(config_.data_dir / "results");
+  config_.data_dir = std::filesystem::canonical(config_.data_dir);
+  lock_fd_ = lock_data_dir(config_.data_dir);
+
+  try {
+    metrics_ = std::make_unique<Metrics>();
+    store_ = std::make_unique<JobStore>(config_.data_dir / "jobs.sqlite");
+    const RecoveryReport report = store_->recover(config_.max_attempts);
+    recovered_queue_ = report.queued;
+    recovery_summary_ = std::to_string(report.requeued.size()) + " interrupted job(s) queued again, " +
+                        std::to_string(report.failed.size()) + " failed (out of attempts), " +
+                        std::to_string(report.queued.size()) + " waiting";
+
+    schemas_ = std::make_unique<std::map<std::string, SchemaValidator>>();
+    for (const auto& p : registry_) {
+      const auto file = config_.schema_dir / p.schema_file;
+      if (std::filesystem::exists(file))
+        schemas_->emplace(p.id, SchemaValidator::from_file(file));
+      else
+        std::cerr << "millkin-server: warning: no input schema " << file << " for process '" << p.id
+                  << "'; its specs are checked by the engine only\n";
+    }
+    runner_ = std::make_unique<JobRunner>(*store_, registry_, config_.data_dir, *metrics_, config_.job_timeout);
+  } catch (...) {
+    ::close(lock_fd_);
+    throw;
+  }
+}
+
+Server::~Server() {
+  stop();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+int Server::start() {
+  executor_ = std::make_unique<LocalExecutor>(*runner_, config_.workers, config_.queue_limit);
+  for (const auto& id : recovered_queue_) executor_->resume(id);
+  api_ = std::make_unique<HttpApi>(config_, registry_, *schemas_, *store_, *executor_, *metrics_);
+  http_ = std::make_unique<httplib::Server>();
+  const std::size_t threads = config_.http_threads;
+  http_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  http_->set_read_timeout(config_.io_timeout.count(), 0);
+  http_->set_write_timeout(config_.io_timeout.count(), 0);
+  http_->set_keep_alive_timeout(5);
+  http_->set_keep_alive_max_count(1000);
+  http_->set_payload_max_length(config_.max_body_bytes);
+  api_->install(*http_);
+
+  port_ = config_.port == 0 ? http_->bind_to_any_port(config_.host) : config_.port;
+  if (config_.port != 0 && !http_->bind_to_port(config_.host, config_.port)) port_ = -1;
+  if (port_ < 0) {
+    executor_->stop();
+    throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
+  }
+  listener_ = std::thread([this] { http_->listen_after_bind(); });
+  // The socket already accepts connections (they wait in the backlog); wait until the accept loop runs
+  // so that stop() can always end it.
+  while (!http_->is_running()) std::this_thread::yield();
+  return port_;
+}
+
+void Server::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  if (http_) http_->stop();
+  if (listener_.joinable()) listener_.join();
+  if (executor_) executor_->stop();
+}
+
+}  // namespace millkin::server

@@ -1,0 +1,31 @@
+#pragma once
+// Everything the server is started with; filled from the command line by server_main().
+#include <cstddef>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "server/resource_limits.hpp"
+
+namespace millkin::server {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";  // loopback unless told otherwise
+  int port = 8080;                 // 0: any free port
+  std::filesystem::path data_dir = "data";
+  std::filesystem::path api_dir;     // holds openapi.yaml; empty: the source tree's api/
+  std::filesystem::path schema_dir;  // holds the processes' input schemas; empty: api_dir/schemas
+  std::size_t workers = 0;           // 0: one per core
+  std::size_t queue_limit = 1000;    // jobs waiting for a worker; beyond it 503
+  std::string token;                 // non-empty: POST and DELETE need "Authorization: Bearer <token>"
+  std::size_t max_body_bytes = 1 << 20;
+  std::size_t http_threads = 16;
+  std::chrono::seconds io_timeout{10};
+  std::chrono::seconds job_timeout{0};  // 0: no limit
+  int max_attempts = 2;                 // starts of one job across server crashes
+  int retry_after_s = 5;                // advice on a 503
+  std::vector<ResourceLimit> limits;
+};
+
+}  // namespace millkin::server

@@ -1,0 +1,71 @@
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/version.hpp"
+#include "server/server.hpp"
+
+namespace millkin::server {
+
+int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry) {
+  ServerConfig c;
+  CLI::App app{"millkin-server: the millkin job service (OGC API - Processes style)"};
+  app.set_version_flag("--version", kEngineVersion);
+  app.add_option("--host", c.host, "address to bind; 127.0.0.1 unless you mean to expose it")->capture_default_str();
+  app.add_option("--port", c.port, "TCP port; 0 picks a free one")->check(CLI::Range(0, 65535))->capture_default_str();
+  std::string data_dir = c.data_dir.string(), api_dir, schema_dir;
+  app.add_option("--data-dir", data_dir, "job store (SQLite) and result files (HDF5)")->capture_default_str();
+  app.add_option("--api-dir", api_dir, "folder with openapi.yaml (default: the source tree's api/)");
+  app.add_option("--schema-dir", schema_dir, "folder with the processes' input schemas (default: API dir/schemas)");
+  app.add_option("--workers", c.workers, "jobs run at once (default: one per core)")->check(CLI::Range(0, 1024));
+  app.add_option("--queue-limit", c.queue_limit, "jobs that may wait; more get 503")->check(CLI::Range(1, 10000000))->capture_default_str();
+  app.add_option("--token", c.token, "bearer token that POST and DELETE need (or env MILLKIN_TOKEN)")->envname("MILLKIN_TOKEN");
+  app.add_option("--max-body-bytes", c.max_body_bytes, "largest request body; larger gets 413")->check(CLI::Range(64, 1 << 30))->capture_default_str();
+  app.add_option("--http-threads", c.http_threads, "HTTP connection threads")->check(CLI::Range(1, 4096))->capture_default_str();
+  long io_timeout = c.io_timeout.count(), job_timeout = 0;
+  app.add_option("--io-timeout", io_timeout, "socket read/write timeout, s")->check(CLI::Range(1, 3600))->capture_default_str();
+  app.add_option("--job-timeout", job_timeout, "stop a job running longer than this many s (0: never)")->check(CLI::Range(0L, 30L * 86400L))->capture_default_str();
+  app.add_option("--max-attempts", c.max_attempts, "starts of one job across server crashes before it fails")->check(CLI::Range(1, 100))->capture_default_str();
+  std::vector<std::string> limits;
+  app.add_option("--limit", limits, "resource limit PROCESS:/JSON/POINTER=MAX (repeatable), e.g. dem-impact:/bed/particles=20000");
+  CLI11_PARSE(app, argc, argv);
+  c.data_dir = data_dir;
+  c.api_dir = api_dir;
+  c.schema_dir = schema_dir;
+  c.io_timeout = std::chrono::seconds(io_timeout);
+  c.job_timeout = std::chrono::seconds(job_timeout);
+  try {
+    for (const auto& l : limits) c.limits.push_back(parse_resource_limit(l));
+  } catch (const std::exception& e) {
+    std::cerr << "millkin-server: " << e.what() << "\n";
+    return 2;
+  }
+
+  // Signals are taken by sigwait below, so every thread started from here on has them blocked.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  try {
+    Server server(c, registry);
+    const int port = server.start();
+    std::cout << "millkin-server " << kEngineVersion << " listening on http://" << c.host << ":" << port
+              << " (data " << server.config().data_dir.string() << ", " << server.config().workers
+              << " workers; recovery: " << server.recovery_summary() << ")" << std::endl;
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cout << "millkin-server: stopping (signal " << sig << ")" << std::endl;
+    server.stop();
+  } catch (const std::exception& e) {
+    std::cerr << "millkin-server: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace millkin::server
