@@ -22,3 +22,25 @@ target_link_libraries(test_server_api PRIVATE millkin_server_testing GTest::gtes
 target_compile_definitions(test_server_api PRIVATE ${server_test_definitions})
 add_dependencies(test_server_api millkin-test-server)
 gtest_discover_tests(test_server_api PROPERTIES LABELS integration)
+
+# Contract test (tests/contract): every response of the real server validated against api/openapi.yaml
+# with ajv. `npm ci` (from the committed package-lock.json) runs as a ctest fixture in the build tree.
+find_program(MILLKIN_NODE node)
+find_program(MILLKIN_NPM npm)
+set(contract_dir ${PROJECT_BINARY_DIR}/tests/contract)
+if(MILLKIN_NODE AND MILLKIN_NPM)
+  foreach(f package.json package-lock.json contract.mjs)
+    configure_file(${PROJECT_SOURCE_DIR}/tests/contract/${f} ${contract_dir}/${f} COPYONLY)
+  endforeach()
+  add_test(NAME contract_npm_ci COMMAND ${MILLKIN_NPM} ci --no-audit --no-fund --loglevel=error
+           WORKING_DIRECTORY ${contract_dir})
+  set_tests_properties(contract_npm_ci PROPERTIES FIXTURES_SETUP contract_node_modules LABELS integration)
+  add_test(NAME contract_openapi
+           COMMAND ${MILLKIN_NODE} contract.mjs $<TARGET_FILE:millkin-test-server> ${PROJECT_SOURCE_DIR}/api
+                   ${CMAKE_CURRENT_SOURCE_DIR}/schemas
+           WORKING_DIRECTORY ${contract_dir})
+  set_tests_properties(contract_openapi PROPERTIES FIXTURES_REQUIRED contract_node_modules LABELS integration)
+else()
+  add_test(NAME contract_openapi COMMAND sh -c "echo 'contract test skipped: node and npm are not installed'; exit 77")
+  set_tests_properties(contract_openapi PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
+endif()
