@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -92,6 +93,12 @@ int Server::start() {
   http_->set_keep_alive_timeout(5);
   http_->set_keep_alive_max_count(1000);
   http_->set_payload_max_length(config_.max_body_bytes);
+  // httplib's default adds SO_REUSEPORT, which would let a second server share the port and split the
+  // requests between two job stores; a busy port must fail instead.
+  http_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   api_->install(*http_);
 
   port_ = config_.port == 0 ? http_->bind_to_any_port(config_.host) : config_.port;

@@ -92,7 +92,7 @@ TEST(JobStore, IdempotencyKeys) {
 TEST(JobStore, ListFiltersAndPagesInInsertionOrder) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
-  for (int i = 0; i < 5; ++i) s.insert(job("j" + std::to_string(i), i % 2 ? "steps" : "echo"));
+  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s.insert(job(id, id[1] % 2 ? "steps" : "echo"));
   const auto echo = s.list({std::nullopt, "echo", 0, 10});
   ASSERT_EQ(echo.size(), 3u);
   EXPECT_EQ(echo[1].id, "j2");
