@@ -216,13 +216,22 @@ paths:
     get:
       tags: [jobs]
       operationId: getResult
-      summary: JSON results of a successful job
+      summary: JSON results of a successful job (or, with f=text, the process's readable report)
+      parameters:
+        - name: f
+          in: query
+          required: false
+          schema: {type: string, enum: [json, text], default: json}
       responses:
         '200':
           description: Summary and the list of arrays in the HDF5 file
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Results'}
+            text/plain:
+              schema: {type: string}
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
         '410':

@@ -54,6 +54,12 @@ nlohmann::json ApiClient::get_json(const std::string& path) {
   return nlohmann::json::parse(r->body);
 }
 
+std::string ApiClient::get_text(const std::string& path) {
+  auto r = http_.Get(path.c_str());
+  if (!r || r->status != 200) fail(r, "GET " + path);
+  return r->body;
+}
+
 nlohmann::json ApiClient::submit(const std::string& process, const std::string& body, const std::string& key,
                                  bool allow_reuse) {
   httplib::Headers h = auth();

@@ -25,6 +25,7 @@ class ApiClient {
   ApiClient(std::string server_url, std::string token);
 
   nlohmann::json get_json(const std::string& path);
+  std::string get_text(const std::string& path);
   nlohmann::json submit(const std::string& process, const std::string& body, const std::string& idempotency_key,
                         bool allow_reuse);
   nlohmann::json cancel(const std::string& job_id);

@@ -82,13 +82,17 @@ int end_state_code(const nlohmann::json& j) {
 }
 
 void print_results(ApiClient& api, const std::string& id, const std::string& format, const std::string& output) {
-  const nlohmann::json r = api.get_json("/jobs/" + id + "/results");
   std::ofstream file;
   if (!output.empty()) {
     file.open(output);
     if (!file) throw ClientError(kLocalFile, "cannot write " + output);
   }
   std::ostream& out = output.empty() ? std::cout : file;
+  if (format == "text") {
+    out << api.get_text("/jobs/" + id + "/results?f=text");
+    return;
+  }
+  const nlohmann::json r = api.get_json("/jobs/" + id + "/results");
   if (format == "csv") write_flat_csv(out, r.at("summary"));
   else out << r.dump(2) << "\n";
 }
@@ -116,7 +120,7 @@ int run(int argc, char** argv) {
   submit->add_option("--idempotency-key", key, "retrying with the same key never creates a second job");
   submit->add_flag("--no-reuse", no_reuse, "run even if an identical spec has stored results");
   submit->add_flag("--wait", wait_after, "wait for the job and print its results");
-  submit->add_option("--format", format, "with --wait: json or csv")->check(CLI::IsMember({"json", "csv"}));
+  submit->add_option("--format", format, "with --wait: json, csv or text")->check(CLI::IsMember({"json", "csv", "text"}));
   submit->add_flag("--quiet", quiet, "no progress output");
 
   std::string status_filter, process_filter;
@@ -141,8 +145,9 @@ int run(int argc, char** argv) {
 
   auto* results = app.add_subcommand("results", "print a successful job's results");
   results->add_option("job", job, "job id")->required();
-  results->add_option("--format", format, "json (the results document) or csv (pointer,value rows of the summary)")
-      ->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+  results->add_option("--format", format,
+                       "json (the results document), csv (pointer,value rows of the summary) or text (the process's report)")
+      ->check(CLI::IsMember({"json", "csv", "text"}))->capture_default_str();
   results->add_option("-o,--output", output, "write to this file instead of stdout");
 
   auto* download = app.add_subcommand("download", "download a job's result arrays as HDF5");

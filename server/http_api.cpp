@@ -454,6 +454,16 @@ JobRecord HttpApi::finished_job_or_problem(const std::string& id) {
 
 HttpApi::Reply HttpApi::job_results(const httplib::Request& req) {
   const JobRecord j = finished_job_or_problem(req.matches[1]);
+  const std::string format = query(req, "f").value_or("json");
+  if (format != "json" && format != "text")
+    throw HttpError(400, problem::kInvalidParameter, "Invalid query parameter", "f must be json or text, got '" + format + "'",
+                    {{"/query/f", "must be json or text"}});
+  if (format == "text") {  // the process's own readable table, as millkin-run prints it
+    Reply r;
+    r.body = process_or_404(j.process).text_report(ProcessResult{nlohmann::json::parse(j.summary.value_or("{}")), {}});
+    r.content_type = "text/plain; charset=utf-8";
+    return r;
+  }
   nlohmann::json body = {{"jobID", j.id},
                          {"processID", j.process},
                          {"engineVersion", j.engine_version},

@@ -131,6 +131,9 @@ try {
   expectStatus(await call('GET', `/jobs/${id}`), 200, 'status');
   const results = expectStatus(await call('GET', `/jobs/${id}/results`), 200, 'results');
   if (results.json?.summary?.sum !== 12) fail('results: summary.sum should be 12');
+  const report = expectStatus(await call('GET', `/jobs/${id}/results?f=text`), 200, 'text report');
+  if (!report.text.includes('"sum": 12')) fail('text report: the echo report should show the sum');
+  expectStatus(await call('GET', `/jobs/${id}/results?f=xml`), 400, 'bad format');
   const file = expectStatus(await call('GET', `/jobs/${id}/results.h5`), 200, 'download');
   if (file.bytes < 100) fail('download: HDF5 file too small');
   expectStatus(await call('POST', '/processes/echo/execution?reuse=true', { body: spec, token: true }), 201, 'reuse');

@@ -68,6 +68,12 @@ TEST_F(Api, RunsAJobToItsResultsAndHdf5File) {
   EXPECT_DOUBLE_EQ(results.at("summary").at("sum").get<double>(), 3.5);
   EXPECT_EQ(results.at("arrays").at(1).at("shape"), json::array({3, 2}));
 
+  auto text = c.Get(("/jobs/" + id + "/results?f=text").c_str());
+  ASSERT_EQ(text->status, 200);
+  EXPECT_EQ(text->body, json::parse(text->body).dump(2) + "\n");  // the echo process's report is its summary
+  EXPECT_EQ(json::parse(text->body).at("sum"), 3.5);
+  problem_of(c.Get(("/jobs/" + id + "/results?f=xml").c_str()), 400);
+
   auto h5 = c.Get(("/jobs/" + id + "/results.h5").c_str());
   ASSERT_TRUE(h5);
   ASSERT_EQ(h5->status, 200);
@@ -384,9 +390,14 @@ TEST_F(Api, HealthMetricsAndOpenApiAreServed) {
   EXPECT_EQ(o->body.rfind("openapi: 3.0", 0), 0u);
 }
 
-TEST_F(Api, SecondServerOnTheSameDataDirectoryIsRefused) {
+TEST_F(Api, SecondServerOnTheSameDataDirectoryOrPortIsRefused) {
   start();
   EXPECT_THROW(Server(test_config(dir.path()), test_processes()), std::runtime_error);
+  TempDir other;
+  auto cfg = test_config(other.path());
+  cfg.port = server->port();
+  Server second(cfg, test_processes());
+  EXPECT_THROW(second.start(), std::runtime_error);  // no silent port sharing between two job stores
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Service benchmark on loopback: submissions/s and status-query latency (p50/p99) under wrk, with the
+# landing page (no job store access) as the HTTP-only peer measured in the same run; then 1,000
+# concurrent submissions, all accounted for. Uses the real server binary over the test processes
+# ("echo" jobs take microseconds, so this measures the service, not an engine).
+#   bash bench/server/run.sh [BUILD_DIR] [SECONDS]      (needs wrk and python3)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+secs=${2:-5}
+bin=$build/tests/server/millkin-test-server
+[[ -x $bin ]] || cmake --build "$build" --target millkin-test-server >/dev/null
+out=bench/out/server
+rm -rf "$out" && mkdir -p "$out"
+servers=()
+trap 'for p in "${servers[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null || true; done' EXIT
+start_server() {  # data dir name; sets $port and $url
+  port=$((20000 + RANDOM % 20000))
+  "$bin" --port "$port" --data-dir "$out/$1" --schema-dir tests/server/schemas --workers 2 \
+    --queue-limit 1000000 --http-threads 64 >"$out/$1.log" 2>&1 &
+  servers+=($!)
+  for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/health" >/dev/null && break; sleep 0.05; done
+  url=http://127.0.0.1:$port
+}
+start_server load
+
+cat bench/server/report.lua >"$out/get.lua"
+cat bench/server/submit.lua bench/server/report.lua >"$out/submit.lua"
+job=$(curl -sf -H 'Content-Type: application/json' -d '{"values": [1]}' "$url/processes/echo/execution" |
+  python3 -c 'import json,sys; print(json.load(sys.stdin)["jobID"])')
+
+run() {  # name, wrk args...
+  local name=$1; shift
+  local line
+  line=$(wrk "$@" | grep '^RESULT')
+  echo "$name $line"
+}
+echo "# $(date -u +%FT%TZ) $(nproc) cores, wrk -t2 -c32 -d${secs}s, server: 2 workers, 64 HTTP threads"
+run "landing  GET /            " -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/"
+run "status   GET /jobs/{id}   " -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
+run "submit   POST execution   " -t2 -c32 -d"${secs}s" -s "$out/submit.lua" "$url/"
+start_server burst  # a fresh store, so the count covers exactly the burst
+python3 bench/server/burst.py "$port" 1000

@@ -1,0 +1,71 @@
+// The real engine processes through the real server: a small PBM and a tiny DEM impact submitted over
+// HTTP must give exactly what the same process gives when run directly (the service adds nothing and
+// loses nothing), and the HDF5 download must hold the engine's arrays bit for bit.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <fstream>
+
+#include "harness.hpp"
+#include "processes.hpp"
+
+namespace millkin::server::testing {
+namespace {
+
+using nlohmann::json;
+
+json read_example(const std::string& name) {
+  std::ifstream in(std::string(MILLKIN_EXAMPLES_DIR) + "/" + name);
+  if (!in) throw std::runtime_error("missing example " + name);
+  return json::parse(in);
+}
+
+std::vector<double> read_dataset(const std::filesystem::path& file, const std::string& name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + file.string());
+  const hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (d < 0) {
+    H5Fclose(f);
+    throw std::runtime_error("no dataset " + name);
+  }
+  const hid_t space = H5Dget_space(d);
+  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
+}
+
+void expect_service_matches_engine(const std::string& process, const std::string& example) {
+  TempDir dir;
+  auto cfg = test_config(dir.path());
+  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+  InProcessServer server(cfg, millkin::processes());
+  auto c = server.client();
+  const json spec = read_example(example);
+  const json job = post_job(c, process, spec);
+  const json end = wait_job(c, job.at("jobID"), is_finished, std::chrono::minutes(5));
+  ASSERT_EQ(end.at("status"), "successful") << end.dump();
+  const std::string id = end.at("jobID");
+  const json results = body_of(c.Get(("/jobs/" + id + "/results").c_str()));
+
+  const ProcessResult direct = find_process(process)->run(spec, JobContext());
+  EXPECT_EQ(results.at("summary"), json::parse(direct.summary.dump()));
+  ASSERT_EQ(results.at("arrays").size(), direct.arrays.size());
+
+  auto h5 = c.Get(("/jobs/" + id + "/results.h5").c_str());
+  ASSERT_EQ(h5->status, 200);
+  const auto file = dir.path() / "download.h5";
+  std::ofstream(file, std::ios::binary) << h5->body;
+  for (const auto& a : direct.arrays) EXPECT_EQ(read_dataset(file, a.name), a.values) << a.name;
+}
+
+TEST(EngineJobs, SmallPbmThroughTheServiceMatchesTheEngine) { expect_service_matches_engine("pbm", "pbm-linear.json"); }
+
+TEST(EngineJobs, TinyDemImpactThroughTheServiceMatchesTheEngine) {
+  expect_service_matches_engine("dem-impact", "dem-impact-small.json");
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
