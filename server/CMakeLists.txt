@@ -16,7 +16,9 @@ add_library(millkin_server STATIC
   server_main.cpp)
 target_include_directories(millkin_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(millkin_server PRIVATE MILLKIN_DEFAULT_API_DIR="${PROJECT_SOURCE_DIR}/api")
-target_link_libraries(millkin_server PUBLIC millkin_engine PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
+# The server takes the process registry as a parameter, so the library needs only the engine's shared
+# types (millkin_common, processes.hpp); the executable brings the real engine.
+target_link_libraries(millkin_server PUBLIC millkin_common PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
 
 add_executable(millkin-server main.cpp)
-target_link_libraries(millkin-server PRIVATE millkin_server)
+target_link_libraries(millkin-server PRIVATE millkin_server millkin_engine)

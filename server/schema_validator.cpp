@@ -57,7 +57,8 @@ std::string context_to_pointer(const std::vector<std::string>& context) {
     if (c == "<root>") continue;
     std::string token = c;
     if (token.size() >= 2 && token.front() == '[' && token.back() == ']') token = token.substr(1, token.size() - 2);
-    pointer += "/" + escape_token(token);
+    pointer += '/';
+    pointer += escape_token(token);
   }
   return pointer;
 }
@@ -101,7 +102,10 @@ std::vector<FieldError> SchemaValidator::validate(const nlohmann::json& spec) co
     if (auto at = e.description.find(unknown_marker); at != std::string::npos) {
       std::string name = e.description.substr(at + unknown_marker.size());
       if (auto end = name.rfind("'."); end != std::string::npos) name.resize(end);
-      errors.push_back({pointer + "/" + escape_token(name), "unknown field '" + name + "' (not in the schema)"});
+      std::string field = pointer;
+      field += '/';
+      field += escape_token(name);
+      errors.push_back({field, "unknown field '" + name + "' (not in the schema)"});
       continue;
     }
     errors.push_back({pointer, e.description});

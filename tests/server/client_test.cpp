@@ -9,12 +9,12 @@
 namespace millkin::server::testing {
 namespace {
 
-struct Run {
+struct ClientRun {
   int code;
   std::string out;  // stdout and stderr together
 };
 
-Run run_client(int port, const std::string& args, const std::string& token = "tok") {
+ClientRun run_client(int port, const std::string& args, const std::string& token = "tok") {
   const std::string cmd = std::string("MILLKIN_TOKEN=") + token + " " + MILLKIN_CLIENT_BIN +
                           " --server http://127.0.0.1:" + std::to_string(port) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
@@ -39,53 +39,53 @@ class Client : public ::testing::Test {
 
 TEST_F(Client, SubmitWaitResultsDownloadAndList) {
   const auto spec = write("echo.json", R"({"values": [1, 2], "scale": 3})");
-  const Run submitted = run_client(server.port(), "submit echo " + spec + " --wait --quiet --format csv");
+  const ClientRun submitted = run_client(server.port(), "submit echo " + spec + " --wait --quiet --format csv");
   EXPECT_EQ(submitted.code, 0) << submitted.out;
   EXPECT_NE(submitted.out.find("/sum,9.0\n"), std::string::npos) << submitted.out;
 
-  const Run id = run_client(server.port(), "submit echo " + spec + " --no-reuse");
+  const ClientRun id = run_client(server.port(), "submit echo " + spec + " --no-reuse");
   ASSERT_EQ(id.code, 0) << id.out;
   const std::string job = id.out.substr(0, id.out.find('\n'));
   EXPECT_EQ(run_client(server.port(), "wait " + job + " --quiet").code, 0);
-  const Run json = run_client(server.port(), "results " + job);
+  const ClientRun json = run_client(server.port(), "results " + job);
   EXPECT_EQ(nlohmann::json::parse(json.out).at("summary").at("sum"), 9.0);
   const auto file = (dir.path() / "r.h5").string();
-  const Run dl = run_client(server.port(), "download " + job + " -o " + file);
+  const ClientRun dl = run_client(server.port(), "download " + job + " -o " + file);
   EXPECT_EQ(dl.code, 0) << dl.out;
   EXPECT_TRUE(std::filesystem::file_size(file) > 0);
-  const Run list = run_client(server.port(), "list --all --limit 1");
+  const ClientRun list = run_client(server.port(), "list --all --limit 1");
   EXPECT_EQ(list.code, 0);
   EXPECT_NE(list.out.find(job), std::string::npos);
 }
 
 TEST_F(Client, ExitCodesAndPlainErrors) {
-  const Run bad = run_client(server.port(), "submit echo " + write("bad.json", R"({"values": [2, 1], "x": 0})"));
+  const ClientRun bad = run_client(server.port(), "submit echo " + write("bad.json", R"({"values": [2, 1], "x": 0})"));
   EXPECT_EQ(bad.code, 3);
   EXPECT_NE(bad.out.find("/x: unknown field 'x'"), std::string::npos) << bad.out;
   EXPECT_EQ(run_client(server.port(), "submit echo " + write("broken.json", "{")).code, 3);
   EXPECT_EQ(run_client(server.port(), "submit echo /no/such/file.json").code, 9);
-  const Run unauthorized = run_client(server.port(), "submit echo " + write("ok.json", R"({"values": [1]})"), "wrong");
+  const ClientRun unauthorized = run_client(server.port(), "submit echo " + write("ok.json", R"({"values": [1]})"), "wrong");
   EXPECT_EQ(unauthorized.code, 6);
   EXPECT_NE(unauthorized.out.find("Unauthorized"), std::string::npos);
   EXPECT_EQ(run_client(server.port(), "status 0000").code, 4);
   EXPECT_EQ(run_client(server.port(), "frobnicate").code, 2);
 
-  const Run failing = run_client(server.port(), "submit steps " + write("fail.json", R"({"steps": 3, "fail_at": 1})"));
+  const ClientRun failing = run_client(server.port(), "submit steps " + write("fail.json", R"({"steps": 3, "fail_at": 1})"));
   const std::string job = failing.out.substr(0, failing.out.find('\n'));
-  const Run waited = run_client(server.port(), "wait " + job + " --quiet");
+  const ClientRun waited = run_client(server.port(), "wait " + job + " --quiet");
   EXPECT_EQ(waited.code, 1);
   EXPECT_NE(waited.out.find("deliberate failure at step 1"), std::string::npos) << waited.out;
   EXPECT_EQ(run_client(server.port(), "results " + job).code, 4);
 
-  const Run slow = run_client(server.port(), "submit steps " + write("slow.json", R"({"steps": 1000, "step_ms": 10})"));
+  const ClientRun slow = run_client(server.port(), "submit steps " + write("slow.json", R"({"steps": 1000, "step_ms": 10})"));
   const std::string slow_job = slow.out.substr(0, slow.out.find('\n'));
   EXPECT_EQ(run_client(server.port(), "wait " + slow_job + " --quiet --timeout 0.3").code, 8);
-  const Run cancelled = run_client(server.port(), "cancel " + slow_job);
+  const ClientRun cancelled = run_client(server.port(), "cancel " + slow_job);
   EXPECT_EQ(cancelled.code, 0);
   EXPECT_NE(cancelled.out.find("dismissed"), std::string::npos);
   EXPECT_EQ(run_client(server.port(), "wait " + slow_job + " --quiet").code, 1);
 
-  const Run down = run_client(1, "health");  // nothing listens on port 1
+  const ClientRun down = run_client(1, "health");  // nothing listens on port 1
   EXPECT_EQ(down.code, 5);
   EXPECT_NE(down.out.find("cannot reach the millkin server"), std::string::npos);
 }

@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <fstream>
+#include <set>
 
 #include "harness.hpp"
 #include "processes.hpp"
@@ -51,7 +52,11 @@ void expect_service_matches_engine(const std::string& process, const std::string
   const json results = body_of(c.Get(("/jobs/" + id + "/results").c_str()));
 
   const ProcessResult direct = find_process(process)->run(spec, JobContext());
-  EXPECT_EQ(results.at("summary"), json::parse(direct.summary.dump()));
+  // Equal except for what measures the run itself (wall times, and whether a DEM bed came from the cache).
+  const std::set<std::string> run_dependent = {"/solver/wall_seconds", "/performance/wall_s",
+                                               "/performance/particle_steps_per_s", "/bed/source"};
+  const json diff = json::diff(results.at("summary"), json::parse(direct.summary.dump()));
+  for (const auto& d : diff) EXPECT_TRUE(run_dependent.count(d.at("path"))) << "differs: " << d.dump();
   ASSERT_EQ(results.at("arrays").size(), direct.arrays.size());
 
   auto h5 = c.Get(("/jobs/" + id + "/results.h5").c_str());
