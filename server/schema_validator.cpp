@@ -4,11 +4,15 @@
 #include <fstream>
 #include <stdexcept>
 
+// valijson's json_pointer.hpp trips GCC 12's false -Wrestrict positive (GCC bug 105329) in its own code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wrestrict"
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
+#pragma GCC diagnostic pop
 
 namespace millkin::server {
 

@@ -91,13 +91,17 @@ int Server::start() {
   http_->set_read_timeout(config_.io_timeout.count(), 0);
   http_->set_write_timeout(config_.io_timeout.count(), 0);
   http_->set_keep_alive_timeout(5);
+  // httplib writes headers and body separately; with Nagle on, each answer waits for the client's
+  // delayed ACK (~40 ms on Linux).
+  http_->set_tcp_nodelay(true);
   http_->set_keep_alive_max_count(1000);
   http_->set_payload_max_length(config_.max_body_bytes);
   // httplib's default adds SO_REUSEPORT, which would let a second server share the port and split the
   // requests between two job stores; a busy port must fail instead.
-  http_->set_socket_options([](socket_t sock) {
+  http_->set_socket_options([this](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listen_socket_ = sock;
   });
   api_->install(*http_);
 
@@ -107,6 +111,9 @@ int Server::start() {
     executor_->stop();
     throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port));
   }
+  // httplib 0.11 listens with a backlog of 5: a burst of connections overflows it and clients see
+  // resets. listen() again on the bound socket raises the backlog (to the kernel's somaxconn cap).
+  if (listen_socket_ >= 0) ::listen(listen_socket_, SOMAXCONN);
   listener_ = std::thread([this] { http_->listen_after_bind(); });
   // The socket already accepts connections (they wait in the backlog); wait until the accept loop runs
   // so that stop() can always end it.

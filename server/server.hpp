@@ -56,6 +56,7 @@ class Server {
   std::string recovery_summary_;
   std::thread listener_;
   int port_ = 0;
+  int listen_socket_ = -1;
   bool stopped_ = false;
 };
 

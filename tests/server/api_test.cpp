@@ -390,6 +390,35 @@ TEST_F(Api, HealthMetricsAndOpenApiAreServed) {
   EXPECT_EQ(o->body.rfind("openapi: 3.0", 0), 0u);
 }
 
+TEST_F(Api, ConcurrentBurstOfSubmissionsIsAllAccountedFor) {
+  auto cfg = test_config(dir.path());
+  cfg.http_threads = 16;
+  cfg.queue_limit = 1000;
+  start(cfg);
+  constexpr int kClients = 300;  // far more simultaneous connections than HTTP threads or httplib's backlog of 5
+  std::vector<int> status(kClients, 0);
+  std::vector<std::string> ids(kClients);
+  std::atomic<int> ready{0};
+  std::vector<std::thread> clients;
+  for (int i = 0; i < kClients; ++i)
+    clients.emplace_back([&, i] {
+      httplib::Client c("127.0.0.1", server->port());
+      c.set_read_timeout(30, 0);
+      ++ready;
+      while (ready < kClients) std::this_thread::yield();
+      auto r = c.Post("/processes/echo/execution", json{{"values", {i}}}.dump(), "application/json");
+      status[i] = r ? r->status : -1;
+      if (r && r->status == 201) ids[i] = json::parse(r->body).at("jobID");
+    });
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(std::count(status.begin(), status.end(), 201), kClients) << "first status " << status[0];
+  auto c = server->client();
+  for (const auto& id : ids)
+    if (!id.empty()) wait_job(c, id, is_finished);
+  const json all = body_of(c.Get("/jobs?limit=1000&status=successful"));
+  EXPECT_EQ(all.at("jobs").size(), static_cast<std::size_t>(kClients));
+}
+
 TEST_F(Api, SecondServerOnTheSameDataDirectoryOrPortIsRefused) {
   start();
   EXPECT_THROW(Server(test_config(dir.path()), test_processes()), std::runtime_error);
