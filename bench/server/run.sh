@@ -3,11 +3,12 @@
 # landing page (no job store access) as the HTTP-only peer measured in the same run; then 1,000
 # concurrent submissions, all accounted for. Uses the real server binary over the test processes
 # ("echo" jobs take microseconds, so this measures the service, not an engine).
-#   bash bench/server/run.sh [BUILD_DIR] [SECONDS]      (needs wrk and python3)
+#   bash bench/server/run.sh [BUILD_DIR] [SECONDS] [REPEATS]   (defaults: build 5 3; needs wrk and python3)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 secs=${2:-5}
+reps=${3:-3}
 bin=$build/tests/server/millkin-test-server
 [[ -x $bin ]] || cmake --build "$build" --target millkin-test-server >/dev/null
 out=bench/out/server
@@ -29,15 +30,16 @@ cat bench/server/submit.lua bench/server/report.lua >"$out/submit.lua"
 job=$(curl -sf -H 'Content-Type: application/json' -d '{"values": [1]}' "$url/processes/echo/execution" |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["jobID"])')
 
-run() {  # name, wrk args...
+run() {  # name, wrk args...: appends "name RESULT ..." to the results file
   local name=$1; shift
-  local line
-  line=$(wrk "$@" | grep '^RESULT')
-  echo "$name $line"
+  echo "$name $(wrk "$@" | grep '^RESULT')" | tee -a "$out/wrk.txt"
 }
-echo "# $(date -u +%FT%TZ) $(nproc) cores, wrk -t2 -c32 -d${secs}s, server: 2 workers, 64 HTTP threads"
-run "landing  GET /            " -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/"
-run "status   GET /jobs/{id}   " -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
-run "submit   POST execution   " -t2 -c32 -d"${secs}s" -s "$out/submit.lua" "$url/"
+echo "# $(date -u +%FT%TZ) $(nproc) cores, wrk -t2 -c32 -d${secs}s x $reps, server: 2 workers, 64 HTTP threads"
+for _ in $(seq "$reps"); do
+  run landing -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/"
+  run status -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
+  run submit -t2 -c32 -d"${secs}s" -s "$out/submit.lua" "$url/"
+done
+python3 bench/server/summarise.py "$out/wrk.txt"
 start_server burst  # a fresh store, so the count covers exactly the burst
 python3 bench/server/burst.py "$port" 1000

@@ -1,0 +1,20 @@
+#!/usr/bin/env python3
+"""Medians over the repeats of each wrk measurement, with the ratio to the landing page (the HTTP-only
+peer measured in the same run): the cost the job store and the queue add on top of HTTP."""
+import statistics
+import sys
+
+runs = {}
+for line in open(sys.argv[1]):
+    name, _, *fields = line.split()
+    kv = dict(f.split("=") for f in fields)
+    runs.setdefault(name, []).append({k: float(v) for k, v in kv.items()})
+med = {n: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for n, rs in runs.items()}
+base = med["landing"]
+print("| endpoint | requests/s (median) | p50 ms | p99 ms | throughput vs landing | errors |")
+print("| --- | --- | --- | --- | --- | --- |")
+label = {"landing": "GET / (peer: no store)", "status": "GET /jobs/{id}", "submit": "POST /processes/echo/execution"}
+for n in ("landing", "status", "submit"):
+    m = med[n]
+    print(f"| {label[n]} | {m['rps']:.0f} | {m['p50_ms']:.2f} | {m['p99_ms']:.1f} | "
+          f"{m['rps'] / base['rps']:.2f} | {sum(r['errors'] for r in runs[n]):.0f} |")
