@@ -1,2 +1,3 @@
 # Benchmarks: runnable by anyone, never part of CI's pass/fail.
 add_subdirectory(dem)
+add_subdirectory(pbm)

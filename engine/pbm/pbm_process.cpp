@@ -41,9 +41,11 @@ ResultArray vector_array(std::string name, std::vector<double> values, std::stri
 json stats_json(const SolverStats& s) {
   return {{"method", s.method},
           {"jacobian", s.jacobian},
+          {"linear_solver", s.linear_solver},
           {"steps", s.steps},
           {"rhs_evals", s.rhs_evals},
           {"jacobian_evals", s.jacobian_evals},
+          {"linear_setups", s.linear_setups},
           {"error_test_failures", s.error_test_failures},
           {"nonlinear_iterations", s.nonlinear_iterations},
           {"nonlinear_convergence_failures", s.nonlinear_convergence_failures},

@@ -162,3 +162,31 @@ TEST(Cancellation, CancelledContextStopsTheSolve) {
 
 }  // namespace
 }  // namespace millkin::pbm
+
+namespace millkin::pbm {
+namespace {
+
+TEST(LinearSolvers, EachSolvesToToleranceAgainstATightReference) {
+  const Problem base = testing::austin_problem(40);
+  const Problem p = testing::with_effectiveness(base, testing::power_law(base, 1.5, 1.2));
+  const std::vector<double> times = {1.0, 10.0, 100.0};
+  SolverOptions o;
+  o.rtol = 1e-12;
+  o.atol = 1e-16;
+  o.linear_solver = LinearSolver::SundialsDense;
+  const Solution reference = solve(p, times, o);
+  o.rtol = 1e-9;
+  o.atol = 1e-13;
+  for (const auto ls : {LinearSolver::SundialsDense, LinearSolver::Structured, LinearSolver::EigenLU}) {
+    o.linear_solver = ls;
+    const Solution s = solve(p, times, o);
+    EXPECT_LE((s.m - reference.m).cwiseAbs().maxCoeff(), 1e-7) << s.stats.linear_solver;
+  }
+  o.linear_solver = LinearSolver::Auto;
+  EXPECT_EQ(solve(p, {1.0}, o).stats.linear_solver, "structured");
+  o.jacobian = JacobianKind::DifferenceQuotient;
+  EXPECT_EQ(solve(p, {1.0}, o).stats.linear_solver, "sundials-dense");
+}
+
+}  // namespace
+}  // namespace millkin::pbm
