@@ -1,5 +1,6 @@
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -32,6 +33,9 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry)
   app.add_option("--limit", limits, "resource limit PROCESS:/JSON/POINTER=MAX (repeatable), e.g. dem-impact:/bed/particles=20000");
   CLI11_PARSE(app, argc, argv);
   c.data_dir = data_dir;
+  // Engines that keep caches of their own (the DEM's settled beds) keep them under the server's data
+  // directory, unless the operator chose another place.
+  setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(c.data_dir).c_str(), /*overwrite=*/0);
   c.api_dir = api_dir;
   c.schema_dir = schema_dir;
   c.io_timeout = std::chrono::seconds(io_timeout);
