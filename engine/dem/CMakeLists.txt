@@ -11,5 +11,6 @@ add_library(millkin_dem STATIC
   events.cpp
   aggregates.cpp
   impact.cpp
+  impact_record_json.cpp
   dem_process.cpp)
 target_link_libraries(millkin_dem PUBLIC millkin_common OpenMP::OpenMP_CXX hdf5::hdf5)

@@ -7,6 +7,7 @@
 #include "common/validation.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
+#include "dem/impact_record_json.hpp"
 #include "dem/scene.hpp"
 #include "dem/time_step.hpp"
 
@@ -85,6 +86,7 @@ ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
   s["neighbor_rebuilds"] = r.neighbor_rebuilds;
   if (scene.record.events) s["events"] = r.record.events.size();
   if (r.aggregates) s["aggregates"] = to_json(*r.aggregates);
+  if (scene.record.impact_record) s["impact_record"] = impact_record_to_json(r.record);
 
   out.arrays.push_back(array("dem/history/t", r.history.t, "s", "time of each history sample"));
   out.arrays.push_back(array("dem/history/ke", r.history.ke, "J", "particle kinetic energy, translational + rotational"));

@@ -350,9 +350,10 @@ Scene parse_scene(const json& spec) {
     s.record.aggregates = r.boolean("aggregates", true);
     s.record.history_every = static_cast<int>(r.integer("history_every", 100, 1, 100000000));
     s.record.bins_per_decade = static_cast<int>(r.integer("bins_per_decade", 5, 1, 100));
+    s.record.impact_record = r.boolean("impact_record", false);
     r.finish();
-    if ((s.record.aggregates || s.record.event_table) && !s.record.events)
-      errors.add("/record/events", "must be true when aggregates or event_table are asked for");
+    if ((s.record.aggregates || s.record.event_table || s.record.impact_record) && !s.record.events)
+      errors.add("/record/events", "must be true when aggregates, event_table or impact_record are asked for");
   }
 
   if (const json* nb = root.get("neighbor")) {

@@ -76,6 +76,7 @@ struct RecordSpec {
   bool aggregates = true;
   int history_every = 100;        // steps between history samples
   int bins_per_decade = 5;
+  bool impact_record = false;     // the whole ImpactRecord in the summary (for out-of-process runs)
 };
 
 struct ContactModelSpec {

@@ -6,7 +6,6 @@ add_library(millkin_study STATIC
   dem_scene.cpp
   effectiveness_fit.cpp
   fidelity.cpp
-  impact_record_json.cpp
   local_executor.cpp
   pbm_comparison.cpp
   slurm_executor.cpp

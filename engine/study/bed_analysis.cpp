@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "study/impact_record_json.hpp"
+#include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
 
@@ -44,7 +44,7 @@ void BedAnalysis::add(const dem::ImpactRecord& record, const breakage::ImpactBre
   }
   for (const auto& e : record.events) {
     collisions_[collision_label(e)] += 1.0;
-    dissipated_[contact_kind_name(e.kind)] += e.energy_dissipated;
+    dissipated_[dem::contact_kind_name(e.kind)] += e.energy_dissipated;
     dissipated_total_ += e.energy_dissipated;
     const int bin = ForceHistogram::bin_of(e.f_n_max);
     for (const std::int32_t cls : {e.class_a, e.class_b})

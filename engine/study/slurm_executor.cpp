@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "study/impact_record_json.hpp"
+#include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
 
@@ -14,7 +14,13 @@ namespace fs = std::filesystem;
 dem::ImpactRecord decode_impact_summary(const nlohmann::json& summary) {
   if (!summary.contains("impact_record"))
     throw std::invalid_argument("dem-impact summary has no 'impact_record' member");
-  return impact_record_from_json(summary.at("impact_record"));
+  return dem::impact_record_from_json(summary.at("impact_record"));
+}
+
+nlohmann::json array_task_scene(const nlohmann::json& scene) {
+  nlohmann::json task = scene;
+  task["record"]["impact_record"] = true;
+  return task;
 }
 
 std::string sbatch_script(const SlurmOptions& o, std::size_t n_tasks) {
@@ -47,7 +53,7 @@ fs::path write_array_job(const SlurmOptions& o, const std::vector<ImpactTask>& t
   fs::create_directories(o.work_dir);
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     fs::remove(o.work_dir / ("out_" + std::to_string(k) + ".json"));  // never collect a stale result
-    std::ofstream(o.work_dir / ("task_" + std::to_string(k) + ".json")) << tasks[k].scene.dump(1) << "\n";
+    std::ofstream(o.work_dir / ("task_" + std::to_string(k) + ".json")) << array_task_scene(tasks[k].scene).dump(1) << "\n";
   }
   nlohmann::json index = nlohmann::json::array();
   for (const auto& t : tasks) index.push_back(t.id);

@@ -27,6 +27,9 @@ using ResultDecoder = std::function<dem::ImpactRecord(const nlohmann::json& summ
 // The default decoder: the summary's "impact_record" member, in impact_record_json.hpp's format.
 dem::ImpactRecord decode_impact_summary(const nlohmann::json& summary);
 
+// What task_K.json holds: the study's scene with record.impact_record set, so that the task's summary
+// carries the record back (what else is recorded is the study scene's choice: events only).
+nlohmann::json array_task_scene(const nlohmann::json& scene);
 // The sbatch script of an array of n tasks (pure: no files touched).
 std::string sbatch_script(const SlurmOptions& options, std::size_t n_tasks);
 // Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.

@@ -84,6 +84,10 @@ TEST(Scene, EachBadFieldIsNamedByItsPointer) {
       {"linear needs stiffness", "/contact_model/stiffness", [](auto& j) { j["contact_model"] = {{"type", "linear_spring_dashpot"}}; }},
       {"max_steps 0", "/end/max_steps", [](auto& j) { j["end"] = {{"max_steps", 0}}; }},
       {"history_every", "/record/history_every", [](auto& j) { j["record"] = {{"history_every", 0}}; }},
+      {"impact_record not a bool", "/record/impact_record", [](auto& j) { j["record"] = {{"impact_record", "yes"}}; }},
+      {"impact_record without events", "/record/events", [](auto& j) {
+         j["record"] = {{"events", false}, {"event_table", false}, {"aggregates", false}, {"impact_record", true}};
+       }},
       {"dt above the limit", "/time_step/dt", [](auto& j) { j["time_step"] = {{"dt", 1e-3}}; }},
       {"missing bed file", "/bed/from_file", [](auto& j) {
          j["bed"].erase("mass");

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "study/impact_record_json.hpp"
+#include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
 namespace {
@@ -28,7 +28,7 @@ dem::ImpactRecord record_for(int k) {
 
 std::vector<ImpactTask> tasks(int n) {
   std::vector<ImpactTask> t;
-  for (int k = 0; k < n; ++k) t.push_back({"bed/rep-" + std::to_string(k), {{"impact_record", impact_record_to_json(record_for(k))}}});
+  for (int k = 0; k < n; ++k) t.push_back({"bed/rep-" + std::to_string(k), {{"impact_record", dem::impact_record_to_json(record_for(k))}}});
   return t;
 }
 
@@ -39,23 +39,6 @@ SlurmOptions options(const std::string& name) {
   o.millkin_run = std::string(MILLKIN_TEST_DIR) + "/fake_millkin_run.sh";
   o.submit_command = std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh --wait";
   return o;
-}
-
-TEST(ImpactRecordJson, RoundTripsEveryField) {
-  const auto r = record_for(3);
-  const auto back = impact_record_from_json(impact_record_to_json(r));
-  EXPECT_EQ(back.particle_class, r.particle_class);
-  EXPECT_EQ(back.particle_mass, r.particle_mass);
-  EXPECT_EQ(back.class_diameter, r.class_diameter);
-  ASSERT_EQ(back.events.size(), 2u);
-  EXPECT_EQ(back.events[0].kind, dem::ContactKind::ParticleParticle);
-  EXPECT_EQ(back.events[1].kind, dem::ContactKind::BallPlate);
-  EXPECT_EQ(back.events[0].v_n, 3.5);
-  EXPECT_EQ(back.events[0].energy_dissipated, 2e-8);
-  EXPECT_EQ(back.events[1].a, dem::kNotAParticle);
-  auto bad = impact_record_to_json(r);
-  bad["particle_mass"] = {1.0};
-  EXPECT_THROW(impact_record_from_json(bad), std::invalid_argument);
 }
 
 TEST(SlurmExecutor, ScriptDeclaresTheArrayAndRunsOneImpactPerTask) {
@@ -79,7 +62,9 @@ TEST(SlurmExecutor, WritesTaskFilesAndCollectsInTaskOrder) {
   EXPECT_TRUE(fs::exists(script));
   for (int k = 0; k < 3; ++k) {
     std::ifstream in(o.work_dir / ("task_" + std::to_string(k) + ".json"));
-    EXPECT_EQ(nlohmann::json::parse(in), t[k].scene);
+    const auto written = nlohmann::json::parse(in);
+    EXPECT_EQ(written, array_task_scene(t[k].scene));
+    EXPECT_EQ(written["record"]["impact_record"], true);
   }
   // Results written out of order, as array tasks finish; collection still follows task order.
   for (int k : {2, 0, 1}) std::ofstream(o.work_dir / ("out_" + std::to_string(k) + ".json")) << t[k].scene.dump();

@@ -1,13 +1,13 @@
-#include "study/impact_record_json.hpp"
+#include "dem/impact_record_json.hpp"
 
 #include <array>
 #include <stdexcept>
 #include <string>
 
-namespace millkin::study {
+namespace millkin::dem {
 
 namespace {
-using dem::ContactKind;
+
 constexpr std::array<ContactKind, 5> kKinds = {ContactKind::BallParticle, ContactKind::ParticleParticle,
                                                ContactKind::ParticlePlate, ContactKind::ParticleWall,
                                                ContactKind::BallPlate};
@@ -41,7 +41,7 @@ const char* contact_kind_name(ContactKind kind) {
   return "unknown";
 }
 
-nlohmann::json impact_record_to_json(const dem::ImpactRecord& r) {
+nlohmann::json impact_record_to_json(const ImpactRecord& r) {
   nlohmann::json ev;
   std::vector<std::string> kind;
   std::vector<std::int32_t> a, b, ca, cb;
@@ -67,9 +67,9 @@ nlohmann::json impact_record_to_json(const dem::ImpactRecord& r) {
           {"simulated_time", r.simulated_time}};
 }
 
-dem::ImpactRecord impact_record_from_json(const nlohmann::json& j) {
+ImpactRecord impact_record_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::invalid_argument("impact record: not a JSON object");
-  dem::ImpactRecord r;
+  ImpactRecord r;
   r.particle_class = column<std::int32_t>(j, "particle_class", 0, false);
   const std::size_t np = r.particle_class.size();
   r.particle_diameter = column<double>(j, "particle_diameter", np, true);
@@ -96,4 +96,4 @@ dem::ImpactRecord impact_record_from_json(const nlohmann::json& j) {
   return r;
 }
 
-}  // namespace millkin::study
+}  // namespace millkin::dem
