@@ -3,6 +3,7 @@
 // scene gives. This is what ties the executor's task format to the DEM process's summary.
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -16,19 +17,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A handful of soft particles and a light ball: a few hundred steps, well under a second.
-nlohmann::json tiny_scene(int seed) {
+// A given 5 x 5 layer of 2 mm particles resting on the plate, 1 mm apart (loaded, not settled: that
+// would take most of the test's time).
+fs::path write_layer(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path path = dir / "layer.txt";
+  std::ofstream out(path);
+  out << "# x y z radius class\n";
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) out << (i + 0.5) * 3e-3 << " " << (j + 0.5) * 3e-3 << " 0.001 0.001 0\n";
+  return path;
+}
+
+// Soft particles and a light ball aimed at (x, y): about a thousand steps, a fraction of a second.
+nlohmann::json tiny_scene(const fs::path& layer, double x, double y) {
   nlohmann::json s = nlohmann::json::parse(R"({
     "materials": {"glass": {"youngs_modulus": 5e7, "poisson_ratio": 0.2, "density": 2500},
                   "steel": {"youngs_modulus": 2e8, "poisson_ratio": 0.3, "density": 7800}},
     "interaction_default": {"restitution": 0.5, "friction": 0.5},
-    "classes": [{"diameter": 0.002, "material": "glass", "count": 30}],
-    "bed": {"size": [0.016, 0.016], "plate_material": "steel", "cache": false},
+    "classes": [{"diameter": 0.002, "material": "glass", "mass_fraction": 1.0}],
+    "bed": {"size": [0.015, 0.015], "plate_material": "steel", "cache": false},
     "ball": {"diameter": 0.006, "material": "steel", "speed": 1.0},
     "end": {"max_time": 0.004},
     "record": {"events": true, "event_table": false, "aggregates": false, "history_every": 100000}
   })");
-  s["bed"]["seed"] = seed;
+  s["bed"]["from_file"] = layer.string();
+  s["ball"]["point"] = {x, y};
   return s;
 }
 
@@ -69,7 +83,10 @@ TEST(SlurmExecutorWithRealDem, RecordsFromArrayTasksEqualInProcessRuns) {
   fs::remove_all(o.work_dir);
   o.millkin_run = MILLKIN_RUN;
   o.submit_command = std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh --wait";
-  const std::vector<ImpactTask> tasks = {{"tiny/rep-0", tiny_scene(1)}, {"tiny/rep-1", tiny_scene(2)}};
+  const fs::path layer = write_layer(o.work_dir);
+  // Head-on onto the centre particle, and off-centre between four particles.
+  const std::vector<ImpactTask> tasks = {{"tiny/centre", tiny_scene(layer, 7.5e-3, 7.5e-3)},
+                                         {"tiny/between", tiny_scene(layer, 6e-3, 6e-3)}};
 
   const auto from_slurm = SlurmExecutor(o).run(tasks, JobContext());
   const ImpactRunner in_process = dem_impact_runner();
@@ -80,7 +97,7 @@ TEST(SlurmExecutorWithRealDem, RecordsFromArrayTasksEqualInProcessRuns) {
     ASSERT_FALSE(want.events.empty()) << "the tiny scene must produce contacts, or the comparison proves little";
     expect_same_record(from_slurm[k], want);
   }
-  // Different seeds, different impacts: the records are not all one cached result.
+  // Different aims, different impacts: the records are not one result repeated.
   const bool same_impact = from_slurm[0].events.size() == from_slurm[1].events.size() &&
                            from_slurm[0].events.front().t_first == from_slurm[1].events.front().t_first;
   EXPECT_FALSE(same_impact);
