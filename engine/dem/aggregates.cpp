@@ -70,13 +70,13 @@ Aggregates aggregate_events(const ImpactRecord& r, int bins_per_decade) {
 
 nlohmann::json to_json(const Aggregates& a) {
   nlohmann::json j;
-  for (int k = 0; k < kContactKinds; ++k) j["collisions"][kind_name(static_cast<ContactKind>(k))] = a.by_kind[static_cast<std::size_t>(k)];
+  for (int k = 0; k < kContactKinds; ++k) j["collisions"][contact_kind_name(static_cast<ContactKind>(k))] = a.by_kind[static_cast<std::size_t>(k)];
   j["particle_pair_collisions"] = a.pair_counts;
   j["energy_dissipated_J"] = a.energy_dissipated;
   j["energy_rate_W"] = a.energy_rate;
   for (const auto& c : a.classes) {
     nlohmann::json cj;
-    for (int k = 0; k < kContactKinds; ++k) cj["collisions"][kind_name(static_cast<ContactKind>(k))] = c.collisions_by_kind[static_cast<std::size_t>(k)];
+    for (int k = 0; k < kContactKinds; ++k) cj["collisions"][contact_kind_name(static_cast<ContactKind>(k))] = c.collisions_by_kind[static_cast<std::size_t>(k)];
     cj["impact_energy_sum_J_per_kg"] = c.impact_energy_sum;
     cj["energy_dissipated_J"] = c.energy_dissipated;
     j["classes"].push_back(cj);

@@ -17,6 +17,18 @@ enum class ContactKind : std::uint8_t {
 
 inline constexpr std::int32_t kNotAParticle = -1;
 
+// The name of a kind in JSON, tables and HDF5 attributes.
+inline const char* contact_kind_name(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::BallParticle: return "ball_particle";
+    case ContactKind::ParticleParticle: return "particle_particle";
+    case ContactKind::ParticlePlate: return "particle_plate";
+    case ContactKind::ParticleWall: return "particle_wall";
+    case ContactKind::BallPlate: return "ball_plate";
+  }
+  return "unknown";
+}
+
 struct ContactEvent {
   ContactKind kind;
   std::int32_t a;            // particle index; for BallPlate kNotAParticle

@@ -2,17 +2,6 @@
 
 namespace millkin::dem {
 
-const char* kind_name(ContactKind kind) {
-  switch (kind) {
-    case ContactKind::BallParticle: return "ball_particle";
-    case ContactKind::ParticleParticle: return "particle_particle";
-    case ContactKind::ParticlePlate: return "particle_plate";
-    case ContactKind::ParticleWall: return "particle_wall";
-    case ContactKind::BallPlate: return "ball_plate";
-  }
-  return "unknown";
-}
-
 ImpactRecord make_impact_record(const Simulation& sim, const Scene& scene, double ball_impact_speed) {
   ImpactRecord r;
   r.events = sim.events(true);

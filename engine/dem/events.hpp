@@ -11,7 +11,6 @@
 
 namespace millkin::dem {
 
-const char* kind_name(ContactKind kind);
 inline constexpr int kContactKinds = 5;
 
 // Events so far (open contacts closed at the current time) with the particles they refer to.

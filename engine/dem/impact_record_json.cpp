@@ -30,17 +30,6 @@ std::vector<T> column(const nlohmann::json& j, const char* name, std::size_t exp
 }
 }  // namespace
 
-const char* contact_kind_name(ContactKind kind) {
-  switch (kind) {
-    case ContactKind::BallParticle: return "ball_particle";
-    case ContactKind::ParticleParticle: return "particle_particle";
-    case ContactKind::ParticlePlate: return "particle_plate";
-    case ContactKind::ParticleWall: return "particle_wall";
-    case ContactKind::BallPlate: return "ball_plate";
-  }
-  return "unknown";
-}
-
 nlohmann::json impact_record_to_json(const ImpactRecord& r) {
   nlohmann::json ev;
   std::vector<std::string> kind;

@@ -12,6 +12,5 @@ nlohmann::json impact_record_to_json(const ImpactRecord& record);
 // Throws std::invalid_argument naming the missing or inconsistent field.
 ImpactRecord impact_record_from_json(const nlohmann::json& j);
 
-const char* contact_kind_name(ContactKind kind);  // "ball_particle", …, "ball_plate"
 
 }  // namespace millkin::dem
