@@ -20,35 +20,47 @@ class CellGrid {
   void build(const Box& box, const double* x, const double* y, const double* z, const std::vector<std::int32_t>& members,
              double cell);
 
-  // Calls f(j) for each member whose cell intersects the box of half-width R around (cx, cy, cz).
+  // Calls f(j, sx, sy) for each member whose cell intersects the box of half-width R around (cx, cy, cz).
+  // (sx, sy) is the periodic image the member was found in (its position plus sx Lx, sy Ly), known from the
+  // cell's unwrapped index, so callers need no rounding per candidate; kAnyImage when the box covers the
+  // whole period on that axis (the caller then picks the nearest image itself).
+  static constexpr int kAnyImage = -128;
   template <class F>
   void for_each_near(double cx, double cy, double cz, double R, F&& f) const {
     if (items_.empty()) return;
     int x_lo, x_hi, y_lo, y_hi;
-    axis_range(cx, R, cell_x_, nx_, x_lo, x_hi);
-    axis_range(cy, R, cell_y_, ny_, y_lo, y_hi);
+    const bool x_all = axis_range(cx, R, cell_x_, nx_, x_lo, x_hi);
+    const bool y_all = axis_range(cy, R, cell_y_, ny_, y_lo, y_hi);
     const int z_lo = clamp(static_cast<int>(std::floor((cz - R - zmin_) / cell_z_)), nz_);
     const int z_hi = clamp(static_cast<int>(std::floor((cz + R - zmin_) / cell_z_)), nz_);
     for (int iz = z_lo; iz <= z_hi; ++iz)
       for (int ky = y_lo; ky <= y_hi; ++ky) {
         const int iy = wrap(ky, ny_);
+        const int sy = y_all ? kAnyImage : (ky - iy) / ny_;
         for (int kx = x_lo; kx <= x_hi; ++kx) {
-          const int c = (iz * ny_ + iy) * nx_ + wrap(kx, nx_);
-          for (int s = start_[c]; s < start_[c + 1]; ++s) f(items_[s]);
+          const int ix = wrap(kx, nx_);
+          const int sx = x_all ? kAnyImage : (kx - ix) / nx_;
+          const int c = (iz * ny_ + iy) * nx_ + ix;
+          for (int s = start_[c]; s < start_[c + 1]; ++s) f(items_[s], sx, sy);
         }
       }
   }
 
  private:
-  void axis_range(double c, double R, double cell, int n, int& lo, int& hi) const {
+  // The cell range [lo, hi] (unwrapped when periodic) on one axis; true when it covers the whole period.
+  bool axis_range(double c, double R, double cell, int n, int& lo, int& hi) const {
     lo = static_cast<int>(std::floor((c - R) / cell));
     hi = static_cast<int>(std::floor((c + R) / cell));
     if (periodic_) {
-      if (hi - lo + 1 >= n) lo = 0, hi = n - 1;
+      if (hi - lo + 1 >= n) {
+        lo = 0, hi = n - 1;
+        return true;
+      }
     } else {
       lo = clamp(lo, n);
       hi = clamp(hi, n);
     }
+    return false;
   }
   static int clamp(int k, int n) { return k < 0 ? 0 : (k >= n ? n - 1 : k); }
   int wrap(int k, int n) const {

@@ -9,8 +9,11 @@
 namespace millkin::dem {
 
 namespace {
-std::int8_t image(double d, double L, bool periodic) {
-  return periodic ? static_cast<std::int8_t>(std::lround(d / L)) : std::int8_t{0};
+// The periodic image of a candidate: the one its cell was found in, or the nearest when the query box
+// covered the whole period (then every image is in the box and the nearest is the one that can touch).
+std::int8_t image(int found_in, double d, double L, bool periodic) {
+  if (!periodic) return 0;
+  return found_in != CellGrid::kAnyImage ? static_cast<std::int8_t>(found_in) : static_cast<std::int8_t>(std::lround(d / L));
 }
 }  // namespace
 
@@ -44,10 +47,11 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
       for (std::size_t lv = static_cast<std::size_t>(li); lv < n_levels; ++lv) {
         const bool same = lv == static_cast<std::size_t>(li);
         const double R = ri + level_r_max_[lv] + skin;
-        grids_[lv].for_each_near(xi_, yi_, zi_, R, [&](std::int32_t jj) {
+        grids_[lv].for_each_near(xi_, yi_, zi_, R, [&](std::int32_t jj, int cx, int cy) {
           if (same && jj <= i) return;
           double dx = xi_ - p.x[jj], dy = yi_ - p.y[jj];
-          const std::int8_t ix = image(dx, box.Lx, box.periodic), iy = image(dy, box.Ly, box.periodic);
+          // j found at x_j + c Lx: d = x_i - x_j - c Lx, so the stored image is c itself
+          const std::int8_t ix = image(cx, dx, box.Lx, box.periodic), iy = image(cy, dy, box.Ly, box.periodic);
           dx -= ix * box.Lx;
           dy -= iy * box.Ly;
           const double dz = zi_ - p.z[jj], cut = ri + p.radius[jj] + skin;
@@ -122,9 +126,11 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
   osy.clear();
   for (std::size_t lv = 0; lv < grids_.size(); ++lv) {
     const double R = r + level_r_max_[lv] + margin + 0.5 * skin_;
-    grids_[lv].for_each_near(c[0], c[1], c[2], R, [&](std::int32_t jj) {
+    grids_[lv].for_each_near(c[0], c[1], c[2], R, [&](std::int32_t jj, int cx, int cy) {
       double dx = p.x[jj] - c[0], dy = p.y[jj] - c[1];
-      const std::int8_t ix = image(dx, box_.Lx, box_.periodic), iy = image(dy, box_.Ly, box_.periodic);
+      // here d = x_j - c_ball - s Lx with j found at x_j + cx Lx, so s = -cx
+      const std::int8_t ix = image(cx == CellGrid::kAnyImage ? cx : -cx, dx, box_.Lx, box_.periodic),
+                        iy = image(cy == CellGrid::kAnyImage ? cy : -cy, dy, box_.Ly, box_.periodic);
       dx -= ix * box_.Lx;
       dy -= iy * box_.Ly;
       const double dz = p.z[jj] - c[2], cut = r + p.radius[jj] + margin;

@@ -81,12 +81,20 @@ void Simulation::kick(double h) {
 }
 
 void Simulation::step() {
-  const double dt = cfg_.dt;
-  kick(0.5 * dt);
+  const double dt = cfg_.dt, h = 0.5 * dt;
+  // First half kick and the drift in one pass over the particles (the same operations as two passes).
   const auto n = static_cast<std::int64_t>(p_.size());
+  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) num_threads(threads_)
   for (std::int64_t i = 0; i < n; ++i) {
+    const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
+    p_.vx[i] += h * (p_.fx[i] * im + gx);
+    p_.vy[i] += h * (p_.fy[i] * im + gy);
+    p_.vz[i] += h * (p_.fz[i] * im + gz);
+    p_.wx[i] += h * p_.tx[i] * iI;
+    p_.wy[i] += h * p_.ty[i] * iI;
+    p_.wz[i] += h * p_.tz[i] * iI;
     p_.x[i] += dt * p_.vx[i];
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
@@ -96,6 +104,8 @@ void Simulation::step() {
   double ball_d2 = 0.0;
   if (ball_.present) {
     for (int k = 0; k < 3; ++k) {
+      ball_.v[k] += h * (ball_.f[k] * ball_.inv_mass + cfg_.gravity[k]);
+      ball_.w[k] += h * ball_.t[k] * ball_.inv_inertia;
       ball_.x[k] += dt * ball_.v[k];
       const double d = ball_.x[k] - ball_ref_[k];
       ball_d2 += d * d;
