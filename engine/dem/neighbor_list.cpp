@@ -33,6 +33,11 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     std::vector<std::int8_t> sx, sy;
   };
   std::vector<Chunk> chunks(static_cast<std::size_t>(threads));
+  // Plain pointers: the compiler cannot tell that the row being filled does not alias the positions.
+  const double* __restrict px = p.x.data();
+  const double* __restrict py = p.y.data();
+  const double* __restrict pz = p.z.data();
+  const double* __restrict pr = p.radius.data();
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -43,18 +48,18 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     for (std::int32_t i = lo; i < hi; ++i) {
       row.clear();
       const int li = levels.level_of[static_cast<std::size_t>(i)];
-      const double xi_ = p.x[i], yi_ = p.y[i], zi_ = p.z[i], ri = p.radius[i];
+      const double xi_ = px[i], yi_ = py[i], zi_ = pz[i], ri = pr[i];
       for (std::size_t lv = static_cast<std::size_t>(li); lv < n_levels; ++lv) {
         const bool same = lv == static_cast<std::size_t>(li);
         const double R = ri + level_r_max_[lv] + skin;
         grids_[lv].for_each_near(xi_, yi_, zi_, R, [&](std::int32_t jj, int cx, int cy) {
           if (same && jj <= i) return;
-          double dx = xi_ - p.x[jj], dy = yi_ - p.y[jj];
+          double dx = xi_ - px[jj], dy = yi_ - py[jj];
           // j found at x_j + c Lx: d = x_i - x_j - c Lx, so the stored image is c itself
           const std::int8_t ix = image(cx, dx, box.Lx, box.periodic), iy = image(cy, dy, box.Ly, box.periodic);
           dx -= ix * box.Lx;
           dy -= iy * box.Ly;
-          const double dz = zi_ - p.z[jj], cut = ri + p.radius[jj] + skin;
+          const double dz = zi_ - pz[jj], cut = ri + pr[jj] + skin;
           if (dx * dx + dy * dy + dz * dz < cut * cut)
             row.emplace_back(jj, static_cast<std::int16_t>((ix + 2) * 8 + (iy + 2)));
         });
@@ -109,6 +114,18 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
       }
     }
   }
+  // The pair's effective radius and mass do not change between rebuilds: two divisions per pair here
+  // instead of two per touching pair and step.
+  r_star.resize(new_j.size());
+  m_star.resize(new_j.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
+      const auto jj = static_cast<std::size_t>(new_j[b]);
+      const double ri = p.radius[i], rj = p.radius[jj], mi = p.mass[i], mj = p.mass[jj];
+      r_star[b] = ri * rj / (ri + rj);
+      m_star[b] = mi * mj / (mi + mj);
+    }
   row_start.swap(new_start);
   j.swap(new_j);
   sx.swap(new_sx);
@@ -125,7 +142,7 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
   osx.clear();
   osy.clear();
   for (std::size_t lv = 0; lv < grids_.size(); ++lv) {
-    const double R = r + level_r_max_[lv] + margin + 0.5 * skin_;
+    const double R = r + level_r_max_[lv] + margin + skin_;  // j may have moved up to a skin from its cell
     grids_[lv].for_each_near(c[0], c[1], c[2], R, [&](std::int32_t jj, int cx, int cy) {
       double dx = p.x[jj] - c[0], dy = p.y[jj] - c[1];
       // here d = x_j - c_ball - s Lx with j found at x_j + cx Lx, so s = -cx
@@ -154,7 +171,8 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
 }
 
 std::size_t NeighborList::bytes() const {
-  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + sx.capacity() + sy.capacity() + xi.capacity() * 8 +
+  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + sx.capacity() + sy.capacity() +
+                  (xi.capacity() + r_star.capacity() + m_star.capacity()) * 8 +
                   track.capacity() * sizeof(ContactTrack);
   return b;
 }

@@ -18,7 +18,7 @@ class NeighborList {
              bool with_tracks, int threads);
 
   // Particles whose centres lie within r_ball + r_j + margin of the point (via the same grids): used
-  // for the ball, which is never binned. Positions may have moved up to half a skin since the build.
+  // for the ball, which is never binned. Positions may have moved up to a skin since the build.
   void near_sphere(const Particles& p, const double c[3], double r, double margin, std::vector<std::int32_t>& out,
                    std::vector<std::int8_t>& sx, std::vector<std::int8_t>& sy) const;
 
@@ -29,6 +29,7 @@ class NeighborList {
   std::vector<std::int32_t> j;          // partner by slot
   std::vector<std::int8_t> sx, sy;      // periodic image of j: d = x_i - x_j - sx Lx
   std::vector<std::uint8_t> touching;   // 1 while the pair overlaps: the only per-slot state a far pair reads
+  std::vector<double> r_star, m_star;   // R* and m* of the pair, so a touching pair divides only once per step
   std::vector<double> xi;               // tangential spring, 3 per slot (when friction)
   std::vector<ContactTrack> track;      // open contact events, per slot (when recording)
 

@@ -53,6 +53,7 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   // Sized by construction: GCC 12's vector::resize path trips a false UBSan "unreachable" report.
   thread_force_ = std::vector<std::vector<double>>(static_cast<std::size_t>(threads_), std::vector<double>(6 * n, 0.0));
   thread_events_ = std::vector<std::vector<ContactEvent>>(thread_force_.size());
+  top_moves_.assign(2 * thread_force_.size(), 0.0);
   boundary_touch_.assign(n, 0);
   if (friction_) boundary_xi_.assign(3 * kBoundaries * n, 0.0);
   if (rec) boundary_track_.assign(kBoundaries * n, ContactTrack{});
@@ -85,22 +86,39 @@ void Simulation::step() {
   // First half kick and the drift in one pass over the particles (the same operations as two passes).
   const auto n = static_cast<std::int64_t>(p_.size());
   const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-  double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) num_threads(threads_)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
-    p_.vx[i] += h * (p_.fx[i] * im + gx);
-    p_.vy[i] += h * (p_.fy[i] * im + gy);
-    p_.vz[i] += h * (p_.fz[i] * im + gz);
-    p_.wx[i] += h * p_.tx[i] * iI;
-    p_.wy[i] += h * p_.ty[i] * iI;
-    p_.wz[i] += h * p_.tz[i] * iI;
-    p_.x[i] += dt * p_.vx[i];
-    p_.y[i] += dt * p_.vy[i];
-    p_.z[i] += dt * p_.vz[i];
-    const double dx = p_.x[i] - ref_x_[i], dy = p_.y[i] - ref_y_[i], dz = p_.z[i] - ref_z_[i];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  // The two largest squared displacements since the last rebuild, per thread, then over all threads.
+#pragma omp parallel num_threads(threads_)
+  {
+    double m1 = 0.0, m2 = 0.0;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
+      p_.vx[i] += h * (p_.fx[i] * im + gx);
+      p_.vy[i] += h * (p_.fy[i] * im + gy);
+      p_.vz[i] += h * (p_.fz[i] * im + gz);
+      p_.wx[i] += h * p_.tx[i] * iI;
+      p_.wy[i] += h * p_.ty[i] * iI;
+      p_.wz[i] += h * p_.tz[i] * iI;
+      p_.x[i] += dt * p_.vx[i];
+      p_.y[i] += dt * p_.vy[i];
+      p_.z[i] += dt * p_.vz[i];
+      const double dx = p_.x[i] - ref_x_[i], dy = p_.y[i] - ref_y_[i], dz = p_.z[i] - ref_z_[i];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > m2) {
+        m2 = std::min(d2, m1);
+        m1 = std::max(d2, m1);
+      }
+    }
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    top_moves_[2 * t] = m1;
+    top_moves_[2 * t + 1] = m2;
   }
+  double m1 = 0.0, m2 = 0.0;
+  for (const double d2 : top_moves_)
+    if (d2 > m2) {
+      m2 = std::min(d2, m1);
+      m1 = std::max(d2, m1);
+    }
   double ball_d2 = 0.0;
   if (ball_.present) {
     for (int k = 0; k < 3; ++k) {
@@ -112,11 +130,16 @@ void Simulation::step() {
     }
   }
   time_ += dt;
-  const double half_skin = 0.5 * cfg_.skin;
-  if (max_d2 > half_skin * half_skin) {
+  // A pair missing from the list was more than (contact + skin) apart at the rebuild; it can touch only once
+  // the two particles together have moved a skin, so the list holds while the two largest moves sum to less
+  // (any one particle has then moved less than a skin). This rebuilds less often than "any particle moved
+  // half a skin" when a few particles move fast, as the ones the ball throws do.
+  if (std::sqrt(m1) + std::sqrt(m2) > cfg_.skin) {
     rebuild();
   } else if (ball_.present) {
-    const double allowed = ball_margin_ - cfg_.skin;  // particles may have moved a full skin since
+    // A particle may have moved up to a skin since the rebuild and, as the ball list can be newer than the
+    // rebuild, up to two since the ball list was made.
+    const double allowed = ball_margin_ - 2.0 * cfg_.skin;
     if (ball_d2 > allowed * allowed) rebuild_ball_list();
   }
   (this->*force_pass_)();
@@ -206,7 +229,6 @@ void Simulation::compute_forces() {
   const double* __restrict wy = p_.wy.data();
   const double* __restrict wz = p_.wz.data();
   const double* __restrict rad = p_.radius.data();
-  const double* __restrict mass = p_.mass.data();
   const std::int32_t* __restrict mat = p_.material.data();
   const std::int32_t* __restrict row = list_.row_start.data();
   const std::int32_t* __restrict nj = list_.j.data();
@@ -214,6 +236,8 @@ void Simulation::compute_forces() {
   const std::int8_t* __restrict nsy = list_.sy.data();
   double* __restrict hist = list_.xi.data();
   std::uint8_t* __restrict touching = list_.touching.data();
+  const double* __restrict r_star = list_.r_star.data();
+  const double* __restrict m_star = list_.m_star.data();
   ContactTrack* tracks = list_.track.data();
   const bool walls = !cfg_.box.periodic;
 
@@ -225,7 +249,7 @@ void Simulation::compute_forces() {
     auto& events = thread_events_[static_cast<std::size_t>(t)];
 #pragma omp for schedule(static)
     for (std::int32_t i = 0; i < n; ++i) {
-      const double xi_ = x[i], yi_ = y[i], zi_ = z[i], ri = rad[i], mi = mass[i];
+      const double xi_ = x[i], yi_ = y[i], zi_ = z[i], ri = rad[i];
       double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
       for (std::int32_t s = row[i]; s < row[i + 1]; ++s) {
         const std::int32_t j = nj[s];
@@ -249,14 +273,14 @@ void Simulation::compute_forces() {
         }
         touching[s] = 1;
         const double d = std::sqrt(d2), inv_d = 1.0 / d;
-        const double rj = rad[j], mj = mass[j];
+        const double rj = rad[j];
         ContactInput in;
         in.n[0] = dx * inv_d;
         in.n[1] = dy * inv_d;
         in.n[2] = dz * inv_d;
         in.delta = rs - d;
-        in.R_star = ri * rj / rs;
-        in.m_star = mi * mj / (mi + mj);
+        in.R_star = r_star[s];
+        in.m_star = m_star[s];
         in.v_rel[0] = vx[i] - vx[j];
         in.v_rel[1] = vy[i] - vy[j];
         in.v_rel[2] = vz[i] - vz[j];
@@ -299,11 +323,13 @@ void Simulation::compute_forces() {
       }
     }
     // Sum the thread buffers in thread order, then add the fixed boundaries of each particle.
+    const double* __restrict buf0 = thread_force_[0].data();
 #pragma omp for schedule(static)
     for (std::int32_t i = 0; i < n; ++i) {
-      double f[6] = {0, 0, 0, 0, 0, 0};
-      for (int u = 0; u < threads; ++u) {
-        const double* b = thread_force_[static_cast<std::size_t>(u)].data() + 6 * static_cast<std::size_t>(i);
+      const std::size_t o = 6 * static_cast<std::size_t>(i);
+      double f[6] = {buf0[o], buf0[o + 1], buf0[o + 2], buf0[o + 3], buf0[o + 4], buf0[o + 5]};
+      for (int u = 1; u < threads; ++u) {
+        const double* b = thread_force_[static_cast<std::size_t>(u)].data() + o;
         for (int k = 0; k < 6; ++k) f[k] += b[k];
       }
       p_.fx[i] = f[0];
@@ -313,38 +339,32 @@ void Simulation::compute_forces() {
       p_.ty[i] = f[4];
       p_.tz[i] = f[5];
       const std::uint8_t touched = boundary_touch_[i];
-      boundary_touch_[i] = touched & static_cast<std::uint8_t>(1u << kBallSlot);
+      if (touched & ~(1u << kBallSlot)) boundary_touch_[i] = touched & static_cast<std::uint8_t>(1u << kBallSlot);
       const double ri = rad[i];
-      struct Face {
-        int wall;
-        double delta;
-        double n[3];
-      };
-      Face faces[5];
-      int nf = 0;
-      if (cfg_.plate) faces[nf++] = {kPlate, ri - z[i], {0.0, 0.0, 1.0}};
-      if (walls) {
-        faces[nf++] = {1, ri - x[i], {1.0, 0.0, 0.0}};
-        faces[nf++] = {2, ri - (Lx - x[i]), {-1.0, 0.0, 0.0}};
-        faces[nf++] = {3, ri - y[i], {0.0, 1.0, 0.0}};
-        faces[nf++] = {4, ri - (Ly - y[i]), {0.0, -1.0, 0.0}};
-      }
-      for (int q = 0; q < nf; ++q) {
-        const Face& fc = faces[q];
-        if (fc.delta > 0.0) {
-          boundary_contact<kModel, kFriction, kRolling, kRecord>(i, fc.wall, fc.n, fc.delta, t);
-        } else if (touched & (1u << fc.wall)) {
+      // One fixed face: its contact if overlapping, else the end of a contact that was open.
+      auto face = [&](int wall, double delta, double nx, double ny, double nz) {
+        if (delta > 0.0) {
+          const double nrm[3] = {nx, ny, nz};
+          boundary_contact<kModel, kFriction, kRolling, kRecord>(i, wall, nrm, delta, t);
+        } else if (touched & (1u << wall)) {
           if constexpr (kFriction) {
-            double* h = &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + fc.wall) * 3];
+            double* h = &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + static_cast<std::size_t>(wall)) * 3];
             h[0] = h[1] = h[2] = 0.0;
           }
           if constexpr (kRecord) {
-            ContactTrack& tr = boundary_track_[static_cast<std::size_t>(i) * kBoundaries + fc.wall];
+            ContactTrack& tr = boundary_track_[static_cast<std::size_t>(i) * kBoundaries + static_cast<std::size_t>(wall)];
             if (tr.active)
-              events.push_back(finish_contact(tr, fc.wall == kPlate ? ContactKind::ParticlePlate : ContactKind::ParticleWall,
-                                              i, kNotAParticle, p_.klass[i], kNotAParticle, time_));
+              events.push_back(finish_contact(tr, wall == kPlate ? ContactKind::ParticlePlate : ContactKind::ParticleWall, i,
+                                              kNotAParticle, p_.klass[i], kNotAParticle, time_));
           }
         }
+      };
+      if (cfg_.plate) face(kPlate, ri - z[i], 0.0, 0.0, 1.0);
+      if (walls) {
+        face(1, ri - x[i], 1.0, 0.0, 0.0);
+        face(2, ri - (Lx - x[i]), -1.0, 0.0, 0.0);
+        face(3, ri - y[i], 0.0, 1.0, 0.0);
+        face(4, ri - (Ly - y[i]), 0.0, -1.0, 0.0);
       }
     }
   }
@@ -385,7 +405,7 @@ void Simulation::compute_forces() {
     in.n[2] = dz * inv_d;
     in.delta = rs - d;
     in.R_star = rb * rj / rs;
-    in.m_star = mb * mass[j] / (mb + mass[j]);
+    in.m_star = mb * p_.mass[j] / (mb + p_.mass[j]);
     const double ax = rj * wx[j] + rb * ball_.w[0], ay = rj * wy[j] + rb * ball_.w[1], az = rj * wz[j] + rb * ball_.w[2];
     in.v_rel[0] = vx[j] - ball_.v[0] - (ay * in.n[2] - az * in.n[1]);
     in.v_rel[1] = vy[j] - ball_.v[1] - (az * in.n[0] - ax * in.n[2]);

@@ -85,6 +85,7 @@ class Simulation {
   int threads_ = 1;
 
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last rebuild
+  std::vector<double> top_moves_;              // per thread: the two largest squared moves since then
   double ball_ref_[3] = {0, 0, 0};
   std::vector<std::int32_t> ball_near_;
   std::vector<std::int8_t> ball_sx_, ball_sy_;
