@@ -11,7 +11,7 @@ namespace millkin::dem {
 namespace {
 // The periodic image of a candidate: the one its cell was found in, or the nearest when the query box
 // covered the whole period (then every image is in the box and the nearest is the one that can touch).
-std::int8_t image(int found_in, double d, double L, bool periodic) {
+std::int8_t periodic_image(int found_in, double d, double L, bool periodic) {
   if (!periodic) return 0;
   return found_in != CellGrid::kAnyImage ? static_cast<std::int8_t>(found_in) : static_cast<std::int8_t>(std::lround(d / L));
 }
@@ -30,7 +30,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
   const auto n = static_cast<std::int32_t>(p.size());
   struct Chunk {
     std::vector<std::int32_t> j, count;
-    std::vector<std::int8_t> sx, sy;
+    std::vector<std::uint8_t> image;
   };
   std::vector<Chunk> chunks(static_cast<std::size_t>(threads));
   // Plain pointers: the compiler cannot tell that the row being filled does not alias the positions.
@@ -44,7 +44,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     const std::int32_t lo = static_cast<std::int32_t>(static_cast<long>(n) * t / threads);
     const std::int32_t hi = static_cast<std::int32_t>(static_cast<long>(n) * (t + 1) / threads);
     Chunk& ch = chunks[static_cast<std::size_t>(t)];
-    std::vector<std::pair<std::int32_t, std::int16_t>> row;
+    std::vector<std::pair<std::int32_t, std::uint8_t>> row;
     for (std::int32_t i = lo; i < hi; ++i) {
       row.clear();
       const int li = levels.level_of[static_cast<std::size_t>(i)];
@@ -56,32 +56,30 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
           if (same && jj <= i) return;
           double dx = xi_ - px[jj], dy = yi_ - py[jj];
           // j found at x_j + c Lx: d = x_i - x_j - c Lx, so the stored image is c itself
-          const std::int8_t ix = image(cx, dx, box.Lx, box.periodic), iy = image(cy, dy, box.Ly, box.periodic);
+          const std::int8_t ix = periodic_image(cx, dx, box.Lx, box.periodic), iy = periodic_image(cy, dy, box.Ly, box.periodic);
           dx -= ix * box.Lx;
           dy -= iy * box.Ly;
           const double dz = zi_ - pz[jj], cut = ri + pr[jj] + skin;
           if (dx * dx + dy * dy + dz * dz < cut * cut)
-            row.emplace_back(jj, static_cast<std::int16_t>((ix + 2) * 8 + (iy + 2)));
+            row.emplace_back(jj, image_code(ix, iy));
         });
       }
       std::sort(row.begin(), row.end());
       ch.count.push_back(static_cast<std::int32_t>(row.size()));
       for (const auto& [jj, code] : row) {
         ch.j.push_back(jj);
-        ch.sx.push_back(static_cast<std::int8_t>(code / 8 - 2));
-        ch.sy.push_back(static_cast<std::int8_t>(code % 8 - 2));
+        ch.image.push_back(code);
       }
     }
   }
   std::vector<std::int32_t> new_start(static_cast<std::size_t>(n) + 1, 0);
   std::vector<std::int32_t> new_j;
-  std::vector<std::int8_t> new_sx, new_sy;
+  std::vector<std::uint8_t> new_image;
   {
     std::size_t total = 0;
     for (const auto& ch : chunks) total += ch.j.size();
     new_j.reserve(total);
-    new_sx.reserve(total);
-    new_sy.reserve(total);
+    new_image.reserve(total);
     std::size_t row = 0;
     for (const auto& ch : chunks) {
       for (const auto c : ch.count) {
@@ -89,8 +87,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
         ++row;
       }
       new_j.insert(new_j.end(), ch.j.begin(), ch.j.end());
-      new_sx.insert(new_sx.end(), ch.sx.begin(), ch.sx.end());
-      new_sy.insert(new_sy.end(), ch.sy.begin(), ch.sy.end());
+      new_image.insert(new_image.end(), ch.image.begin(), ch.image.end());
     }
   }
   // Carry the spring history and open events of pairs present in both lists (rows sorted by partner).
@@ -128,8 +125,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     }
   row_start.swap(new_start);
   j.swap(new_j);
-  sx.swap(new_sx);
-  sy.swap(new_sy);
+  image.swap(new_image);
   touching.swap(new_touching);
   xi.swap(new_xi);
   track.swap(new_track);
@@ -146,8 +142,8 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
     grids_[lv].for_each_near(c[0], c[1], c[2], R, [&](std::int32_t jj, int cx, int cy) {
       double dx = p.x[jj] - c[0], dy = p.y[jj] - c[1];
       // here d = x_j - c_ball - s Lx with j found at x_j + cx Lx, so s = -cx
-      const std::int8_t ix = image(cx == CellGrid::kAnyImage ? cx : -cx, dx, box_.Lx, box_.periodic),
-                        iy = image(cy == CellGrid::kAnyImage ? cy : -cy, dy, box_.Ly, box_.periodic);
+      const std::int8_t ix = periodic_image(cx == CellGrid::kAnyImage ? cx : -cx, dx, box_.Lx, box_.periodic),
+                        iy = periodic_image(cy == CellGrid::kAnyImage ? cy : -cy, dy, box_.Ly, box_.periodic);
       dx -= ix * box_.Lx;
       dy -= iy * box_.Ly;
       const double dz = p.z[jj] - c[2], cut = r + p.radius[jj] + margin;
@@ -171,7 +167,7 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
 }
 
 std::size_t NeighborList::bytes() const {
-  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + sx.capacity() + sy.capacity() +
+  std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + image.capacity() +
                   (xi.capacity() + r_star.capacity() + m_star.capacity()) * 8 +
                   track.capacity() * sizeof(ContactTrack);
   return b;

@@ -11,6 +11,12 @@
 
 namespace millkin::dem {
 
+// A pair within a contact range is at most one period apart on each axis (the box exceeds two ranges), so
+// its image (sx, sy) in {-1, 0, 1}^2 fits one byte, and the pair loop reads the shift from a 9-entry table.
+inline std::uint8_t image_code(int sx, int sy) { return static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1)); }
+inline int image_sx(std::uint8_t code) { return code / 3 - 1; }
+inline int image_sy(std::uint8_t code) { return code % 3 - 1; }
+
 class NeighborList {
  public:
   // Rebuilds from the current (wrapped) positions; pairs closer than r_i + r_j + skin are kept.
@@ -27,7 +33,7 @@ class NeighborList {
 
   std::vector<std::int32_t> row_start;  // N + 1
   std::vector<std::int32_t> j;          // partner by slot
-  std::vector<std::int8_t> sx, sy;      // periodic image of j: d = x_i - x_j - sx Lx
+  std::vector<std::uint8_t> image;      // periodic image of j, image_code(sx, sy): d = x_i - x_j - (sx Lx, sy Ly)
   std::vector<std::uint8_t> touching;   // 1 while the pair overlaps: the only per-slot state a far pair reads
   std::vector<double> r_star, m_star;   // R* and m* of the pair, so a touching pair divides only once per step
   std::vector<double> xi;               // tangential spring, 3 per slot (when friction)

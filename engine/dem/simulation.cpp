@@ -232,8 +232,9 @@ void Simulation::compute_forces() {
   const std::int32_t* __restrict mat = p_.material.data();
   const std::int32_t* __restrict row = list_.row_start.data();
   const std::int32_t* __restrict nj = list_.j.data();
-  const std::int8_t* __restrict nsx = list_.sx.data();
-  const std::int8_t* __restrict nsy = list_.sy.data();
+  const std::uint8_t* __restrict image = list_.image.data();
+  double shift_x[9], shift_y[9];  // the periodic shift of each image code
+  for (std::uint8_t c = 0; c < 9; ++c) shift_x[c] = image_sx(c) * Lx, shift_y[c] = image_sy(c) * Ly;
   double* __restrict hist = list_.xi.data();
   std::uint8_t* __restrict touching = list_.touching.data();
   const double* __restrict r_star = list_.r_star.data();
@@ -253,7 +254,7 @@ void Simulation::compute_forces() {
       double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
       for (std::int32_t s = row[i]; s < row[i + 1]; ++s) {
         const std::int32_t j = nj[s];
-        const double dx = xi_ - x[j] - nsx[s] * Lx, dy = yi_ - y[j] - nsy[s] * Ly, dz = zi_ - z[j];
+        const double dx = xi_ - x[j] - shift_x[image[s]], dy = yi_ - y[j] - shift_y[image[s]], dz = zi_ - z[j];
         const double rs = ri + rad[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
