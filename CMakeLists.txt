@@ -13,10 +13,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MILLKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MILLKIN_BUILD_TESTS "Build the unit and integration tests" ON)
 option(MILLKIN_BUILD_BENCH "Build the benchmarks" ON)
+# Empty: the portable x86-64 baseline (what CI, the Docker image and Debian's peers are built for).
+# "native" or "x86-64-v3" (AVX2 + FMA) lets the compiler use the wider instruction set: the DEM pair loop
+# then runs on about 17% fewer instructions (bench/dem, docs/dem.md). Binaries then need that CPU.
+set(MILLKIN_ARCH "" CACHE STRING "CPU to compile for (-march=...); empty for the portable baseline")
 
 add_compile_options(-Wall -Wextra)
+if(MILLKIN_ARCH)
+  add_compile_options(-march=${MILLKIN_ARCH})
+endif()
 if(MILLKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++ <regex> (used by valijson) only
+  # when instrumented; the Release build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

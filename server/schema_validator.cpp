@@ -4,11 +4,10 @@
 #include <fstream>
 #include <stdexcept>
 
-// valijson's json_pointer.hpp trips GCC 12's false -Wrestrict positive (GCC bug 105329), and the
-// std::regex it pulls in trips -Wmaybe-uninitialized under the sanitizers; both inside library code.
+// valijson's json_pointer.hpp trips GCC 12's false -Wrestrict positive (GCC bug 105329) inside library
+// code. (Its std::regex's -Wmaybe-uninitialized under the sanitizers is silenced centrally.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wrestrict"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>

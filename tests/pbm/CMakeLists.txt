@@ -6,6 +6,6 @@ target_link_libraries(test_pbm PRIVATE millkin_pbm GTest::gtest_main)
 target_compile_definitions(test_pbm PRIVATE MILLKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_pbm TEST_FILTER "-*Fit*:*FourHundred*" PROPERTIES LABELS unit)
 gtest_discover_tests(test_pbm TEST_FILTER "*Fit*:*FourHundred*" TEST_SUFFIX .integration PROPERTIES LABELS integration)
-# GCC 12 false positives inside libstdc++ when inlining valijson: -Wrestrict in std::string (GCC bug
-# 105329) and, under the sanitizers, -Wmaybe-uninitialized in std::regex.
-set_source_files_properties(schema_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict;-Wno-maybe-uninitialized")
+# GCC 12 false positive inside libstdc++ when inlining valijson: -Wrestrict in std::string (GCC bug 105329).
+# (-Wmaybe-uninitialized in std::regex under the sanitizers is silenced centrally.)
+set_source_files_properties(schema_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
