@@ -1,12 +1,28 @@
 #pragma once
-// Fit of the power-law effectiveness factor (kappa, omega) of method.md §2.2 to observed F values, e.g. the
-// mechanistic F of DEM bed impacts (issue 4): F_i(m) = (sum_q (x_q/x_i)^omega m_q)^kappa.
-// Residuals (F_model - F) / sigma; kappa bounded to [-4, 4], omega to [0, 3].
+// Fits of the two parametric effectiveness factors of method.md §2.2 to observed F values, e.g. the
+// mechanistic F of DEM bed impacts (issue 4). Residuals (F_model - F) / sigma, one Ceres set-up for both:
+// - power law   F_i = (sum_q (x_q/x_i)^omega m_q)^kappa
+// - saturating  F_i = 1 / (1 + kappa sum_{q>i} (x_q/x_i)^omega m_q)
+//
+// Bounds come from the forms, not from a fixed box (see kFCap):
+// - Power law: only the product lambda = kappa omega sets how strongly F depends on size; as omega -> 0 at
+//   fixed lambda the form tends to F_i = (x_g/x_i)^lambda, ln x_g = sum_q m_q ln x_q (mass-weighted geometric
+//   mean size), where kappa alone is not identifiable. The fit therefore runs in (lambda, omega):
+//   |lambda| ln(x_1/x_N) <= ln kFCap (every F the form can give on these classes lies in [1/kFCap, kFCap]),
+//   omega in [kOmegaMin, kOmegaMax]; kappa = lambda / omega is reported with its delta-method SE, and a
+//   report with omega at kOmegaMin means "the geometric-mean limit" (kappa as large as the bound allows).
+// - Saturating: kappa >= 0 (kappa < 0 lets the denominator reach 0) and kappa <= kFCap - 1 (finer weights
+//   are <= 1 for omega >= 0, so F >= 1/(1 + kappa) >= 1/kFCap); omega in [0, kOmegaMax].
+// A parameter whose optimum lies on a bound is flagged FittedParameter::at_bound.
 #include <vector>
 
 #include "pbm/fit_report.hpp"
 
 namespace millkin::pbm {
+
+inline constexpr double kFCap = 100.0;      // no fitted form may give F outside [1/kFCap, kFCap] on its classes
+inline constexpr double kOmegaMin = 1e-3;   // power law: below this it equals its omega -> 0 limit to ~1e-3 in ln F
+inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weighs 1/32: the weights are a step
 
 struct EffectivenessObservation {
   std::vector<double> composition;  // bed composition m (N mass fractions)
@@ -15,14 +31,21 @@ struct EffectivenessObservation {
   double sigma = 1.0;               // its standard error (weights the residual); > 0
 };
 
-struct PowerLawGuess {
+// Starting point of either fit; clamped into the form's bounds.
+struct EffectivenessGuess {
   double kappa = 0.5;
   double omega = 1.0;
 };
+using PowerLawGuess = EffectivenessGuess;
 
-// x: representative sizes of the N classes. Throws std::invalid_argument on inconsistent input (wrong
-// lengths, class index out of range, sigma <= 0, fewer than 2 observations).
+// x: representative sizes of the N classes, coarse to fine. Throws std::invalid_argument on inconsistent
+// input (wrong lengths, class index out of range, sigma <= 0, fewer than 2 observations).
+// Power law: parameters kappa, omega and kappa_omega (= lambda).
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                                      PowerLawGuess guess = {}, int max_iterations = 200);
+                                      EffectivenessGuess guess = {}, int max_iterations = 200);
+// Saturating: parameters kappa, omega. Note: binary beds of a single size ratio constrain only
+// kappa (x_fine/x_coarse)^omega; kappa and omega separately need two ratios or more (SE infinite otherwise).
+FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
+                                       EffectivenessGuess guess = {1.0, 1.0}, int max_iterations = 200);
 
 }  // namespace millkin::pbm

@@ -12,6 +12,7 @@ struct FittedParameter {
   double value = 0.0;
   double standard_error = 0.0;  // 0 for a fixed parameter; infinity when J^T J is singular
   bool free = true;
+  bool at_bound = false;  // the optimum lies on a bound of the fit: the value is the bound's, not the data's
 };
 
 struct FitReport {

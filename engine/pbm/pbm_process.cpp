@@ -58,7 +58,8 @@ json fit_json(const FitReport& f) {
     params.push_back({{"name", p.name},
                       {"value", p.value},
                       {"standard_error", std::isfinite(p.standard_error) ? json(p.standard_error) : json(nullptr)},
-                      {"free", p.free}});
+                      {"free", p.free},
+                      {"at_bound", p.at_bound}});
   return {{"parameters", params},     {"residuals", f.residual_count}, {"rmse", f.rmse},
           {"r_squared", f.r_squared}, {"initial_cost", f.initial_cost}, {"final_cost", f.final_cost},
           {"iterations", f.iterations}, {"converged", f.converged},    {"message", f.message}};

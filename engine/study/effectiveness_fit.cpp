@@ -2,13 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace millkin::study {
 
-double power_law_F(const std::vector<double>& x, const std::vector<double>& m, std::size_t i, double kappa, double omega) {
-  double s = 0.0;
-  for (std::size_t q = 0; q < m.size(); ++q) s += std::pow(x[q] / x[i], omega) * m[q];  // W_iq = (x_q/x_i)^ω
-  return std::pow(s, kappa);
+std::string_view to_string(EffectivenessForm f) {
+  return f == EffectivenessForm::PowerLaw ? "power_law" : "saturating";
+}
+
+std::shared_ptr<pbm::EffectivenessFactor> make_effectiveness(const FittedForm& f, const std::vector<double>& x) {
+  if (f.form == EffectivenessForm::PowerLaw) return std::make_shared<pbm::PowerLawEffectiveness>(x, f.kappa, f.omega);
+  return std::make_shared<pbm::SaturatingEffectiveness>(x, f.kappa, f.omega);
+}
+
+double model_F(const FittedForm& f, const std::vector<double>& x, const std::vector<double>& m, std::size_t i) {
+  Eigen::VectorXd F;
+  make_effectiveness(f, x)->evaluate(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())), F);
+  return F[static_cast<Eigen::Index>(i)];
 }
 
 std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector<BedSpec>& beds,
@@ -27,17 +37,37 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
   return obs;
 }
 
+pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
+                        const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
+  if (form == EffectivenessForm::PowerLaw) return pbm::fit_power_law_effectiveness(x, data, guess);
+  return pbm::fit_saturating_effectiveness(x, data, guess);
+}
+
+FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report) {
+  return {form, report.parameter("kappa").value, report.parameter("omega").value};
+}
+
+double akaike(const pbm::FitReport& r) {
+  const double n = static_cast<double>(r.residual_count), chi2 = 2.0 * r.final_cost;
+  // Two free parameters in either form (kappa_omega of the power law is kappa × omega, not a third one).
+  return n * std::log(std::max(chi2 / n, 1e-300)) + 2.0 * 2.0;
+}
+
 PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vector<BedSpec>& beds,
-                                   const std::vector<BedResult>& results, double kappa, double omega) {
+                                   const std::vector<BedResult>& results, const FittedForm& model) {
   PredictionSummary s;
+  const auto F = make_effectiveness(model, x);
   double ss = 0.0;
   std::size_t within = 0;
   for (std::size_t b = 0; b < beds.size(); ++b) {
     if (beds[b].family != BedFamily::Ternary && beds[b].family != BedFamily::Polydisperse) continue;
+    const auto& m = beds[b].mass_fractions;
+    Eigen::VectorXd F_bed;
+    F->evaluate(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())), F_bed);
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!(beds[b].mass_fractions[i] > 0.0) || !std::isfinite(results[b].F[i].mean)) continue;
+      if (!(m[i] > 0.0) || !std::isfinite(results[b].F[i].mean)) continue;
       const PredictedPoint p{beds[b].name, i, results[b].F[i].mean, results[b].F[i].se,
-                             power_law_F(x, beds[b].mass_fractions, i, kappa, omega)};
+                             F_bed[static_cast<Eigen::Index>(i)]};
       const double err = p.F_model - p.F_dem;
       ss += err * err;
       s.max_abs_error = std::max(s.max_abs_error, std::fabs(err));
@@ -50,6 +80,25 @@ PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vect
     s.within_2se = double(within) / s.points.size();
   }
   return s;
+}
+
+FitSelection fit_and_select(const std::vector<EffectivenessForm>& forms, const std::vector<double>& x,
+                            const std::vector<BedSpec>& beds, const std::vector<BedResult>& results, bool weighted,
+                            pbm::EffectivenessGuess guess) {
+  if (forms.empty()) throw std::invalid_argument("effectiveness fit: no form to fit");
+  const auto observations = binary_observations(beds, results, weighted);
+  FitSelection sel;
+  for (const EffectivenessForm form : forms) {
+    FormFit f;
+    f.report = fit_form(form, x, observations, guess);
+    f.model = fitted_form(form, f.report);
+    f.aic = akaike(f.report);
+    f.prediction = predict_mixtures(x, beds, results, f.model);
+    sel.fits.push_back(std::move(f));
+  }
+  for (std::size_t k = 1; k < sel.fits.size(); ++k)
+    if (sel.fits[k].aic < sel.fits[sel.chosen].aic) sel.chosen = k;
+  return sel;
 }
 
 }  // namespace millkin::study

@@ -1,23 +1,47 @@
 #pragma once
-// From the DEM F table to the phenomenological form and back (method.md §4.3 steps 4): fit (κ, ω) of
-// the power law F_i = (Σ_q (x_q/x_i)^ω m_q)^κ to the binary beds (the PBM engine's fit), then predict the
-// ternary and polydisperse beds and compare with their DEM F.
+// From the DEM F table to a phenomenological form and back (method.md §4.3 step 4): fit one of the PBM
+// engine's parametric F forms (power law or saturating, §2.2) to the binary beds, or each of them and pick
+// by AIC, then predict the ternary and polydisperse beds and compare with their DEM F.
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "pbm/effectiveness_factor.hpp"
 #include "pbm/fit_effectiveness.hpp"
 #include "study/bed_sweep.hpp"
 
 namespace millkin::study {
 
-// Power-law F of class i in a bed of composition m, x the class sizes (method.md §2.2).
-double power_law_F(const std::vector<double>& x, const std::vector<double>& m, std::size_t i, double kappa, double omega);
+// The PBM engine's parametric forms (engine/pbm/effectiveness_factor.hpp).
+enum class EffectivenessForm { PowerLaw, Saturating };
+std::string_view to_string(EffectivenessForm f);
+
+struct FittedForm {
+  EffectivenessForm form = EffectivenessForm::PowerLaw;
+  double kappa = 0.0, omega = 0.0;
+};
+
+// The PBM engine's F of that form over classes of sizes x (coarse to fine).
+std::shared_ptr<pbm::EffectivenessFactor> make_effectiveness(const FittedForm& f, const std::vector<double>& x);
+
+// F of class i in a bed of composition m, x the class sizes, by the PBM engine's implementation of the form.
+double model_F(const FittedForm& f, const std::vector<double>& x, const std::vector<double>& m, std::size_t i);
 
 // One (bed, class) point of the binary data, weighted by its standard error when asked (floored at
 // kMinSigma so a replicate set without spread cannot take all the weight).
 inline constexpr double kMinSigma = 1e-3;
 std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector<BedSpec>& beds,
                                                                const std::vector<BedResult>& results, bool weighted);
+
+// The PBM engine's fit of one form (its bounds: engine/pbm/fit_effectiveness.hpp).
+pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
+                        const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess);
+FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report);
+
+// Akaike information criterion of a least-squares fit with p parameters, n points and unknown common
+// scale of the (weighted) residuals: n ln(chi²/n) + 2p, chi² = 2 × Ceres' final cost. Lower is better.
+double akaike(const pbm::FitReport& report);
 
 struct PredictedPoint {
   std::string bed;
@@ -31,6 +55,23 @@ struct PredictionSummary {
 };
 // Every class of every ternary and polydisperse bed.
 PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vector<BedSpec>& beds,
-                                   const std::vector<BedResult>& results, double kappa, double omega);
+                                   const std::vector<BedResult>& results, const FittedForm& model);
+
+// One form fitted to the binary beds and its prediction of the mixtures.
+struct FormFit {
+  FittedForm model;
+  pbm::FitReport report;
+  double aic = 0.0;
+  PredictionSummary prediction;
+};
+// Fits each of `forms` to the binary beds; `chosen` is the index of the lowest AIC. Throws
+// std::invalid_argument as the PBM engine's fit does (e.g. fewer than 2 binary F values).
+struct FitSelection {
+  std::vector<FormFit> fits;
+  std::size_t chosen = 0;
+};
+FitSelection fit_and_select(const std::vector<EffectivenessForm>& forms, const std::vector<double>& x,
+                            const std::vector<BedSpec>& beds, const std::vector<BedResult>& results, bool weighted,
+                            pbm::EffectivenessGuess guess);
 
 }  // namespace millkin::study

@@ -21,15 +21,14 @@ PsdMeasures psd_measures(const pbm::SizeGrid& grid, const pbm::Solution& s) {
   return out;
 }
 
-PbmComparison compare_with_ltinv(const pbm::PbmSpec& spec, double kappa, double omega, const JobContext& ctx) {
+PbmComparison compare_with_ltinv(const pbm::PbmSpec& spec, const FittedForm& model, const JobContext& ctx) {
   PbmComparison c;
-  c.kappa = kappa;
-  c.omega = omega;
+  c.model = model;
   pbm::Problem linear = spec.problem;
   linear.F = std::make_shared<pbm::NoEffectiveness>(linear.size());
   c.ltinv = pbm::solve(linear, spec.times, spec.solver, ctx.sub(0.0, 0.2));
   pbm::Problem nonlinear = spec.problem;
-  nonlinear.F = std::make_shared<pbm::PowerLawEffectiveness>(nonlinear.grid.representative_sizes(), kappa, omega);
+  nonlinear.F = make_effectiveness(model, nonlinear.grid.representative_sizes());
   c.nonlinear = pbm::solve(nonlinear, spec.times, spec.solver, ctx.sub(0.2, 1.0));
   c.ltinv_measures = psd_measures(spec.problem.grid, c.ltinv);
   c.nonlinear_measures = psd_measures(spec.problem.grid, c.nonlinear);

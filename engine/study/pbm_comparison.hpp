@@ -6,6 +6,7 @@
 #include "common/job_context.hpp"
 #include "pbm/solution.hpp"
 #include "pbm/spec.hpp"
+#include "study/effectiveness_fit.hpp"
 
 namespace millkin::study {
 
@@ -16,13 +17,13 @@ struct PsdMeasures {
 struct PbmComparison {
   pbm::Solution ltinv, nonlinear;
   PsdMeasures ltinv_measures, nonlinear_measures;
-  double kappa = 0.0, omega = 0.0;
+  FittedForm model;  // the F of the non-linear solve
 };
 
 PsdMeasures psd_measures(const pbm::SizeGrid& grid, const pbm::Solution& solution);
 
-// Solves the spec's problem twice: F = 1 and the power law (κ, ω) over the PBM grid's representative sizes.
-PbmComparison compare_with_ltinv(const pbm::PbmSpec& spec, double kappa, double omega, const JobContext& ctx);
+// Solves the spec's problem twice: F = 1 and the fitted form over the PBM grid's representative sizes.
+PbmComparison compare_with_ltinv(const pbm::PbmSpec& spec, const FittedForm& model, const JobContext& ctx);
 
 // The LTINV PSD at time t (solved exactly).
 Eigen::VectorXd ltinv_psd_at(const pbm::PbmSpec& spec, double t);

@@ -66,13 +66,24 @@ std::string text_report(const ProcessResult& result) {
     for (const auto& f : b["F"]) o << "  " << pm(f) << " ";
     o << "\n";
   }
-  o << "\nfit of F_i = (Σ_q (x_q/x_i)^ω m_q)^κ to the binary beds: ";
-  if (j["fit"].contains("kappa"))
-    o << "κ = " << num(j["fit"]["kappa"]) << " ± " << num(j["fit"]["kappa_se"]) << ", ω = " << num(j["fit"]["omega"])
-      << " ± " << num(j["fit"]["omega_se"]) << " (RMSE " << num(j["fit"]["rmse"]) << ", R² " << num(j["fit"]["r_squared"])
-      << ", " << j["fit"]["points"].get<int>() << " points)\n";
-  else
+  o << "\nfit of F to the binary beds (power law F_i = (Σ_q (x_q/x_i)^ω m_q)^κ, saturating F_i = 1/(1 + κ Σ_{q>i} "
+       "(x_q/x_i)^ω m_q)): ";
+  if (j["fit"].contains("forms")) {
+    o << j["fit"]["form"].get<std::string>() << " (" << j["fit"]["selected_by"].get<std::string>() << ")\n";
+    const auto value = [](const nlohmann::json& p) {
+      return num(p["value"]) + " ± " + num(p["se"]) + (p["at_bound"].get<bool>() ? " (at bound)" : "");
+    };
+    for (const auto& f : j["fit"]["forms"]) {
+      const auto& p = f["parameters"];
+      o << "  " << f["form"].get<std::string>() << ": κ = " << value(p["kappa"]) << ", ω = " << value(p["omega"]);
+      if (p.contains("kappa_omega")) o << ", κω = " << value(p["kappa_omega"]);
+      o << " (RMSE " << num(f["rmse"]) << ", R² " << num(f["r_squared"]) << ", AIC " << num(f["aic"]) << ", "
+        << f["points"].get<int>() << " points; mixtures RMSE " << num(f["prediction"]["rmse"]) << ", max |error| "
+        << num(f["prediction"]["max_abs_error"]) << ")\n";
+    }
+  } else {
     o << j["fit"].value("note", "") << "\n";
+  }
   if (j.contains("prediction")) {
     const auto& p = j["prediction"];
     o << "prediction of the ternary / polydisperse beds: RMSE " << num(p["rmse"]) << ", max |error| "
@@ -83,7 +94,7 @@ std::string text_report(const ProcessResult& result) {
   }
   if (j.contains("pbm") && j["pbm"].contains("times")) {
     const auto& p = j["pbm"];
-    o << "\nPBM with the fitted F against LTINV (sizes in mm)\n      t    x50 LTINV  x50 non-lin   x90 LTINV  x90 non-lin\n";
+    o << "\nPBM with the fitted F (" << p.value("form", "") << ") against LTINV (sizes in mm)\n      t    x50 LTINV  x50 non-lin   x90 LTINV  x90 non-lin\n";
     for (std::size_t t = 0; t < p["times"].size(); ++t) {
       auto mm = [](const nlohmann::json& v) { return v.is_number() ? nlohmann::json(v.get<double>() * 1e3) : v; };
       char line[128];

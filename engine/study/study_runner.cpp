@@ -30,6 +30,31 @@ nlohmann::json nan_as_null(const std::vector<double>& v) {
   return a;
 }
 
+std::vector<EffectivenessForm> forms_to_fit(FitFormChoice choice) {
+  switch (choice) {
+    case FitFormChoice::Saturating: return {EffectivenessForm::Saturating};
+    case FitFormChoice::Auto: return {EffectivenessForm::PowerLaw, EffectivenessForm::Saturating};
+    case FitFormChoice::PowerLaw: break;
+  }
+  return {EffectivenessForm::PowerLaw};
+}
+
+nlohmann::json parameter_json(const pbm::FittedParameter& p) {
+  const double se = p.standard_error;
+  return {{"value", p.value}, {"se", std::isfinite(se) ? nlohmann::json(se) : nlohmann::json(nullptr)},
+          {"at_bound", p.at_bound}};
+}
+
+nlohmann::json form_fit_json(const FormFit& f) {
+  nlohmann::json parameters;
+  for (const auto& p : f.report.parameters) parameters[p.name] = parameter_json(p);
+  return {{"form", to_string(f.model.form)}, {"parameters", parameters}, {"rmse", f.report.rmse},
+          {"r_squared", f.report.r_squared}, {"chi2", 2.0 * f.report.final_cost}, {"aic", f.aic},
+          {"points", f.report.residual_count}, {"converged", f.report.converged}, {"message", f.report.message},
+          {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
+                          {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}};
+}
+
 }  // namespace
 
 StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx) {
@@ -47,22 +72,28 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
   out.sweep_seconds = seconds_since(t0);
   for (const auto& r : out.beds) out.impacts += r.replicates();
 
-  const auto observations = binary_observations(spec.beds, out.beds, spec.fit.weighted);
-  if (observations.size() < 2) {
+  if (binary_observations(spec.beds, out.beds, spec.fit.weighted).size() < 2) {
     out.fit_note = "fewer than 2 binary F values: no fit";
   } else {
     try {
-      out.fit = pbm::fit_power_law_effectiveness(spec.class_diameters, observations, {spec.fit.kappa0, spec.fit.omega0});
+      out.fit = fit_and_select(forms_to_fit(spec.fit.form), spec.class_diameters, spec.beds, out.beds, spec.fit.weighted,
+                               {spec.fit.kappa0, spec.fit.omega0});
     } catch (const std::exception& e) {
       out.fit_note = std::string("fit failed: ") + e.what();
     }
   }
-  if (out.fit) {
-    const double kappa = out.fit->parameter("kappa").value, omega = out.fit->parameter("omega").value;
-    out.prediction = predict_mixtures(spec.class_diameters, spec.beds, out.beds, kappa, omega);
-    if (spec.pbm) out.pbm = compare_with_ltinv(*spec.pbm, kappa, omega, ctx.sub(sweep_share, 1.0));
+  if (out.fit && spec.pbm) {
+    // Every fitted form through the PBM (a few ms each); the chosen one's solution is kept whole.
+    const auto& fits = out.fit->fits;
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+      const double from = sweep_share + (1.0 - sweep_share) * k / fits.size();
+      const double to = sweep_share + (1.0 - sweep_share) * (k + 1) / fits.size();
+      PbmComparison c = compare_with_ltinv(*spec.pbm, fits[k].model, ctx.sub(from, to));
+      out.pbm_by_form.push_back(c.nonlinear_measures);
+      if (k == out.fit->chosen) out.pbm = std::move(c);
+    }
   } else if (spec.pbm) {
-    out.pbm_note = "no fitted (kappa, omega): the PBM comparison was not run";
+    out.pbm_note = "no fitted F: the PBM comparison was not run";
   }
   ctx.report(1.0, "study finished");
   out.spec = std::move(spec);
@@ -130,24 +161,35 @@ ProcessResult study_result(const StudyOutcome& o) {
   }
   j["beds"] = beds;
   if (o.fit) {
-    const auto& f = *o.fit;
-    j["fit"] = {{"kappa", f.parameter("kappa").value}, {"kappa_se", f.parameter("kappa").standard_error},
-                {"omega", f.parameter("omega").value}, {"omega_se", f.parameter("omega").standard_error},
-                {"rmse", f.rmse},  {"r_squared", f.r_squared}, {"points", f.residual_count},
-                {"converged", f.converged}, {"message", f.message}};
+    // The chosen form's kappa / omega at the top (what the PBM ran with), every fitted form under "forms".
+    const FormFit& f = o.chosen_fit();
+    const auto& kappa = f.report.parameter("kappa");
+    const auto& omega = f.report.parameter("omega");
+    nlohmann::json forms = nlohmann::json::array();
+    for (std::size_t k = 0; k < o.fit->fits.size(); ++k) {
+      forms.push_back(form_fit_json(o.fit->fits[k]));
+      if (k < o.pbm_by_form.size())
+        forms.back()["pbm_nonlinear"] = {{"x50", nan_as_null(o.pbm_by_form[k].x50)},
+                                         {"x90", nan_as_null(o.pbm_by_form[k].x90)}};
+    }
+    j["fit"] = {{"form", to_string(f.model.form)},
+                {"selected_by", o.fit->fits.size() > 1 ? "lowest AIC" : "spec"},
+                {"kappa", kappa.value}, {"kappa_se", parameter_json(kappa)["se"]}, {"kappa_at_bound", kappa.at_bound},
+                {"omega", omega.value}, {"omega_se", parameter_json(omega)["se"]}, {"omega_at_bound", omega.at_bound},
+                {"rmse", f.report.rmse}, {"r_squared", f.report.r_squared}, {"points", f.report.residual_count},
+                {"converged", f.report.converged}, {"message", f.report.message}, {"forms", forms}};
+    const PredictionSummary& pred = f.prediction;
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : pred.points)
+      pts.push_back({{"bed", p.bed}, {"class", p.class_index}, {"F_dem", p.F_dem}, {"se_dem", p.se_dem}, {"F_model", p.F_model}});
+    j["prediction"] = {{"form", to_string(f.model.form)}, {"rmse", pred.rmse}, {"max_abs_error", pred.max_abs_error},
+                       {"within_2se", pred.within_2se}, {"points", pts}};
   } else {
     j["fit"] = {{"note", o.fit_note}};
   }
-  if (o.prediction) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : o.prediction->points)
-      pts.push_back({{"bed", p.bed}, {"class", p.class_index}, {"F_dem", p.F_dem}, {"se_dem", p.se_dem}, {"F_model", p.F_model}});
-    j["prediction"] = {{"rmse", o.prediction->rmse}, {"max_abs_error", o.prediction->max_abs_error},
-                       {"within_2se", o.prediction->within_2se}, {"points", pts}};
-  }
   if (o.pbm) {
     const auto& c = *o.pbm;
-    j["pbm"] = {{"kappa", c.kappa}, {"omega", c.omega}, {"times", c.ltinv.times},
+    j["pbm"] = {{"form", to_string(c.model.form)}, {"kappa", c.model.kappa}, {"omega", c.model.omega}, {"times", c.ltinv.times},
                 {"ltinv", {{"x10", nan_as_null(c.ltinv_measures.x10)}, {"x50", nan_as_null(c.ltinv_measures.x50)},
                            {"x90", nan_as_null(c.ltinv_measures.x90)}, {"method", c.ltinv.stats.method}}},
                 {"nonlinear", {{"x10", nan_as_null(c.nonlinear_measures.x10)}, {"x50", nan_as_null(c.nonlinear_measures.x50)},
@@ -161,7 +203,7 @@ ProcessResult study_result(const StudyOutcome& o) {
     res.arrays.push_back({"pbm/sizes", {n}, s.pbm->problem.grid.representative_sizes(), "m", "representative sizes"});
     res.arrays.push_back({"pbm/ltinv_mass_fraction", {nt, n}, to_vec(c.ltinv.m), "1", "m_i(t), LTINV, [time][class]"});
     res.arrays.push_back({"pbm/nonlinear_mass_fraction", {nt, n}, to_vec(c.nonlinear.m), "1",
-                          "m_i(t), non-linear with the fitted power-law F, [time][class]"});
+                          "m_i(t), non-linear with the fitted F (chosen form), [time][class]"});
   } else if (!o.pbm_note.empty()) {
     j["pbm"] = {{"note", o.pbm_note}};
   }

@@ -1,6 +1,6 @@
 #pragma once
-// The whole study (method.md §4.3): DEM sweep → F table → fit (κ, ω) on the binary beds → prediction
-// of the ternary and polydisperse beds → non-linear PBM with that F against LTINV.
+// The whole study (method.md §4.3): DEM sweep → F table → fit of the spec's F form(s) on the binary beds →
+// prediction of the ternary and polydisperse beds → non-linear PBM with the fitted F against LTINV.
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,11 +19,13 @@ namespace millkin::study {
 struct StudyOutcome {
   StudySpec spec;  // with from_pbm beds filled in
   std::vector<BedResult> beds;
-  std::optional<pbm::FitReport> fit;
-  std::string fit_note;  // why there is no fit, when there is none
-  std::optional<PredictionSummary> prediction;
-  std::optional<PbmComparison> pbm;
+  std::optional<FitSelection> fit;  // every form fitted (one unless the spec asks for auto) and the chosen one
+  std::string fit_note;             // why there is no fit, when there is none
+  std::optional<PbmComparison> pbm;  // with the chosen form
+  std::vector<PsdMeasures> pbm_by_form;  // non-linear PSD measures with each fitted form, as fit->fits
   std::string pbm_note;
+
+  const FormFit& chosen_fit() const { return fit->fits[fit->chosen]; }
   double sweep_seconds = 0.0, total_seconds = 0.0;
   std::size_t impacts = 0;
 };

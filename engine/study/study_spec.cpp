@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "pbm/fit_effectiveness.hpp"
 #include "study/spec_reader.hpp"
 
 namespace millkin::study {
@@ -205,7 +206,7 @@ std::optional<pbm::PbmSpec> parse_pbm(const nlohmann::json& j, FieldErrors& erro
   bool ok = true;
   for (const char* set_here : {"effectiveness", "fit"})
     if (j.contains(set_here)) {
-      errors.add(std::string("/pbm/") + set_here, "is set by the study (fitted power law, and LTINV), remove it");
+      errors.add(std::string("/pbm/") + set_here, "is set by the study (fitted F, and LTINV), remove it");
       ok = false;
     }
   if (!ok) return std::nullopt;
@@ -256,9 +257,17 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
   const std::size_t n = s.class_diameters.size();
   if (auto b = root.object("beds", true)) s.beds = parse_beds(*b, n, errors);
   if (auto f = root.object("fit", false)) {
-    f->refuse_unknown({"kappa0", "omega0", "weighted"});
-    s.fit.kappa0 = f->number("kappa0", s.fit.kappa0, Range::closed(-4.0, 4.0));
-    s.fit.omega0 = f->number("omega0", s.fit.omega0, Range::closed(0.0, 3.0));
+    f->refuse_unknown({"form", "kappa0", "omega0", "weighted"});
+    const std::string form = f->text("form", "power_law", {"power_law", "saturating", "auto"});
+    s.fit.form = form == "saturating" ? FitFormChoice::Saturating
+                 : form == "auto"     ? FitFormChoice::Auto
+                                      : FitFormChoice::PowerLaw;
+    // Only a starting point: each fit clamps it into its form's bounds (engine/pbm/fit_effectiveness.hpp).
+    const double kappa_limit = pbm::kFCap - 1.0;
+    s.fit.kappa0 = f->number("kappa0", s.fit.kappa0,
+                             s.fit.form == FitFormChoice::Saturating ? Range::closed(0.0, kappa_limit)
+                                                                     : Range::closed(-kappa_limit, kappa_limit));
+    s.fit.omega0 = f->number("omega0", s.fit.omega0, Range::closed(0.0, pbm::kOmegaMax));
     s.fit.weighted = f->boolean("weighted", s.fit.weighted);
   }
   if (j.contains("pbm")) s.pbm = parse_pbm(j.at("pbm"), errors);

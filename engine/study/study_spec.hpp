@@ -57,8 +57,12 @@ struct BedSpec {
   std::string pointer;                        // where it came from in the spec
 };
 
+// Which of the PBM engine's F forms the study fits to the binary beds; auto fits each and picks by AIC.
+enum class FitFormChoice { PowerLaw, Saturating, Auto };
+
 struct FitSettings {
-  double kappa0 = 0.5, omega0 = 1.0;
+  FitFormChoice form = FitFormChoice::PowerLaw;  // method.md §2.2's default, the only form with acceleration
+  double kappa0 = 0.5, omega0 = 1.0;             // starting point, clamped into each form's bounds
   bool weighted = true;  // weight each F point by 1/se
 };
 
@@ -76,7 +80,7 @@ struct StudySpec {
   std::vector<BedSpec> beds;  // mono beds first (one per class in use), then binary, ternary, polydisperse
   FitSettings fit;
   // A pbm-process spec (api/schemas/pbm.schema.json) without "effectiveness" and "fit": the study runs
-  // it with the fitted power law and with F = 1 (LTINV).
+  // it with the fitted F (each fitted form) and with F = 1 (LTINV).
   std::optional<pbm::PbmSpec> pbm;
   ExecutorSettings executor;
 };

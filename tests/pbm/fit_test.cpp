@@ -18,11 +18,20 @@ void expect_recovered(const FittedParameter& p, double truth) {
       << p.name << " = " << p.value << " +- " << p.standard_error << ", truth " << truth;
 }
 
-TEST(FitEffectiveness, RecoversKappaOmegaFromNoisyBinaryBeds) {
-  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
-  const double kappa = 0.8, omega = 1.2, sigma = 0.01;
-  const PowerLawEffectiveness truth(grid.representative_sizes(), kappa, omega);
-  std::mt19937 rng(12345);
+// Converged, kappa and omega within 3 SE of the truth and off their bounds, RMSE at the noise level.
+void expect_kappa_omega_recovered(const FitReport& r, double kappa, double omega, double sigma) {
+  EXPECT_TRUE(r.converged) << r.message;
+  for (const auto& [name, truth] : {std::pair{"kappa", kappa}, std::pair{"omega", omega}}) {
+    expect_recovered(r.parameter(name), truth);
+    EXPECT_FALSE(r.parameter(name).at_bound) << name;
+  }
+  EXPECT_NEAR(r.rmse, sigma, 0.5 * sigma);
+}
+
+// F of two binary pairs of different size ratio (classes 1 + 6 and 2 + 8 of 10) at fines 0.1 ... 0.9, with
+// Gaussian noise of standard deviation sigma (stated on every point).
+std::vector<EffectivenessObservation> noisy_binary_beds(const EffectivenessFactor& truth, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   std::vector<EffectivenessObservation> data;
   for (const auto& [coarse, fine] : {std::pair{1, 6}, std::pair{2, 8}})
@@ -35,13 +44,26 @@ TEST(FitEffectiveness, RecoversKappaOmegaFromNoisyBinaryBeds) {
       for (int cls : {coarse, fine})
         data.push_back({{m.data(), m.data() + 10}, static_cast<std::size_t>(cls), F[cls] + noise(rng), sigma});
     }
+  return data;
+}
+
+TEST(FitEffectiveness, RecoversKappaOmegaFromNoisyBinaryBeds) {
+  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
+  const double kappa = 0.8, omega = 1.2, sigma = 0.01;
+  const auto data = noisy_binary_beds(PowerLawEffectiveness(grid.representative_sizes(), kappa, omega), sigma, 12345);
   const FitReport r = fit_power_law_effectiveness(grid.representative_sizes(), data, {0.3, 0.5});
-  EXPECT_TRUE(r.converged) << r.message;
-  expect_recovered(r.parameter("kappa"), kappa);
-  expect_recovered(r.parameter("omega"), omega);
+  expect_kappa_omega_recovered(r, kappa, omega, sigma);
   EXPECT_LT(r.parameter("kappa").standard_error, 0.05);
-  EXPECT_NEAR(r.rmse, sigma, 0.5 * sigma);
   EXPECT_GT(r.r_squared, 0.9);
+}
+
+TEST(FitEffectiveness, RecoversSaturatingKappaOmegaFromNoisyBinaryBeds) {
+  // Two size ratios are needed: one alone fixes only κ (x_fine/x_coarse)^ω.
+  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
+  const double kappa = 1.5, omega = 0.7, sigma = 0.01;
+  const auto data = noisy_binary_beds(SaturatingEffectiveness(grid.representative_sizes(), kappa, omega), sigma, 777);
+  expect_kappa_omega_recovered(fit_saturating_effectiveness(grid.representative_sizes(), data, {0.3, 1.5}), kappa,
+                               omega, sigma);
 }
 
 TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {

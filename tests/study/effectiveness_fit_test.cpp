@@ -1,3 +1,6 @@
+// Fits of the PBM engine's F forms through the study's data path: synthetic binary F tables drawn from a
+// form with known parameters (the PBM engine's F implementation) are fitted by the PBM engine's fits
+// (their own residual code); recovered within 3 reported SE, auto picks the generating form.
 #include "study/effectiveness_fit.hpp"
 
 #include <cmath>
@@ -12,6 +15,8 @@ namespace millkin::study {
 namespace {
 
 const std::vector<double> kSizes = {2e-3, 1.4e-3, 1e-3};
+constexpr auto kPowerLaw = EffectivenessForm::PowerLaw;
+constexpr auto kSaturating = EffectivenessForm::Saturating;
 
 BedSpec bed(BedFamily family, std::vector<double> m, std::string name) {
   BedSpec b;
@@ -21,17 +26,24 @@ BedSpec bed(BedFamily family, std::vector<double> m, std::string name) {
   return b;
 }
 
-// Synthetic F tables drawn from the power law with known (κ, ω) and noise of known standard error.
+// Synthetic F tables: binary beds of every pair of classes at 7 fines fractions (noisy, standard error
+// `noise` stated on every point), a ternary and a polydisperse bed (exact, so their prediction error is
+// the fit's error only).
 struct Synthetic {
   std::vector<BedSpec> beds;
   std::vector<BedResult> results;
 };
-Synthetic synthetic(double kappa, double omega, double noise, unsigned seed) {
+Synthetic synthetic(const FittedForm& truth, double noise, unsigned seed) {
   Synthetic s;
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss(0.0, noise);
-  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9})
-    s.beds.push_back(bed(BedFamily::Binary, {1.0 - fines, 0.0, fines}, "b"));
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (const auto& [coarse, fine] : {std::pair{0, 1}, std::pair{0, 2}, std::pair{1, 2}})
+    for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
+      std::vector<double> m(3, 0.0);
+      m[coarse] = 1.0 - fines;
+      m[fine] = fines;
+      s.beds.push_back(bed(BedFamily::Binary, m, "b"));
+    }
   s.beds.push_back(bed(BedFamily::Ternary, {0.4, 0.3, 0.3}, "t"));
   s.beds.push_back(bed(BedFamily::Polydisperse, {0.2, 0.5, 0.3}, "p"));
   for (const auto& b : s.beds) {
@@ -39,39 +51,118 @@ Synthetic synthetic(double kappa, double omega, double noise, unsigned seed) {
     r.F.assign(3, breakage::Estimate{NAN, NAN});
     for (std::size_t i = 0; i < 3; ++i)
       if (b.mass_fractions[i] > 0.0) {
-        const double truth = power_law_F(kSizes, b.mass_fractions, i, kappa, omega);
-        // Binary data noisy, the mixtures exact: their prediction error is then the fit's error only.
-        r.F[i] = {b.family == BedFamily::Binary ? truth + gauss(rng) : truth, noise};
+        const double F = model_F(truth, kSizes, b.mass_fractions, i);
+        r.F[i] = {b.family == BedFamily::Binary ? F + noise * gauss(rng) : F, noise};
       }
     s.results.push_back(std::move(r));
   }
   return s;
 }
 
-TEST(EffectivenessFit, RecoversKnownKappaOmegaFromSyntheticBinaryF) {
-  const double kappa = 0.8, omega = 1.2, noise = 0.01;
-  const Synthetic s = synthetic(kappa, omega, noise, 3);
-  const auto obs = binary_observations(s.beds, s.results, true);
-  ASSERT_EQ(obs.size(), 14u);  // 7 binary beds × 2 classes; mixtures are not fitted
-  const auto fit = pbm::fit_power_law_effectiveness(kSizes, obs, {0.3, 0.5});
-  ASSERT_TRUE(fit.converged) << fit.message;
-  const auto& k = fit.parameter("kappa");
-  const auto& w = fit.parameter("omega");
-  EXPECT_NEAR(k.value, kappa, 3.0 * k.standard_error);
-  EXPECT_NEAR(w.value, omega, 3.0 * w.standard_error);
-  EXPECT_LT(k.standard_error, 0.1);  // the data do constrain it
-  const auto pred = predict_mixtures(kSizes, s.beds, s.results, k.value, w.value);
-  ASSERT_EQ(pred.points.size(), 6u);
-  EXPECT_LT(pred.rmse, 0.02);
-  EXPECT_GT(pred.max_abs_error, 0.0);
-  // With the true parameters the exact mixture data are predicted exactly.
-  EXPECT_LT(predict_mixtures(kSizes, s.beds, s.results, kappa, omega).max_abs_error, 1e-12);
+void expect_recovered(const pbm::FittedParameter& p, double truth, double max_se) {
+  EXPECT_TRUE(std::isfinite(p.standard_error)) << p.name;
+  EXPECT_NEAR(p.value, truth, 3.0 * p.standard_error) << p.name << " = " << p.value << " ± " << p.standard_error;
+  EXPECT_LT(p.standard_error, max_se) << p.name << ": the data do constrain it";
+  EXPECT_FALSE(p.at_bound) << p.name;
 }
 
-TEST(EffectivenessFit, PowerLawIsOneForAMonoBedAndOrdersCoarseAndFine) {
-  EXPECT_DOUBLE_EQ(power_law_F(kSizes, {0.0, 1.0, 0.0}, 1, 0.7, 1.3), 1.0);
-  EXPECT_LT(power_law_F(kSizes, {0.5, 0.0, 0.5}, 0, 0.7, 1.3), 1.0);  // coarse among fines: deceleration
-  EXPECT_GT(power_law_F(kSizes, {0.5, 0.0, 0.5}, 2, 0.7, 1.3), 1.0);  // fine among coarse: acceleration
+TEST(EffectivenessFit, PowerLawRecoversKnownKappaOmegaFromNoisyBinaryF) {
+  const FittedForm truth{kPowerLaw, 0.8, 1.2};
+  const double noise = 0.01;
+  const Synthetic s = synthetic(truth, noise, 3);
+  const auto sel = fit_and_select({kPowerLaw}, kSizes, s.beds, s.results, true, {0.3, 0.5});
+  ASSERT_EQ(sel.fits.size(), 1u);
+  const FormFit& f = sel.fits[0];
+  ASSERT_EQ(f.report.residual_count, 42u);  // 21 binary beds × 2 classes; the mixtures are not fitted
+  ASSERT_TRUE(f.report.converged) << f.report.message;
+  expect_recovered(f.report.parameter("kappa"), 0.8, 0.1);
+  expect_recovered(f.report.parameter("omega"), 1.2, 0.2);
+  expect_recovered(f.report.parameter("kappa_omega"), 0.8 * 1.2, 0.1);
+  EXPECT_NEAR(f.report.rmse, noise, 0.5 * noise);
+  ASSERT_EQ(f.prediction.points.size(), 6u);
+  EXPECT_LT(f.prediction.rmse, 3.0 * noise);
+  EXPECT_GT(f.prediction.max_abs_error, 0.0);
+  // With the true parameters the exact mixture data are predicted exactly.
+  EXPECT_LT(predict_mixtures(kSizes, s.beds, s.results, truth).max_abs_error, 1e-12);
+}
+
+TEST(EffectivenessFit, SaturatingRecoversKnownKappaOmegaFromNoisyBinaryF) {
+  // Two size ratios (1.4 and 2) in the binary pairs: one alone would fix only κ (x_fine/x_coarse)^ω.
+  const FittedForm truth{kSaturating, 2.0, 1.5};
+  const double noise = 0.01;
+  const Synthetic s = synthetic(truth, noise, 5);
+  const auto sel = fit_and_select({kSaturating}, kSizes, s.beds, s.results, true, {0.5, 1.0});
+  const FormFit& f = sel.fits[0];
+  ASSERT_TRUE(f.report.converged) << f.report.message;
+  expect_recovered(f.report.parameter("kappa"), 2.0, 0.3);
+  expect_recovered(f.report.parameter("omega"), 1.5, 0.5);
+  EXPECT_NEAR(f.report.rmse, noise, 0.5 * noise);
+  EXPECT_LT(f.prediction.rmse, 3.0 * noise);
+}
+
+TEST(EffectivenessFit, AutoPicksTheGeneratingFormOnCleanData) {
+  for (const FittedForm& truth : {FittedForm{kPowerLaw, 0.8, 1.2}, FittedForm{kSaturating, 2.0, 1.5}}) {
+    const Synthetic s = synthetic(truth, 0.0, 1);
+    // Clean data; the stated SE (floored at kMinSigma) only weights.
+    const auto sel = fit_and_select({kPowerLaw, kSaturating}, kSizes, s.beds, s.results, true, {0.5, 1.0});
+    ASSERT_EQ(sel.fits.size(), 2u);
+    EXPECT_EQ(sel.fits[sel.chosen].model.form, truth.form) << to_string(truth.form);
+    EXPECT_LT(sel.fits[sel.chosen].report.rmse, 1e-6) << to_string(truth.form);
+    EXPECT_GT(sel.fits[1 - sel.chosen].report.rmse, 1e-3) << "the other form must not fit clean data";
+    EXPECT_NEAR(sel.fits[sel.chosen].model.kappa, truth.kappa, 1e-5);
+    EXPECT_NEAR(sel.fits[sel.chosen].model.omega, truth.omega, 1e-5);
+  }
+}
+
+TEST(EffectivenessFit, PowerLawAtItsGeometricMeanLimitIsFlaggedAtBound) {
+  // F_i = (x_g / x_i)^λ, ln x_g = Σ_q m_q ln x_q: the power law's ω → 0 limit at fixed λ = κω, where κ alone
+  // is not identifiable. The fit must land on ω's lower bound, say so, and still recover λ.
+  const double lambda = 2.4;
+  Synthetic s = synthetic({kPowerLaw, 1.0, 1.0}, 0.0, 1);
+  for (std::size_t b = 0; b < s.beds.size(); ++b) {
+    double log_xg = 0.0;
+    for (std::size_t q = 0; q < 3; ++q) log_xg += s.beds[b].mass_fractions[q] * std::log(kSizes[q]);
+    for (std::size_t i = 0; i < 3; ++i)
+      if (s.beds[b].mass_fractions[i] > 0.0) s.results[b].F[i] = {std::exp(lambda * (log_xg - std::log(kSizes[i]))), 0.01};
+  }
+  const auto sel = fit_and_select({kPowerLaw}, kSizes, s.beds, s.results, true, {0.5, 1.0});
+  const auto& r = sel.fits[0].report;
+  EXPECT_TRUE(r.parameter("omega").at_bound);
+  EXPECT_NEAR(r.parameter("omega").value, pbm::kOmegaMin, 1e-12);
+  EXPECT_TRUE(r.parameter("kappa").at_bound);
+  EXPECT_FALSE(r.parameter("kappa_omega").at_bound);
+  EXPECT_NEAR(r.parameter("kappa_omega").value, lambda, 1e-3);  // the limit is reached to O(ω_min) in ln F
+  EXPECT_LT(r.rmse, 1e-3);
+}
+
+TEST(EffectivenessFit, KappaOmegaCannotLeaveTheFCap) {
+  // Data asking for |κω| ln(x_1/x_N) > ln(kFCap): the fit stops at the bound and flags it.
+  Synthetic s = synthetic({kPowerLaw, 20.0, 1.0}, 0.0, 1);  // κω ln 2 = 13.9 > ln 100
+  const auto sel = fit_and_select({kPowerLaw}, kSizes, s.beds, s.results, false, {0.5, 1.0});
+  const auto& l = sel.fits[0].report.parameter("kappa_omega");
+  EXPECT_TRUE(l.at_bound);
+  EXPECT_NEAR(l.value, std::log(pbm::kFCap) / std::log(2.0), 1e-9);
+}
+
+TEST(EffectivenessFit, FormsAgreeWithTheirEquationsOnABinaryBed) {
+  // Coarse 2 mm + fine 1 mm, 50/50: power law F_c = (0.5 + 0.5·2^-ω)^κ, F_f = (0.5·2^ω + 0.5)^κ;
+  // saturating F_c = 1 / (1 + κ 0.5·2^-ω), F_f = 1 (no finer class).
+  const std::vector<double> m = {0.5, 0.0, 0.5};
+  const double kappa = 0.7, omega = 1.3;
+  EXPECT_NEAR(model_F({kPowerLaw, kappa, omega}, kSizes, m, 0), std::pow(0.5 + 0.5 * std::pow(2.0, -omega), kappa), 1e-13);
+  EXPECT_NEAR(model_F({kPowerLaw, kappa, omega}, kSizes, m, 2), std::pow(0.5 * std::pow(2.0, omega) + 0.5, kappa), 1e-13);
+  EXPECT_NEAR(model_F({kSaturating, kappa, omega}, kSizes, m, 0), 1.0 / (1.0 + kappa * 0.5 * std::pow(2.0, -omega)), 1e-13);
+  EXPECT_DOUBLE_EQ(model_F({kSaturating, kappa, omega}, kSizes, m, 2), 1.0);
+  EXPECT_DOUBLE_EQ(model_F({kPowerLaw, kappa, omega}, kSizes, {0.0, 1.0, 0.0}, 1), 1.0);  // mono bed
+}
+
+TEST(EffectivenessFit, AkaikeFavoursTheSmallerChiSquareAtEqualParameterCount) {
+  pbm::FitReport a, b;
+  a.residual_count = b.residual_count = 10;
+  a.final_cost = 0.5 * 10.0;  // chi² 10
+  b.final_cost = 0.5 * 20.0;
+  EXPECT_NEAR(akaike(a), 10.0 * std::log(1.0) + 4.0, 1e-12);
+  EXPECT_NEAR(akaike(b) - akaike(a), 10.0 * std::log(2.0), 1e-12);
 }
 
 TEST(PsdMapping, NearestClassInLogSizeAndNormalised) {

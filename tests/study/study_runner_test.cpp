@@ -30,8 +30,7 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
   LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   const auto outcome = run_study(parse_study_spec(with_pbm()), exec, JobContext());
   ASSERT_TRUE(outcome.fit.has_value()) << outcome.fit_note;
-  ASSERT_TRUE(outcome.prediction.has_value());
-  EXPECT_EQ(outcome.prediction->points.size(), 6u);  // ternary 3 classes + PBM-derived bed 3 classes
+  EXPECT_EQ(outcome.chosen_fit().prediction.points.size(), 6u);  // ternary 3 classes + PBM-derived bed 3 classes
   ASSERT_TRUE(outcome.pbm.has_value());
   // The PBM-derived bed took its composition from the LTINV PSD at t = 2: all three classes, summing to 1.
   const auto& poly = outcome.spec.beds.back();

@@ -73,6 +73,12 @@ TEST_F(StudySchema, SchemaAndEngineRefuseTheSameBadFields) {
   j = testing::small_study();
   j["breakage"]["contacts"] = {"ball_ball"};
   bad.push_back(j);
+  j = testing::small_study();
+  j["fit"] = {{"form", "cubic"}};
+  bad.push_back(j);
+  j = testing::small_study();
+  j["fit"] = {{"form", "saturating"}, {"kappa0", -1.0}};  // the saturating form needs kappa >= 0
+  bad.push_back(j);
   for (std::size_t k = 0; k < bad.size(); ++k) {
     EXPECT_FALSE(valid(bad[k])) << "case " << k;
     EXPECT_FALSE(engine_accepts(bad[k])) << "case " << k;
