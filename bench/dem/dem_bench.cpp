@@ -79,7 +79,7 @@ int scaling(std::size_t max_particles) {
   std::vector<Row> rows;
   double best = 0.0;
   const int max_threads = omp_get_max_threads();
-  for (const int k : {1, 2, 4, 8, 14}) {
+  for (const int k : {1, 2, 4, 8, 12, 15}) {  // 880 ... 198,000 particles
     const BedParticles bed = tile(tile_bed.bed, s.bed.Lx, s.bed.Ly, k);
     if (bed.size() > max_particles) break;
     Scene sk = s;
@@ -98,7 +98,10 @@ int scaling(std::size_t max_particles) {
     }
   }
   for (const auto& r : rows)
-    std::printf("| %zu | %d | %.3f | %.3g | %.2f |\n", r.n, r.threads, r.wall, r.rate, r.threads == 1 ? best / r.rate : 0.0);
+    if (r.threads == 1)
+      std::printf("| %zu | 1 | %.3f | %.3g | %.2f |\n", r.n, r.wall, r.rate, best / r.rate);
+    else
+      std::printf("| %zu | %d | %.3f | %.3g | |\n", r.n, r.threads, r.wall, r.rate);
   std::printf("\nspeed-up on 2 threads:");
   for (std::size_t i = 0; i + 1 < rows.size(); ++i)
     if (rows[i].threads == 1 && rows[i + 1].threads == 2 && rows[i + 1].n == rows[i].n)

@@ -29,6 +29,7 @@ SETTINGS = {
     "liggghts": ("LIGGGHTS 3.8", "neighbor bin"),
     "millkin": ("millkin", "contact events off"),
     "millkin-events": ("millkin", "contact events + aggregates on"),
+    "millkin-arch": ("millkin", "contact events off, built with -DMILLKIN_ARCH (not portable)"),
 }
 
 

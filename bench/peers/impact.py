@@ -2,6 +2,7 @@
 
 usage: impact.py OUT_DIR CODE REPEAT [startup]
   CODE = lammps-multi | lammps-bin | liggghts | millkin | millkin-events (contact events recorded)
+         | millkin-arch (events off, the binary in $MILLKIN_RUN_ARCH: a build with -DMILLKIN_ARCH=...)
 Writes OUT_DIR/runs/CODE-REPEAT/result.json: wall_s (run phase only), steps, particles and the
 history (t, bed kinetic energy, ball z and vz).
 Repeat k drops the ball k micrometres off centre (in x), the same in every code: the outcome of the
@@ -105,10 +106,11 @@ def main(out_dir, code, repeat, startup=None):
         result = run_lammps(code.split("-")[1], bed_path, run_dir, offset, steps)
     elif code == "liggghts":
         result = run_liggghts(bed_path, run_dir, offset, steps)
-    elif code in ("millkin", "millkin-events"):
+    elif code in ("millkin", "millkin-events", "millkin-arch"):
         import millkin_scene
         result = millkin_scene.run(bed_path, run_dir, ball_start(*bed.read_bed_file(bed_path)[:2], offset),
-                                   record_events=code == "millkin-events", steps=max(steps, 1))
+                                   record_events=code == "millkin-events", steps=max(steps, 1),
+                                   binary=os.environ["MILLKIN_RUN_ARCH"] if code == "millkin-arch" else None)
     else:
         raise SystemExit(f"unknown code {code!r}")
     result.update({"code": code, "repeat": repeat if steps == 0 else int(repeat), "ball_x_offset": offset,

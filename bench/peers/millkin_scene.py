@@ -39,13 +39,13 @@ def impact_spec(bed_path, ball_position, record_events=False, steps=scene.IMPACT
     }
 
 
-def run(bed_path, run_dir, ball_position, record_events=False, steps=scene.IMPACT_STEPS):
+def run(bed_path, run_dir, ball_position, record_events=False, steps=scene.IMPACT_STEPS, binary=None):
     spec_path = os.path.join(run_dir, "scene.json")
     with open(spec_path, "w") as f:
         json.dump(impact_spec(bed_path, ball_position, record_events, steps), f, indent=2)
     cpu_before = peer_run.children_cpu_seconds()
     with open(os.path.join(run_dir, "stderr.txt"), "w") as err:
-        done = subprocess.run([MILLKIN_RUN, "dem-impact", spec_path, "--json", "-"], check=True, stdout=subprocess.PIPE,
+        done = subprocess.run([binary or MILLKIN_RUN, "dem-impact", spec_path, "--json", "-"], check=True, stdout=subprocess.PIPE,
                               stderr=err, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     cpu = peer_run.children_cpu_seconds() - cpu_before
     with open(os.path.join(run_dir, "summary.json"), "w") as f:

@@ -3,6 +3,7 @@
 # ball-impact scene (bench/peers/scene.py), single core, same bed, contact law, dt and steps.
 #   usage: bench/peers/run.sh [REPEATS]      (default 3; not part of CI)
 #   env:   OUT=bench/out/peers  MILLKIN_RUN=path/to/millkin-run (skips the build)  PEERS_ONLY=1
+#          MILLKIN_RUN_ARCH=path/to/millkin-run built with -DMILLKIN_ARCH=... (adds the row "millkin-arch")
 # Writes OUT/bed.txt once (regenerated deterministically when absent), OUT/contacts.md (the peers'
 # contact law checked one contact at a time), OUT/runs/*, OUT/report.md. Exit 1 if the codes disagree.
 set -euo pipefail
@@ -19,6 +20,7 @@ if [ -z "${PEERS_ONLY:-}" ]; then
     cmake --build build -j2 --target millkin-run >/dev/null
   fi
   codes="millkin millkin-events $codes"
+  [ -n "${MILLKIN_RUN_ARCH:-}" ] && codes="millkin-arch $codes"
 fi
 
 [ -f "$OUT/bed.txt" ] || $PY bench/peers/prepare_bed.py "$OUT"
