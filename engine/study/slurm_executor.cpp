@@ -1,15 +1,115 @@
 #include "study/slurm_executor.hpp"
 
-#include <cstdlib>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iterator>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int status = -1;  // exit status; 128 + N when killed by signal N
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult run_command(const std::string& command) {
+  CommandResult r;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot run '" + command + "'");
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.output.append(buffer, n);
+  const int w = ::pclose(pipe);
+  r.status = WIFEXITED(w) ? WEXITSTATUS(w) : WIFSIGNALED(w) ? 128 + WTERMSIG(w) : -1;
+  return r;
+}
+
+std::string trimmed(std::string s) {
+  const auto end = s.find_last_not_of(" \t\r\n");
+  s.erase(end == std::string::npos ? 0 : end + 1);
+  return s;
+}
+
+// The last non-empty line of a file (a task's log says there why it failed), or "" if none.
+std::string last_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!trimmed(line).empty()) last = trimmed(line);
+  return last;
+}
+
+std::size_t results_present(const SlurmOptions& o, std::size_t n_tasks) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < n_tasks; ++k) n += fs::exists(o.work_dir / ("out_" + std::to_string(k) + ".json"));
+  return n;
+}
+
+// Pending reasons under which a job never starts on its own: slurmctld (EnforcePartLimits=NO, the default)
+// queues a request no node or partition can meet instead of refusing it at submission.
+bool never_starts(const std::string& reason) {
+  static const char* const hopeless[] = {"PartitionConfig",   "PartitionNodeLimit", "PartitionTimeLimit", "BadConstraints",
+                                         "InvalidAccount",    "InvalidQOS",         "AccountNotAllowed",  "QOSNotAllowed",
+                                         "DependencyNeverSatisfied"};
+  return std::any_of(std::begin(hopeless), std::end(hopeless), [&](const char* h) { return reason == h; });
+}
+
+// Blocks until squeue lists no task of the job; cancels the job and throws Cancelled if ctx is cancelled,
+// or a runtime_error if the job waits for a reason that never resolves.
+void wait_for_job(const SlurmOptions& o, unsigned long job, std::size_t n_tasks, const JobContext& ctx) {
+  const std::string id = std::to_string(job);
+  const std::string query = o.queue_command + " -h -j " + id + " -o '%i %T %r'";
+  int failures_in_a_row = 0;
+  for (;;) {
+    if (ctx.cancelled()) {
+      run_command(o.cancel_command + " " + id);
+      throw Cancelled();
+    }
+    const CommandResult q = run_command(query);
+    // A finished job is listed no more, and once slurmctld has purged it (MinJobAge) squeue calls its id invalid.
+    if (q.status == 0 && trimmed(q.output).empty()) return;
+    if (q.status != 0 && q.output.find("Invalid job id") != std::string::npos) return;
+    if (q.status != 0 && ++failures_in_a_row >= 30)  // slurmctld briefly busy is fine, gone for a minute is not
+      throw std::runtime_error("'" + query + "' failed 30 times in a row, last: " + trimmed(q.output));
+    if (q.status == 0) failures_in_a_row = 0;
+    std::istringstream listed(q.output);
+    for (std::string task, state, reason; listed >> task >> state >> reason;)
+      if (state == "PENDING" && never_starts(reason)) {
+        run_command(o.cancel_command + " " + id);
+        throw std::runtime_error("Slurm job " + id + " (" + o.work_dir.string() + "/job.sbatch) cannot start: pending with reason " +
+                                 reason + " (more CPUs per task or a longer time limit than the partition allows?); cancelled it");
+      }
+    const std::size_t done = results_present(o, n_tasks);
+    ctx.report(static_cast<double>(done) / static_cast<double>(n_tasks),
+               "Slurm job " + id + ": " + std::to_string(done) + " of " + std::to_string(n_tasks) + " results");
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_seconds));
+  }
+}
+
+}  // namespace
+
+unsigned long parse_job_id(const std::string& submit_output) {
+  std::istringstream lines(submit_output);
+  std::string line, last;
+  while (std::getline(lines, line))
+    if (!trimmed(line).empty()) last = trimmed(line);
+  // "Submitted batch job 42" or --parsable's "42" / "42;cluster": the last word, before any ';'.
+  std::string word = last.substr(last.find_last_of(" \t") == std::string::npos ? 0 : last.find_last_of(" \t") + 1);
+  word = word.substr(0, word.find(';'));
+  if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos) return 0;
+  return std::stoul(word);
+}
 
 dem::ImpactRecord decode_impact_summary(const nlohmann::json& summary) {
   if (!summary.contains("impact_record"))
@@ -67,23 +167,38 @@ std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& o, cons
                                                      const ResultDecoder& decode) {
   std::vector<dem::ImpactRecord> records;
   records.reserve(tasks.size());
+  std::vector<std::string> failures;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const fs::path out = o.work_dir / ("out_" + std::to_string(k) + ".json");
-    const std::string where = "array task " + std::to_string(k) + " (" + tasks[k].id + "), see " +
-                              (o.work_dir / ("log_" + std::to_string(k) + ".txt")).string();
+    const fs::path log = o.work_dir / ("log_" + std::to_string(k) + ".txt");
+    const std::string where = "array task " + std::to_string(k) + " (" + tasks[k].id + "), see " + log.string();
     std::ifstream in(out);
-    if (!in) throw std::runtime_error("no result from " + where);
+    if (!in) {
+      const std::string why = last_line(log);
+      failures.push_back("no result from " + where + (why.empty() ? "" : ": " + why));
+      continue;
+    }
     try {
       records.push_back(decode(nlohmann::json::parse(in)));
     } catch (const std::exception& e) {
-      throw std::runtime_error("unreadable result from " + where + ": " + e.what());
+      failures.push_back("unreadable result from " + where + ": " + e.what());
     }
+  }
+  if (!failures.empty()) {
+    std::string message = std::to_string(failures.size()) + " of " + std::to_string(tasks.size()) + " array tasks failed";
+    constexpr std::size_t kShown = 5;  // a whole failed array would be a wall of text
+    for (std::size_t i = 0; i < std::min(failures.size(), kShown); ++i) message += "\n  " + failures[i];
+    if (failures.size() > kShown) message += "\n  … and " + std::to_string(failures.size() - kShown) + " more";
+    throw std::runtime_error(message);
   }
   return records;
 }
 
 SlurmExecutor::SlurmExecutor(SlurmOptions options, ResultDecoder decode)
-    : options_(std::move(options)), decode_(std::move(decode)) {}
+    : options_(std::move(options)), decode_(std::move(decode)) {
+  // The script cd's there and the logs are named from there: a relative path would depend on every cwd.
+  options_.work_dir = fs::absolute(options_.work_dir);
+}
 
 std::size_t SlurmExecutor::parallelism() const {
   return options_.max_concurrent > 0 ? static_cast<std::size_t>(options_.max_concurrent) : 64;
@@ -93,10 +208,17 @@ std::vector<dem::ImpactRecord> SlurmExecutor::run(const std::vector<ImpactTask>&
   if (tasks.empty()) return {};
   ctx.throw_if_cancelled();
   const fs::path script = write_array_job(options_, tasks);
-  ctx.report(0.0, "submitted " + std::to_string(tasks.size()) + " Slurm array tasks");
   const std::string command = options_.submit_command + " '" + script.string() + "'";
-  if (const int rc = std::system(command.c_str()); rc != 0)
-    throw std::runtime_error("'" + command + "' failed with status " + std::to_string(rc));
+  const CommandResult submitted = run_command(command);
+  const unsigned long job = parse_job_id(submitted.output);
+  // With a job id, a non-zero status is `sbatch --wait` reporting a failed task: the collection names it.
+  if (job == 0 && submitted.status != 0)
+    throw std::runtime_error("'" + command + "' failed with status " + std::to_string(submitted.status) + ": " +
+                             trimmed(submitted.output));
+  if (job != 0) {
+    ctx.report(0.0, "submitted Slurm job " + std::to_string(job) + " (" + std::to_string(tasks.size()) + " array tasks)");
+    wait_for_job(options_, job, tasks.size(), ctx);
+  }
   auto records = collect_array_results(options_, tasks, decode_);
   ctx.report(1.0, "collected Slurm array results");
   return records;

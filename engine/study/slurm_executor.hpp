@@ -2,7 +2,10 @@
 // Slurm job-array executor: one array task per impact. Task K runs
 //   millkin-run dem-impact task_K.json --json out_K.json
 // in a work directory; the study writes the task files and the sbatch script, submits it with
-// `sbatch --wait` (blocks until every array task has ended), then collects out_K.json in task order.
+// `sbatch --parsable`, polls `squeue -j ID` until no task of the array is left (cancelling the array with
+// `scancel ID` if the job is cancelled), then collects out_K.json in task order.
+// Not `sbatch --wait`: on a real slurmctld it polls at 2, 8, then 32 s, so even a one-second array
+// takes ~42 s to be seen finished (measured, see docs/study.md).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -19,8 +22,18 @@ struct SlurmOptions {
   int cpus_per_task = 1;                // also OMP_NUM_THREADS of each task
   int max_concurrent = 0;               // the array's %limit; 0: no limit
   std::string job_name = "millkin-study";
-  std::string submit_command = "sbatch --wait";  // the script path is appended
+  // The script path is appended. Its output's last line must end in the job id ("Submitted batch job N"
+  // or --parsable's "N[;cluster]"); a command that prints none is taken to have waited for the job itself.
+  std::string submit_command = "sbatch --parsable";
+  // Run as `squeue -h -j ID -o '%i %T %r'`: no line left = array finished; a task pending for a reason that
+  // never resolves (PartitionConfig, …) = the job is cancelled and the batch fails.
+  std::string queue_command = "squeue";
+  std::string cancel_command = "scancel";  // run as `scancel ID` when the study is cancelled
+  double poll_seconds = 1.0;               // between two squeue calls
 };
+
+// The job id at the end of sbatch's output ("Submitted batch job 42", "42", "42;cluster"); 0 if none.
+unsigned long parse_job_id(const std::string& submit_output);
 
 // Turns one task's --json output (the dem-impact summary) into its record.
 using ResultDecoder = std::function<dem::ImpactRecord(const nlohmann::json& summary)>;
@@ -34,7 +47,8 @@ nlohmann::json array_task_scene(const nlohmann::json& scene);
 std::string sbatch_script(const SlurmOptions& options, std::size_t n_tasks);
 // Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.
 std::filesystem::path write_array_job(const SlurmOptions& options, const std::vector<ImpactTask>& tasks);
-// Reads out_K.json, K = 0 … n−1, in order; a missing or unreadable one throws naming the task and its log.
+// Reads out_K.json, K = 0 … n−1, in order. Missing or unreadable ones throw one error that names every
+// such task (index and id), its log and the log's last line.
 std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& options, const std::vector<ImpactTask>& tasks,
                                                      const ResultDecoder& decode);
 

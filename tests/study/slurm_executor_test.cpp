@@ -1,7 +1,10 @@
 #include "study/slurm_executor.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -90,6 +93,99 @@ TEST(SlurmExecutor, GeneratedScriptRunsEndToEndUnderAFakeSbatch) {
   ASSERT_EQ(records.size(), 5u);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(records[k].events.at(0).v_n, 0.5 + k);
   EXPECT_FALSE(fs::exists(o.work_dir / "out_0.json.part"));
+  fs::remove_all(o.work_dir);
+}
+
+TEST(SlurmExecutor, ParsesTheJobIdOfEverySbatchOutputForm) {
+  EXPECT_EQ(parse_job_id("Submitted batch job 42\n"), 42u);
+  EXPECT_EQ(parse_job_id("4711\n"), 4711u);                        // --parsable
+  EXPECT_EQ(parse_job_id("4711;cluster-a\n"), 4711u);              // --parsable on a federation
+  EXPECT_EQ(parse_job_id("sbatch: warning: x\n17\n\n"), 17u);     // warnings come first
+  EXPECT_EQ(parse_job_id(""), 0u);                                 // a submit command that waited itself
+  EXPECT_EQ(parse_job_id("sbatch: error: Batch job submission failed\n"), 0u);
+}
+
+TEST(SlurmExecutor, EveryFailedTaskIsNamedWithItsLogsLastLine) {
+  const SlurmOptions o = options("failures");
+  const auto t = tasks(3);
+  write_array_job(o, t);
+  std::ofstream(o.work_dir / "out_1.json") << t[1].scene.dump();
+  std::ofstream(o.work_dir / "log_0.txt") << "starting\nmillkin-run: cannot read layer.txt\n\n";
+  std::ofstream(o.work_dir / "out_2.json") << "{ truncated";
+  try {
+    collect_array_results(o, t, decode_impact_summary);
+    FAIL() << "failed tasks must be reported";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("2 of 3 array tasks failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("no result from array task 0 (bed/rep-0), see " + (o.work_dir / "log_0.txt").string() +
+                     ": millkin-run: cannot read layer.txt"), std::string::npos) << m;
+    EXPECT_NE(m.find("unreadable result from array task 2 (bed/rep-2)"), std::string::npos) << m;
+    EXPECT_EQ(m.find("bed/rep-1"), std::string::npos) << m;
+  }
+  fs::remove_all(o.work_dir);
+}
+
+// With a job id from the submit command, run() polls the queue command until it lists nothing.
+TEST(SlurmExecutor, PollsTheQueueUntilTheJobIsGone) {
+  SlurmOptions o = options("poll");
+  o.poll_seconds = 0.01;
+  // The fake sbatch runs the tasks, then says "Submitted batch job 7" ($0 is the appended script path).
+  o.submit_command = "sh -c '" + std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh \"$0\" && echo Submitted batch job 7'";
+  // The queue lists job 7 for three polls, then nothing; the rest of the squeue arguments go to the comment.
+  const fs::path polls = o.work_dir / "polls";
+  o.queue_command = "echo x >> '" + polls.string() + "'; [ $(wc -l < '" + polls.string() + "') -gt 3 ] || echo 7_0 #";
+  fs::create_directories(o.work_dir);
+  const auto records = SlurmExecutor(o).run(tasks(2), JobContext());
+  EXPECT_EQ(records.size(), 2u);
+  std::ifstream in(polls);
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(in), {}, '\n'), 4);
+  fs::remove_all(o.work_dir);
+}
+
+// A cancelled study scancels its job (here: the cancel command leaves a mark) and throws Cancelled.
+TEST(SlurmExecutor, CancelRunsTheCancelCommandWithTheJobId) {
+  SlurmOptions o = options("cancel");
+  o.poll_seconds = 0.01;
+  o.submit_command = "echo 99 #";
+  o.queue_command = "echo 99_0 #";  // never finishes
+  o.cancel_command = "echo > '" + (o.work_dir / "cancelled").string() + "'";
+  std::atomic<bool> cancel{false};
+  std::size_t reports = 0;
+  const JobContext ctx([&](double, std::string_view) { if (++reports == 3) cancel = true; }, &cancel);
+  EXPECT_THROW(SlurmExecutor(o).run(tasks(1), ctx), Cancelled);
+  std::ifstream mark(o.work_dir / "cancelled");  // `echo > FILE 99`: the job id appended by the executor
+  std::string job;
+  mark >> job;
+  EXPECT_EQ(job, "99");
+  fs::remove_all(o.work_dir);
+}
+
+// A real slurmctld queues a request no partition can meet (reason PartitionConfig) instead of refusing it:
+// the executor cancels such a job and fails with the reason rather than wait forever.
+TEST(SlurmExecutor, JobPendingForAReasonThatNeverResolvesIsCancelled) {
+  SlurmOptions o = options("hopeless");
+  o.poll_seconds = 0.01;
+  o.submit_command = "echo 12 #";
+  o.queue_command = "echo '12_[0-1] PENDING PartitionConfig' #";
+  o.cancel_command = "echo > '" + (o.work_dir / "cancelled").string() + "'";
+  try {
+    SlurmExecutor(o).run(tasks(2), JobContext());
+    FAIL() << "a job that can never start must be reported";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("reason PartitionConfig"), std::string::npos) << e.what();
+  }
+  std::ifstream mark(o.work_dir / "cancelled");
+  std::string job;
+  mark >> job;
+  EXPECT_EQ(job, "12");
+  // Pending for a reason that passes (Resources, Priority, JobArrayTaskLimit) is waited out: listed twice,
+  // then the "job" runs the tasks (the fake sbatch) and leaves the queue.
+  const fs::path polls = o.work_dir / "polls";
+  o.queue_command = "echo x >> '" + polls.string() + "'; if [ $(wc -l < '" + polls.string() + "') -le 2 ]; then " +
+                    "echo '12_[0] PENDING JobArrayTaskLimit'; else " + MILLKIN_TEST_DIR + "/fake_sbatch.sh '" +
+                    (o.work_dir / "job.sbatch").string() + "'; fi #";
+  EXPECT_EQ(SlurmExecutor(o).run(tasks(1), JobContext()).size(), 1u);
   fs::remove_all(o.work_dir);
 }
 
