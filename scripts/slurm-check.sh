@@ -29,13 +29,11 @@ export SLURM_CONF="${MILLKIN_SLURM_DIR:-/var/tmp/millkin-slurm}/slurm.conf"
 cmake --build "$build" -j2 --target millkin-run test_study_real_slurm
 
 echo "== real-Slurm executor tests"
-# The test binary sits in the build tree next to its sources' structure; find it rather than guess.
-tests="$(find "$build" -name test_study_real_slurm -type f -perm -u+x | head -1)"
-TMPDIR="$work" "$tests"
+TMPDIR="$work" "$build/tests/study/test_study_real_slurm"
 
 echo "== tiny study: Slurm executor vs local executor"
 export OMP_NUM_THREADS=1  # the array tasks run with 1 thread (cpus_per_task 1): the local run must match
-export PATH="$(dirname "$(find "$build" -name millkin-run -type f -perm -u+x | head -1)"):$PATH"  # the tasks' millkin-run
+export PATH="$build/engine:$PATH"  # the spec's "millkin_run" is the default, "millkin-run": the tasks find it here
 cd "$work"
 python3 - "$root/examples/study-slurm-tiny.json" <<'EOF'
 import json, sys

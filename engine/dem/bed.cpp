@@ -10,8 +10,10 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <hdf5.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "dem/simulation.hpp"
@@ -294,7 +296,10 @@ bool read_dataset(hid_t file, const char* name, hid_t type, std::vector<T>& out)
 
 void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::string& definition) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  const std::string tmp = path + ".tmp";
+  // A name of this writer's own: Slurm array tasks (or workers) sharing a packing settle it at the same time,
+  // and HDF5 refuses to create a file another process holds open. Same content, so the last rename wins.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error("HDF5: cannot create " + tmp);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -96,9 +97,15 @@ TEST(RealSlurm, RecordsFromArrayTasksEqualInProcessRuns) {
       ASSERT_FALSE(want[k].events.empty());
       expect_same_record(from_slurm[k], want[k]);
     }
+    // Different aims, different impacts: the records are not one result repeated.
+    std::set<double> fingerprints;  // the sum of peak forces of a record's events
+    for (const auto& r : from_slurm) {
+      double sum = 0;
+      for (const auto& e : r.events) sum += e.f_n_max;
+      fingerprints.insert(sum);
+    }
     if (n > 1) {
-      EXPECT_NE(from_slurm[0].events.size() * 1000 + from_slurm[0].events.front().t_first,
-                from_slurm[1].events.size() * 1000 + from_slurm[1].events.front().t_first);
+      EXPECT_GE(fingerprints.size(), 2u);
     }
     std::printf("[timing] %d tiny impacts: Slurm array %.2f s, in-process serial %.2f s, difference per task %.2f s\n", n,
                 slurm_s, local_s, (slurm_s - local_s) / n);
@@ -157,10 +164,17 @@ TEST(RealSlurm, SbatchWaitExitsWithTheWorstTaskStatus) {
   EXPECT_NE(e.find("2 of 3 array tasks failed"), std::string::npos) << e;
   EXPECT_NE(e.find("(tiny/1)"), std::string::npos) << e;
   EXPECT_NE(e.find("(tiny/2)"), std::string::npos) << e;
+  // And once all succeed: status 0, and what --wait costs against polling on the same array.
   o.millkin_run = MILLKIN_RUN;
+  auto t0 = Clock::now();
   const int ok = std::system(("sbatch --wait '" + write_array_job(o, tasks).string() + "' >/dev/null").c_str());
+  const double wait_s = seconds_since(t0);
   EXPECT_TRUE(WIFEXITED(ok) && WEXITSTATUS(ok) == 0);
+  o.submit_command = SlurmOptions().submit_command;
+  t0 = Clock::now();
   EXPECT_EQ(SlurmExecutor(o).run(tasks, JobContext()).size(), 3u);
+  std::printf("[timing] 3 tiny impacts: sbatch --wait %.1f s, sbatch --parsable + squeue every %.1f s: %.1f s\n", wait_s,
+              o.poll_seconds, seconds_since(t0));
   fs::remove_all(o.work_dir);
 }
 
