@@ -4,7 +4,7 @@
 # start: installs slurm-wlm + munge from Debian if absent, writes a munge key and a slurm.conf for this
 #        host (CPUs = nproc, one partition "millkin", no cgroups, no accounting) under $MILLKIN_SLURM_DIR,
 #        starts munged, slurmctld and slurmd directly (no systemd needed) and waits until the node is idle.
-# stop:  stops the three daemons (by their pid files) and waits until they are gone.
+# stop:  cancels any job left in the queue, stops the three daemons (by their pid files), waits until gone.
 # Everything lives in MILLKIN_SLURM_DIR (default /var/tmp/millkin-slurm); /etc/slurm is not touched, so the
 # Slurm commands need   export SLURM_CONF=$MILLKIN_SLURM_DIR/slurm.conf   (printed by start and status).
 # Idempotent: start on a running cluster only checks it, stop on a stopped one does nothing. Needs root.
@@ -113,6 +113,13 @@ start() {
 
 stop() {
   local pid
+  # Jobs still running have slurmstepd processes of their own, which outlive slurmd: cancel them and wait
+  # until the queue is empty, so that nothing of this cluster is left running.
+  if live_pid "$dir/slurmctld.pid" >/dev/null && live_pid "$dir/slurmd.pid" >/dev/null; then
+    scancel --partition=millkin 2>/dev/null || true
+    for _ in $(seq 100); do [[ -z "$(squeue -h -o %i 2>/dev/null)" ]] && break; sleep 0.2; done
+    [[ -z "$(squeue -h -o %i 2>/dev/null)" ]] || log "jobs still listed after scancel: $(squeue -h -o %i | tr '\n' ' ')"
+  fi
   # slurmd first (it reports to slurmctld), munged last (both authenticate through it).
   for d in slurmd slurmctld munged; do
     if pid="$(live_pid "$dir/$d.pid")"; then
