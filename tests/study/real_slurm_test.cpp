@@ -224,6 +224,29 @@ TEST(RealSlurm, JobThatCanNeverStartIsCancelledWithItsReason) {
     if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
   EXPECT_TRUE(gone) << "job " << o.job_name << " still in squeue after the executor cancelled it";
+  // A partition that does not exist is refused at submission: the error carries sbatch's message.
+  o.cpus_per_task = 1;
+  o.partition = "no-such-partition";
+  SlurmExecutor refused(o);
+  const std::string r = failure_of(refused, tiny_tasks(layer, 1));
+  EXPECT_NE(r.find("'sbatch --parsable"), std::string::npos) << r;
+  EXPECT_NE(r.find("invalid partition"), std::string::npos) << r;
+  fs::remove_all(o.work_dir);
+}
+
+// The generated script's environment: Slurm sets SLURM_CPUS_PER_TASK from --cpus-per-task, and the script
+// hands it on as OMP_NUM_THREADS (the wrapper records it, then runs the real task).
+TEST(RealSlurm, TasksGetTheirCpusAsOmpThreads) {
+  SlurmOptions o = real_options("cpus");
+  const fs::path layer = write_layer(o.work_dir);
+  o.cpus_per_task = 2;
+  o.millkin_run = wrapper(o.work_dir, "echo \"$SLURM_CPUS_PER_TASK $OMP_NUM_THREADS\" > env_$K.txt");
+  EXPECT_EQ(SlurmExecutor(o).run(tiny_tasks(layer, 1), JobContext()).size(), 1u);
+  std::ifstream in(o.work_dir / "env_0.txt");
+  std::string cpus, threads;
+  in >> cpus >> threads;
+  EXPECT_EQ(cpus, "2");
+  EXPECT_EQ(threads, "2");
   fs::remove_all(o.work_dir);
 }
 
