@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <iterator>
 #include <cstdio>
+#include <iterator>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -59,9 +59,9 @@ std::size_t results_present(const SlurmOptions& o, std::size_t n_tasks) {
 // Pending reasons under which a job never starts on its own: slurmctld (EnforcePartLimits=NO, the default)
 // queues a request no node or partition can meet instead of refusing it at submission.
 bool never_starts(const std::string& reason) {
-  static const char* const hopeless[] = {"PartitionConfig",   "PartitionNodeLimit", "PartitionTimeLimit", "BadConstraints",
-                                         "InvalidAccount",    "InvalidQOS",         "AccountNotAllowed",  "QOSNotAllowed",
-                                         "DependencyNeverSatisfied"};
+  static const char* const hopeless[] = {"PartitionConfig", "PartitionNodeLimit", "PartitionTimeLimit",
+                                         "BadConstraints", "InvalidAccount", "InvalidQOS",
+                                         "AccountNotAllowed", "QOSNotAllowed", "DependencyNeverSatisfied"};
   return std::any_of(std::begin(hopeless), std::end(hopeless), [&](const char* h) { return reason == h; });
 }
 
@@ -87,8 +87,9 @@ void wait_for_job(const SlurmOptions& o, unsigned long job, std::size_t n_tasks,
     for (std::string task, state, reason; listed >> task >> state >> reason;)
       if (state == "PENDING" && never_starts(reason)) {
         run_command(o.cancel_command + " " + id);
-        throw std::runtime_error("Slurm job " + id + " (" + o.work_dir.string() + "/job.sbatch) cannot start: pending with reason " +
-                                 reason + " (more CPUs per task or a longer time limit than the partition allows?); cancelled it");
+        throw std::runtime_error("Slurm job " + id + " (" + (o.work_dir / "job.sbatch").string() +
+                                 ") cannot start: pending with reason " + reason +
+                                 " (more CPUs per task or a longer time limit than the partition allows?); cancelled it");
       }
     const std::size_t done = results_present(o, n_tasks);
     ctx.report(static_cast<double>(done) / static_cast<double>(n_tasks),
@@ -107,7 +108,7 @@ unsigned long parse_job_id(const std::string& submit_output) {
   // "Submitted batch job 42" or --parsable's "42" / "42;cluster": the last word, before any ';'.
   std::string word = last.substr(last.find_last_of(" \t") == std::string::npos ? 0 : last.find_last_of(" \t") + 1);
   word = word.substr(0, word.find(';'));
-  if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos) return 0;
+  if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos) return 0;
   return std::stoul(word);
 }
 
