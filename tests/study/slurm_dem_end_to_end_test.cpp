@@ -1,6 +1,7 @@
 // The Slurm executor with the real dem-impact: task files run by the actual millkin-run (under the fake
-// sbatch, since no slurmctld is at hand) must give back the very record an in-process run of the same
-// scene gives. This is what ties the executor's task format to the DEM process's summary.
+// sbatch, so that CI needs no Slurm; real_slurm_test.cpp does the same under a real one) must give back the
+// very record an in-process run of the same scene gives. This ties the executor's task format to the DEM
+// process's summary.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
