@@ -21,6 +21,7 @@ set(MILLKIN_ARCH "" CACHE STRING "CPU to compile for (-march=...); empty for the
 add_compile_options(-Wall -Wextra)
 if(MILLKIN_ARCH)
   add_compile_options(-march=${MILLKIN_ARCH})
+  add_compile_definitions(MILLKIN_ARCH_SET)  # no run-time dispatch of hot loops (dem/hot_loop.hpp)
 endif()
 if(MILLKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

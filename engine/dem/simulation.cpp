@@ -8,6 +8,7 @@
 
 #include "dem/contact/contact_kernel.hpp"
 #include "dem/contact/effective_properties.hpp"
+#include "dem/hot_loop.hpp"
 
 namespace millkin::dem {
 
@@ -216,6 +217,24 @@ template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
 void Simulation::compute_forces() {
   const auto n = static_cast<std::int32_t>(p_.size());
   const int threads = static_cast<int>(thread_force_.size());
+  // Static row ranges: the same partition for a given thread count, so the same bits.
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const auto lo = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * t / threads);
+    const auto hi = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (t + 1) / threads);
+    pair_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);
+#pragma omp barrier
+    boundary_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);
+  }
+  ball_contacts<kModel, kFriction, kRolling, kRecord>();
+}
+
+// Particle-particle contacts of rows [lo, hi) into thread t's force buffer.
+template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t hi) {
+  const auto n = static_cast<std::int32_t>(p_.size());
+
   const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly, dt = cfg_.dt;
   const bool clip = cfg_.table.clip_normal_force();
   const ContactTable& table = cfg_.table;
@@ -240,16 +259,11 @@ void Simulation::compute_forces() {
   const double* __restrict r_star = list_.r_star.data();
   const double* __restrict m_star = list_.m_star.data();
   ContactTrack* tracks = list_.track.data();
-  const bool walls = !cfg_.box.periodic;
 
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    double* __restrict buf = thread_force_[static_cast<std::size_t>(t)].data();
-    std::fill(buf, buf + 6 * static_cast<std::size_t>(n), 0.0);
-    auto& events = thread_events_[static_cast<std::size_t>(t)];
-#pragma omp for schedule(static)
-    for (std::int32_t i = 0; i < n; ++i) {
+  double* __restrict buf = thread_force_[static_cast<std::size_t>(t)].data();
+  std::fill(buf, buf + 6 * static_cast<std::size_t>(n), 0.0);
+  auto& events = thread_events_[static_cast<std::size_t>(t)];
+    for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = x[i], yi_ = y[i], zi_ = z[i], ri = rad[i];
       double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
       for (std::int32_t s = row[i]; s < row[i + 1]; ++s) {
@@ -323,10 +337,22 @@ void Simulation::compute_forces() {
         bi[3 + k] += ti[k];
       }
     }
+}
+
+// Rows [lo, hi): the thread buffers summed in thread order, then the plate and walls of each particle.
+template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int32_t hi) {
+  const int threads = static_cast<int>(thread_force_.size());
+  const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly;
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict z = p_.z.data();
+  const double* __restrict rad = p_.radius.data();
+  const bool walls = !cfg_.box.periodic;
+  auto& events = thread_events_[static_cast<std::size_t>(t)];
     // Sum the thread buffers in thread order, then add the fixed boundaries of each particle.
     const double* __restrict buf0 = thread_force_[0].data();
-#pragma omp for schedule(static)
-    for (std::int32_t i = 0; i < n; ++i) {
+    for (std::int32_t i = lo; i < hi; ++i) {
       const std::size_t o = 6 * static_cast<std::size_t>(i);
       double f[6] = {buf0[o], buf0[o + 1], buf0[o + 2], buf0[o + 3], buf0[o + 4], buf0[o + 5]};
       for (int u = 1; u < threads; ++u) {
@@ -368,10 +394,26 @@ void Simulation::compute_forces() {
         face(4, ri - (Ly - y[i]), 0.0, -1.0, 0.0);
       }
     }
-  }
+}
 
+// The ball: one body against the particles near it (serial; a few hundred candidates at most).
+template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+void Simulation::ball_contacts() {
   if (!ball_.present) return;
-  // The ball: one body against the particles near it (serial; a few hundred candidates at most).
+  const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly, dt = cfg_.dt;
+  const bool clip = cfg_.table.clip_normal_force();
+  const ContactTable& table = cfg_.table;
+  const double* x = p_.x.data();
+  const double* y = p_.y.data();
+  const double* z = p_.z.data();
+  const double* wx = p_.wx.data();
+  const double* wy = p_.wy.data();
+  const double* wz = p_.wz.data();
+  const double* vx = p_.vx.data();
+  const double* vy = p_.vy.data();
+  const double* vz = p_.vz.data();
+  const double* rad = p_.radius.data();
+  const std::int32_t* mat = p_.material.data();
   for (int k = 0; k < 3; ++k) ball_.f[k] = ball_.t[k] = 0.0;
   ball_contacts_ = 0;
   auto& events = thread_events_[0];

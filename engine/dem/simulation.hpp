@@ -64,6 +64,12 @@ class Simulation {
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
   void compute_forces();
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+  void pair_rows(int thread, std::int32_t lo, std::int32_t hi);
+  template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+  void boundary_rows(int thread, std::int32_t lo, std::int32_t hi);
+  template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
+  void ball_contacts();
+  template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
   void boundary_contact(std::int32_t i, int wall, const double n[3], double delta, int thread);
   template <NormalModel M, bool F, bool R, bool Rec>
   static ForcePass pass();
