@@ -66,15 +66,7 @@ void Simulation::kick(double h) {
   const auto n = static_cast<std::int64_t>(p_.size());
   const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
 #pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
-    p_.vx[i] += h * (p_.fx[i] * im + gx);
-    p_.vy[i] += h * (p_.fy[i] * im + gy);
-    p_.vz[i] += h * (p_.fz[i] * im + gz);
-    p_.wx[i] += h * p_.tx[i] * iI;
-    p_.wy[i] += h * p_.ty[i] * iI;
-    p_.wz[i] += h * p_.tz[i] * iI;
-  }
+  for (std::int64_t i = 0; i < n; ++i) kick_particle(i, h, gx, gy, gz);
   if (ball_.present)
     for (int k = 0; k < 3; ++k) {
       ball_.v[k] += h * (ball_.f[k] * ball_.inv_mass + cfg_.gravity[k]);
@@ -93,13 +85,7 @@ void Simulation::step() {
     double m1 = 0.0, m2 = 0.0;
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
-      const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
-      p_.vx[i] += h * (p_.fx[i] * im + gx);
-      p_.vy[i] += h * (p_.fy[i] * im + gy);
-      p_.vz[i] += h * (p_.fz[i] * im + gz);
-      p_.wx[i] += h * p_.tx[i] * iI;
-      p_.wy[i] += h * p_.ty[i] * iI;
-      p_.wz[i] += h * p_.tz[i] * iI;
+      kick_particle(i, h, gx, gy, gz);
       p_.x[i] += dt * p_.vx[i];
       p_.y[i] += dt * p_.vy[i];
       p_.z[i] += dt * p_.vz[i];

@@ -76,6 +76,16 @@ class Simulation {
   void rebuild();
   void rebuild_ball_list();
   void kick(double half_dt);
+  // v += h (F/m + g), w += h tau/I for particle i
+  void kick_particle(std::int64_t i, double h, double gx, double gy, double gz) {
+    const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
+    p_.vx[i] += h * (p_.fx[i] * im + gx);
+    p_.vy[i] += h * (p_.fy[i] * im + gy);
+    p_.vz[i] += h * (p_.fz[i] * im + gz);
+    p_.wx[i] += h * p_.tx[i] * iI;
+    p_.wy[i] += h * p_.ty[i] * iI;
+    p_.wz[i] += h * p_.tz[i] * iI;
+  }
 
   SimulationConfig cfg_;
   Particles p_;
