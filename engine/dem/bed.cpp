@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dem/simulation.hpp"
+#include "dem/time_step.hpp"
 
 namespace millkin::dem {
 
@@ -95,7 +96,7 @@ BedParticles insert_random(const Scene& s) {
   // Largest first: they are the hardest to place.
   std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.r > b.r; });
   const double Lx = s.bed.Lx, Ly = s.bed.Ly, r_max = items.empty() ? 0.0 : items.front().r;
-  double H = volume / (0.25 * Lx * Ly) + 2.0 * r_max;  // loose: a quarter solid
+  double H = volume / (s.bed.settle.insertion_solid_fraction * Lx * Ly) + 2.0 * r_max;
   const double cell = 2.0 * r_max;
   const int nx = std::max(1, static_cast<int>(Lx / cell)), ny = std::max(1, static_cast<int>(Ly / cell));
   const double cx = Lx / nx, cy = Ly / ny;
@@ -156,37 +157,162 @@ BedParticles insert_random(const Scene& s) {
   return b;
 }
 
-SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx) {
-  SettleResult out;
-  loose = spatially_sorted(loose, scene.min_diameter());
-  Ball none;
-  Simulation sim(make_simulation_config(scene, dt, false), make_particles(scene, loose), none);
-  const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));
-  const double fall_time = std::sqrt(2.0 * std::max(loose.top(), 1e-9) / g);  // nothing settles before this
-  double mass = 0.0;
-  for (const double m : sim.particles().mass) mass += m;
-  const std::int64_t check_every = 200;
+namespace {
+
+// A copy of the scene with every material's E (and a linear model's k_n) scaled: a softer bed settles
+// with a longer time step; the packing is then relaxed at the scene's own stiffness.
+Scene softened(const Scene& s, double scale) {
+  Scene soft = s;
+  for (auto& m : soft.materials) m.props.E *= scale;
+  soft.contact.linear.k_n *= scale;
+  return soft;
+}
+
+double total_mass(const Particles& p) {
+  double m = 0.0;
+  for (const double mi : p.mass) m += mi;
+  return m;
+}
+
+double max_speed(const Particles& p) {
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  return std::sqrt(v2);
+}
+
+// Viscous background drag, F = -m v / tau (and the same on spin), over one step: every velocity times
+// exp(-dt / tau). Used only while a packing comes to rest; rest itself is judged without it.
+void apply_drag(Particles& p, double factor) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.vx[i] *= factor, p.vy[i] *= factor, p.vz[i] *= factor;
+    p.wx[i] *= factor, p.wy[i] *= factor, p.wz[i] *= factor;
+  }
+}
+
+struct RestRule {
+  double min_time;    // s (simulated, this phase): no rest check and no drag before
+  double time_limit;  // s: give up here
+  double rest_speed;  // m/s, rms
+  double damping_time;  // s: drag time constant after min_time (0: none)
+};
+
+// Steps `sim` until the rms speed is below rest_speed after min_time, or until time_limit; returns whether
+// it came to rest. With a damping time: after min_time drag until the rms speed is half rest_speed, then
+// kConfirmSteps free steps (plain dynamics) must end below rest_speed, else drag again. So rest is always
+// judged on the undamped dynamics.
+bool run_to_rest(Simulation& sim, const RestRule& rule, double& rms_speed, const JobContext& ctx) {
+  const double mass = std::max(total_mass(sim.particles()), 1e-300);
+  constexpr std::int64_t kCheckEvery = 200, kConfirmSteps = 2000;
+  enum class Stage { Waiting, Damping, Confirming } stage = Stage::Waiting;
+  std::int64_t confirm_from = 0;
+  const bool damp = rule.damping_time > 0.0;
+  const double drag = damp ? std::exp(-sim.dt() / rule.damping_time) : 1.0;
   while (true) {
-    sim.run(check_every);
-    out.rms_speed = std::sqrt(2.0 * sim.particle_kinetic_energy() / std::max(mass, 1e-300));
-    if (sim.time() > fall_time && out.rms_speed < scene.bed.settle.rest_speed) {
-      out.at_rest = true;
-      break;
+    for (std::int64_t k = 0; k < kCheckEvery; ++k) {
+      sim.step();
+      if (stage == Stage::Damping) apply_drag(sim.particles(), drag);
     }
-    if (sim.time() >= scene.bed.settle.max_time) break;
-    ctx.report(std::min(1.0, sim.time() / scene.bed.settle.max_time), "settling the bed");
+    rms_speed = std::sqrt(2.0 * sim.particle_kinetic_energy() / mass);
+    if (sim.time() > rule.min_time) {
+      if (!damp) {
+        if (rms_speed < rule.rest_speed) return true;
+      } else if (stage == Stage::Waiting || (stage == Stage::Confirming && sim.steps() - confirm_from >= kConfirmSteps)) {
+        if (stage == Stage::Confirming && rms_speed < rule.rest_speed) return true;
+        stage = Stage::Damping;
+      } else if (stage == Stage::Damping && rms_speed < 0.5 * rule.rest_speed) {
+        stage = Stage::Confirming;
+        confirm_from = sim.steps();
+      }
+    }
+    if (sim.time() >= rule.time_limit) return false;
+    ctx.report(std::min(1.0, sim.time() / rule.time_limit), "settling the bed");
     ctx.throw_if_cancelled();
   }
-  out.simulated_time = sim.time();
-  out.steps = sim.steps();
-  const Particles& p = sim.particles();
-  out.bed = loose;
+}
+
+// Positions wrapped into the periodic box, in the order of `order` (same particles).
+BedParticles positions_of(const Particles& p, const Scene& scene, BedParticles order) {
   const double Lx = scene.bed.Lx, Ly = scene.bed.Ly;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    out.bed.x[i] = scene.bed.periodic ? p.x[i] - Lx * std::floor(p.x[i] / Lx) : p.x[i];
-    out.bed.y[i] = scene.bed.periodic ? p.y[i] - Ly * std::floor(p.y[i] / Ly) : p.y[i];
-    out.bed.z[i] = p.z[i];
+    order.x[i] = scene.bed.periodic ? p.x[i] - Lx * std::floor(p.x[i] / Lx) : p.x[i];
+    order.y[i] = scene.bed.periodic ? p.y[i] - Ly * std::floor(p.y[i] / Ly) : p.y[i];
+    order.z[i] = p.z[i];
   }
+  return order;
+}
+
+}  // namespace
+
+SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx) {
+  SettleResult out;
+  const SettleSpec& st = scene.bed.settle;
+  loose = spatially_sorted(loose, scene.min_diameter());
+  const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));
+  const double fall_time = std::sqrt(2.0 * std::max(loose.top(), 1e-9) / g);  // nothing settles before this
+  Ball none;
+  const bool soften = st.stiffness_scale < 1.0;
+  // Phase 1: fall and come to rest, softened if asked, at the same fraction of the softened stability
+  // limit as dt is of the scene's.
+  const Scene first = soften ? softened(scene, st.stiffness_scale) : scene;
+  const double dt_first = soften ? dt * time_step_limit(first).limit / time_step_limit(scene).limit : dt;
+  Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
+  out.at_rest = run_to_rest(sim, {fall_time, st.max_time, st.rest_speed, st.damping_time}, out.rms_speed, ctx);
+  out.simulated_time = sim.time();
+  out.steps = sim.steps();
+  Particles state = sim.particles();
+  if (soften) {
+    // Phase 2: the same packing at the scene's stiffness. The softened overlaps push the particles apart;
+    // drag (or the contacts' damping) takes that energy out. Without drag, kRelaxSteps let the
+    // overlap excess spring out (a gravity-loaded contact oscillates within ~50 steps) before the rest
+    // check can end the phase.
+    out.soft_time = out.simulated_time;
+    out.soft_steps = out.steps;
+    constexpr std::int64_t kRelaxSteps = 2000;
+    BedParticles packed = positions_of(state, scene, loose);
+    Particles relaxed = make_particles(scene, packed);
+    relaxed.vx = state.vx, relaxed.vy = state.vy, relaxed.vz = state.vz;
+    relaxed.wx = state.wx, relaxed.wy = state.wy, relaxed.wz = state.wz;
+    Simulation relax(make_simulation_config(scene, dt, false), std::move(relaxed), none);
+    const double min_time = st.damping_time > 0.0 ? 0.0 : kRelaxSteps * dt;
+    const double limit = std::max(st.max_time - out.simulated_time, 2.0 * kRelaxSteps * dt);
+    const bool rested = run_to_rest(relax, {min_time, limit, st.rest_speed, st.damping_time}, out.rms_speed, ctx);
+    out.at_rest = out.at_rest && rested;
+    out.simulated_time += relax.time();
+    out.steps += relax.steps();
+    state = relax.particles();
+  }
+  out.max_speed = max_speed(state);
+  out.bed = positions_of(state, scene, loose);
+  return out;
+}
+
+PackingStatistics packing_statistics(const Scene& s, const BedParticles& b) {
+  PackingStatistics out;
+  const std::size_t n = b.size();
+  out.particles = n;
+  if (n == 0) return out;
+  double z_sum = 0.0, volume = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    z_sum += b.z[i];
+    volume += 4.0 / 3.0 * std::numbers::pi * b.radius[i] * b.radius[i] * b.radius[i];
+    const double plate_overlap = b.radius[i] - b.z[i];
+    if (plate_overlap > 0.0) ++out.plate_contacts, out.max_overlap = std::max(out.max_overlap, plate_overlap);
+  }
+  // A bed of uniform density between 0 and h has its centre of mass at h/2.
+  out.height = 2.0 * z_sum / static_cast<double>(n);
+  out.solid_fraction = volume / (s.bed.Lx * s.bed.Ly * out.height);
+  std::size_t contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      double dx = b.x[i] - b.x[j], dy = b.y[i] - b.y[j];
+      if (s.bed.periodic) dx -= s.bed.Lx * std::round(dx / s.bed.Lx), dy -= s.bed.Ly * std::round(dy / s.bed.Ly);
+      const double dz = b.z[i] - b.z[j], rs = b.radius[i] + b.radius[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= rs * rs) continue;
+      ++contacts;
+      out.max_overlap = std::max(out.max_overlap, rs - std::sqrt(d2));
+    }
+  out.coordination = 2.0 * static_cast<double>(contacts) / static_cast<double>(n);
   return out;
 }
 
@@ -220,9 +346,10 @@ std::string bed_definition(const Scene& s, double dt) {
   d["clip"] = s.contact.clip_normal_force;
   d["dt"] = dt;
   d["gravity"] = s.gravity;
-  d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed};
+  d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed, s.bed.settle.insertion_solid_fraction,
+                 s.bed.settle.stiffness_scale, s.bed.settle.damping_time};
   d["skin"] = s.skin_fraction;
-  d["format"] = 1;
+  d["format"] = 2;  // 2: insertion density and softened settling + relaxation
   return d.dump();
 }
 

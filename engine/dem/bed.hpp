@@ -24,11 +24,30 @@ BedParticles insert_random(const Scene& scene);
 struct SettleResult {
   BedParticles bed;
   bool at_rest = false;
-  double simulated_time = 0.0;
-  std::int64_t steps = 0;
-  double rms_speed = 0.0;
+  double simulated_time = 0.0;  // s, both phases
+  std::int64_t steps = 0;       // both phases
+  double soft_time = 0.0;       // s and steps of the softened phase (0 without softening)
+  std::int64_t soft_steps = 0;
+  double rms_speed = 0.0;       // m/s at the end, at the scene's stiffness
+  double max_speed = 0.0;       // m/s, fastest particle at the end
 };
+// Settles `loose` under gravity at the scene's stiffness until at rest (settle.rest_speed after the
+// free-fall time, or settle.max_time). With settle.stiffness_scale < 1 the fall and rest run with E x scale
+// (longer dt), then the packing relaxes at the scene's E until at rest again.
 SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx);
+
+// What a packing looks like: height = 2 x the mean particle centre height (exact for a uniform bed),
+// solid fraction over that height, mean particle-particle coordination (contacts with overlap > 0),
+// largest overlap of any contact including the plate (m). O(n^2): for checks and benchmarks.
+struct PackingStatistics {
+  std::size_t particles = 0;
+  double height = 0.0;
+  double solid_fraction = 0.0;
+  double coordination = 0.0;
+  std::size_t plate_contacts = 0;
+  double max_overlap = 0.0;
+};
+PackingStatistics packing_statistics(const Scene& scene, const BedParticles& bed);
 
 // Canonical description of what defines a settled bed, and its 64-bit FNV-1a hash as 16 hex digits.
 std::string bed_definition(const Scene& scene, double dt);

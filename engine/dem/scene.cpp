@@ -270,8 +270,14 @@ Scene parse_scene(const json& spec) {
                               : s.bed.plate_material;
     if (const json* st = bed.get("settle")) {
       ObjectReader r(st, "/bed/settle", errors);
-      s.bed.settle.max_time = r.number("max_time", 2.0, 0.0, 100.0, true);
-      s.bed.settle.rest_speed = r.number("rest_speed", 2e-3, 0.0, 10.0, true);
+      const SettleSpec def;
+      s.bed.settle.max_time = r.number("max_time", def.max_time, 0.0, 100.0, true);
+      s.bed.settle.rest_speed = r.number("rest_speed", def.rest_speed, 0.0, 10.0, true);
+      // Random sequential insertion jams near 0.38 solid; above 0.35 it needs many retries.
+      s.bed.settle.insertion_solid_fraction =
+          r.number("insertion_solid_fraction", def.insertion_solid_fraction, 0.01, 0.35);
+      s.bed.settle.stiffness_scale = r.number("stiffness_scale", def.stiffness_scale, 1e-4, 1.0);
+      s.bed.settle.damping_time = r.number("damping_time", def.damping_time, 0.0, 10.0);
       r.finish();
     }
     s.bed.cache_dir = bed.string("cache_dir", "");
