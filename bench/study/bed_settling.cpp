@@ -1,7 +1,7 @@
 // bed-settling: cost and packing of bed preparation for one bed of a study, per settle variant and seed.
 //
 //   bed-settling STUDY.json --fractions 0.5,0.5 [--fidelity draft] [--seeds 1,2,3]
-//                [--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE:DAMPING_TIME_S ...] [--impact]
+//                [--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE ...] [--impact]
 //
 // The scene is the study's own (study::dem_scene_for, so softening, lateral scale and materials are the
 // preset's) with bed.seed and bed.settle replaced. Per row: particles, wall seconds of insertion and of
@@ -42,7 +42,6 @@ struct Variant {
   std::string name;
   double insertion_solid_fraction;
   double stiffness_scale;
-  double damping_time;
 };
 
 }  // namespace
@@ -51,7 +50,7 @@ int main(int argc, char** argv) {
   using namespace millkin;
   if (argc < 2) {
     std::cerr << "usage: bed-settling STUDY.json --fractions a,b[,c] [--fidelity NAME] [--seeds 1,2] "
-                 "[--variant NAME:INSERT:SCALE:DAMPING_TIME ...] [--impact]\n";
+                 "[--variant NAME:INSERT:SCALE ...] [--impact]\n";
     return 2;
   }
   try {
@@ -76,8 +75,8 @@ int main(int argc, char** argv) {
         for (const auto& s : split(value(), ',')) seeds.push_back(std::stoull(s));
       } else if (arg == "--variant") {
         const auto f = split(value(), ':');
-        if (f.size() != 4) throw std::runtime_error("--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE:DAMPING_TIME");
-        variants.push_back({f[0], std::stod(f[1]), std::stod(f[2]), std::stod(f[3])});
+        if (f.size() != 3) throw std::runtime_error("--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE");
+        variants.push_back({f[0], std::stod(f[1]), std::stod(f[2])});
       } else if (arg == "--impact") {
         impact = true;
       } else {
@@ -86,7 +85,7 @@ int main(int argc, char** argv) {
     }
     if (variants.empty()) {
       const dem::SettleSpec def;
-      variants.push_back({"default", def.insertion_solid_fraction, def.stiffness_scale, def.damping_time});
+      variants.push_back({"default", def.insertion_solid_fraction, def.stiffness_scale});
     }
     spec_json.erase("executor");
     const study::StudySpec spec = study::parse_study_spec(spec_json);
@@ -112,7 +111,7 @@ int main(int argc, char** argv) {
         scene_json["bed"]["seed"] = seed;
         scene_json["bed"]["cache"] = false;
         scene_json["bed"]["settle"] = {{"insertion_solid_fraction", v.insertion_solid_fraction},
-                                       {"stiffness_scale", v.stiffness_scale}, {"damping_time", v.damping_time}};
+                                       {"stiffness_scale", v.stiffness_scale}};
         const dem::Scene scene = dem::parse_scene(scene_json);
         const double dt = dem::choose_time_step(scene, dem::time_step_limit(scene));
         auto t0 = Clock::now();

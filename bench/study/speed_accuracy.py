@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Speed versus accuracy of the mechanistic F (docs/study.md): one binary bed (2 mm + 1 mm, 50 % fines)
 and its two mono references, run through `millkin-run study` with one knob changed at a time
-(replicates, E softening, time step, lateral bed size, impacts per packing) and the fidelity presets.
+(replicates, E softening, time step, lateral bed size, impacts per packing, bed settling) and the fidelity
+presets.
 Prints a markdown table: F_coarse, F_fine (mean ± standard error), impacts, wall time of the sweep.
 Each variant gets a fresh bed cache, so its cost includes settling its beds.
 
@@ -47,11 +48,13 @@ VARIANTS = [
     variant("dt x0.5", dem={"dt_fraction": 0.5}),
     variant("L x1.5 (same height)", dem={"lateral_scale": 1.5}),
     variant("1 impact/packing", dem={"impacts_per_packing": 1}),
+    variant("settle unsoftened (stiffness x1, before Dec 2026)", dem={"settle_stiffness_scale": 1.0}),
     variant("contacts: ball_particle only", breakage={"contacts": ["ball_particle"]}),
     variant("contacts: no particle_plate", breakage={"contacts": ["ball_particle", "particle_particle"]}),
     variant("energy: elastic_work", breakage={"energy": "elastic_work"}),
     variant("preset draft", dem={"fidelity": "draft"}, replicates=None),
     variant("preset standard", dem={"fidelity": "standard"}),
+    variant("preset reference", dem={"fidelity": "reference"}),
 ]
 # The presets choose their own replicate rule: drop the fixed counts for those rows.
 for name, spec in VARIANTS:

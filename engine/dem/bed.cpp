@@ -180,52 +180,18 @@ double max_speed(const Particles& p) {
   return std::sqrt(v2);
 }
 
-// Viscous background drag, F = -m v / tau (and the same on spin), over one step: every velocity times
-// exp(-dt / tau). Used only while a packing comes to rest; rest itself is judged without it.
-void apply_drag(Particles& p, double factor) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.vx[i] *= factor, p.vy[i] *= factor, p.vz[i] *= factor;
-    p.wx[i] *= factor, p.wy[i] *= factor, p.wz[i] *= factor;
-  }
-}
-
-struct RestRule {
-  double min_time;    // s (simulated, this phase): no rest check and no drag before
-  double time_limit;  // s: give up here
-  double rest_speed;  // m/s, rms
-  double damping_time;  // s: drag time constant after min_time (0: none)
-};
-
-// Steps `sim` until the rms speed is below rest_speed after min_time, or until time_limit; returns whether
-// it came to rest. With a damping time: after min_time drag until the rms speed is half rest_speed, then
-// kConfirmSteps free steps (plain dynamics) must end below rest_speed, else drag again. So rest is always
-// judged on the undamped dynamics.
-bool run_to_rest(Simulation& sim, const RestRule& rule, double& rms_speed, const JobContext& ctx) {
+// Steps `sim` in blocks until the rms speed is below rest_speed at a check after min_time (simulated, of
+// this phase), or until time_limit. Returns whether it came to rest.
+bool run_to_rest(Simulation& sim, double min_time, double time_limit, double rest_speed, double& rms_speed,
+                 const JobContext& ctx) {
   const double mass = std::max(total_mass(sim.particles()), 1e-300);
-  constexpr std::int64_t kCheckEvery = 200, kConfirmSteps = 2000;
-  enum class Stage { Waiting, Damping, Confirming } stage = Stage::Waiting;
-  std::int64_t confirm_from = 0;
-  const bool damp = rule.damping_time > 0.0;
-  const double drag = damp ? std::exp(-sim.dt() / rule.damping_time) : 1.0;
+  constexpr std::int64_t kCheckEvery = 200;
   while (true) {
-    for (std::int64_t k = 0; k < kCheckEvery; ++k) {
-      sim.step();
-      if (stage == Stage::Damping) apply_drag(sim.particles(), drag);
-    }
+    sim.run(kCheckEvery);
     rms_speed = std::sqrt(2.0 * sim.particle_kinetic_energy() / mass);
-    if (sim.time() > rule.min_time) {
-      if (!damp) {
-        if (rms_speed < rule.rest_speed) return true;
-      } else if (stage == Stage::Waiting || (stage == Stage::Confirming && sim.steps() - confirm_from >= kConfirmSteps)) {
-        if (stage == Stage::Confirming && rms_speed < rule.rest_speed) return true;
-        stage = Stage::Damping;
-      } else if (stage == Stage::Damping && rms_speed < 0.5 * rule.rest_speed) {
-        stage = Stage::Confirming;
-        confirm_from = sim.steps();
-      }
-    }
-    if (sim.time() >= rule.time_limit) return false;
-    ctx.report(std::min(1.0, sim.time() / rule.time_limit), "settling the bed");
+    if (sim.time() > min_time && rms_speed < rest_speed) return true;
+    if (sim.time() >= time_limit) return false;
+    ctx.report(std::min(1.0, sim.time() / time_limit), "settling the bed");
     ctx.throw_if_cancelled();
   }
 }
@@ -256,15 +222,14 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
   const Scene first = soften ? softened(scene, st.stiffness_scale) : scene;
   const double dt_first = soften ? dt * time_step_limit(first).limit / time_step_limit(scene).limit : dt;
   Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
-  out.at_rest = run_to_rest(sim, {fall_time, st.max_time, st.rest_speed, st.damping_time}, out.rms_speed, ctx);
+  out.at_rest = run_to_rest(sim, fall_time, st.max_time, st.rest_speed, out.rms_speed, ctx);
   out.simulated_time = sim.time();
   out.steps = sim.steps();
   Particles state = sim.particles();
   if (soften) {
     // Phase 2: the same packing at the scene's stiffness. The softened overlaps push the particles apart;
-    // drag (or the contacts' damping) takes that energy out. Without drag, kRelaxSteps let the
-    // overlap excess spring out (a gravity-loaded contact oscillates within ~50 steps) before the rest
-    // check can end the phase.
+    // the contacts' damping takes that energy out. kRelaxSteps let the overlap excess spring out (a
+    // gravity-loaded contact oscillates within ~50 steps) before the rest check can end the phase.
     out.soft_time = out.simulated_time;
     out.soft_steps = out.steps;
     constexpr std::int64_t kRelaxSteps = 2000;
@@ -273,9 +238,8 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
     relaxed.vx = state.vx, relaxed.vy = state.vy, relaxed.vz = state.vz;
     relaxed.wx = state.wx, relaxed.wy = state.wy, relaxed.wz = state.wz;
     Simulation relax(make_simulation_config(scene, dt, false), std::move(relaxed), none);
-    const double min_time = st.damping_time > 0.0 ? 0.0 : kRelaxSteps * dt;
     const double limit = std::max(st.max_time - out.simulated_time, 2.0 * kRelaxSteps * dt);
-    const bool rested = run_to_rest(relax, {min_time, limit, st.rest_speed, st.damping_time}, out.rms_speed, ctx);
+    const bool rested = run_to_rest(relax, kRelaxSteps * dt, limit, st.rest_speed, out.rms_speed, ctx);
     out.at_rest = out.at_rest && rested;
     out.simulated_time += relax.time();
     out.steps += relax.steps();
@@ -347,7 +311,7 @@ std::string bed_definition(const Scene& s, double dt) {
   d["dt"] = dt;
   d["gravity"] = s.gravity;
   d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed, s.bed.settle.insertion_solid_fraction,
-                 s.bed.settle.stiffness_scale, s.bed.settle.damping_time};
+                 s.bed.settle.stiffness_scale};
   d["skin"] = s.skin_fraction;
   d["format"] = 2;  // 2: insertion density and softened settling + relaxation
   return d.dump();

@@ -277,7 +277,6 @@ Scene parse_scene(const json& spec) {
       s.bed.settle.insertion_solid_fraction =
           r.number("insertion_solid_fraction", def.insertion_solid_fraction, 0.01, 0.35);
       s.bed.settle.stiffness_scale = r.number("stiffness_scale", def.stiffness_scale, 1e-4, 1.0);
-      s.bed.settle.damping_time = r.number("damping_time", def.damping_time, 0.0, 10.0);
       r.finish();
     }
     s.bed.cache_dir = bed.string("cache_dir", "");

@@ -30,8 +30,9 @@ struct SettleSpec {
   double max_time = 2.0;          // s of simulated settling at most
   double rest_speed = 2e-3;       // m/s: settled when the rms particle speed is below this
   double insertion_solid_fraction = 0.25;  // solid fraction of the random insertion box (denser: less fall)
-  double stiffness_scale = 1.0;   // settle at E x this (dt longer), then relax at the scene's E; 1 = no softening
-  double damping_time = 0.0;      // s: viscous drag -m v / tau after the fall until nearly still (0 = none); rest is judged without it
+  // Settle at E x this (dt ~3x longer at 0.1), then relax at the scene's E until at rest again; 1 = no
+  // softening. 0.1: 1.6-1.8x fewer steps at the standard preset, same packing (docs/dem.md).
+  double stiffness_scale = 0.1;
 };
 
 struct BedSpec {

@@ -66,7 +66,7 @@ DemSettings parse_dem(const SpecObject& o, FieldErrors& errors) {
   o.refuse_unknown({"particle_material", "ball_material", "plate_material", "restitution", "friction",
                     "rolling_friction", "ball", "lateral_size", "bed_mass", "bed_height", "impact_point", "seed",
                     "max_time", "fidelity", "youngs_modulus_scale", "dt_fraction", "lateral_scale",
-                    "impacts_per_packing", "bed_cache_dir"});
+                    "impacts_per_packing", "settle_stiffness_scale", "bed_cache_dir"});
   DemSettings d;
   if (auto m = o.object("particle_material", false)) d.particle = parse_material(*m, d.particle);
   if (auto m = o.object("ball_material", false)) d.ball = parse_material(*m, d.ball);
@@ -102,6 +102,8 @@ DemSettings parse_dem(const SpecObject& o, FieldErrors& errors) {
   d.fidelity.lateral_scale = o.number("lateral_scale", d.fidelity.lateral_scale, {0.1, 10.0, false, false});
   d.fidelity.impacts_per_packing =
       static_cast<int>(o.integer("impacts_per_packing", d.fidelity.impacts_per_packing, 1, 1000));
+  d.fidelity.settle_stiffness_scale =
+      o.number("settle_stiffness_scale", d.fidelity.settle_stiffness_scale, Range::closed(1e-4, 1.0));
   d.bed_cache_dir = o.text("bed_cache_dir", "");
   return d;
 }

@@ -5,9 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <set>
 
+#include "common/validation.hpp"
 #include "dem/bed.hpp"
+#include "dem/contact/effective_properties.hpp"
+#include "dem/simulation.hpp"
 #include "dem/impact.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/scene.hpp"
@@ -109,6 +113,101 @@ TEST(Bed, CacheStoresTheSettledBedAndReusesIt) {
   // Settled: the bed is lower than the loose insertion and nothing is below the plate.
   EXPECT_LT(first.bed.top(), insert_random(s).top());
   for (std::size_t i = 0; i < first.bed.size(); ++i) EXPECT_GT(first.bed.z[i], 0.9 * first.bed.radius[i]);
+}
+
+// Hertz overlap of a particle on the plate carrying the bed's weight shared evenly by the plate contacts:
+// the overlap scale gravity gives at the scene's stiffness. delta = (3 F / (4 E* sqrt(R)))^(2/3) (Hertz).
+double gravity_overlap(const Scene& s, const BedParticles& bed, std::size_t plate_contacts) {
+  const auto& p = s.materials[static_cast<std::size_t>(s.classes[0].material)].props;
+  const auto& plate = s.materials[static_cast<std::size_t>(s.bed.plate_material)].props;
+  double weight = 0.0;
+  for (std::size_t i = 0; i < bed.size(); ++i) weight += p.rho * 4.0 / 3.0 * std::numbers::pi * std::pow(bed.radius[i], 3) * 9.81;
+  const double F = weight / static_cast<double>(std::max<std::size_t>(1, plate_contacts));
+  const double E_star = effective_modulus(p.E, p.nu, plate.E, plate.nu);
+  return std::pow(3.0 * F / (4.0 * E_star * std::sqrt(0.5 * s.classes[0].diameter)), 2.0 / 3.0);
+}
+
+Scene soft_settling_scene() {
+  Scene s = small_scene();
+  s.bed.cache = false;
+  s.bed.settle.stiffness_scale = 0.1;
+  return s;
+}
+
+TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesStiffness) {
+  const Scene s = soft_settling_scene();
+  const double dt = choose_time_step(s, time_step_limit(s));
+  const SettleResult r = settle_bed(s, insert_random(s), dt, {});
+  ASSERT_TRUE(r.at_rest);
+  EXPECT_GT(r.soft_time, 0.0);
+  EXPECT_GT(r.simulated_time, r.soft_time) << "a relaxation at the scene's E follows the softened phase";
+  EXPECT_LT(r.rms_speed, s.bed.settle.rest_speed);
+  // As an impact sees it: the stored positions at the scene's E, from rest, springs from zero. After
+  // 2000 steps (~40 contact oscillations) the bed must still be still: rms below rest_speed, no particle
+  // faster than 10 rest_speed (a relaxed bed that kept soft overlaps would spring apart at ~0.1 m/s).
+  Simulation sim(make_simulation_config(s, dt, false), make_particles(s, r.bed), Ball{});
+  sim.run(2000);
+  double mass = 0.0, v_max = 0.0;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    mass += p.mass[i], v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
+  EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / mass), s.bed.settle.rest_speed);
+  EXPECT_LT(v_max, 10.0 * s.bed.settle.rest_speed);
+  // Overlaps: what the scene's E gives under gravity, not the softened phase's (4.6 x larger at E x 0.1).
+  const PackingStatistics stats = packing_statistics(s, r.bed);
+  const double delta_g = gravity_overlap(s, r.bed, stats.plate_contacts);
+  EXPECT_LT(stats.max_overlap, 3.0 * delta_g) << "max overlap " << stats.max_overlap << " m, gravity " << delta_g;
+  // The bound can tell: the same bed settled at E x 0.1 without the relaxation exceeds it.
+  Scene soft_only = s;
+  for (auto& m : soft_only.materials) m.props.E *= 0.1;
+  soft_only.bed.settle.stiffness_scale = 1.0;
+  const SettleResult unrelaxed =
+      settle_bed(soft_only, insert_random(soft_only), choose_time_step(soft_only, time_step_limit(soft_only)), {});
+  EXPECT_GT(packing_statistics(s, unrelaxed.bed).max_overlap, 3.0 * delta_g);
+}
+
+TEST(SettledBed, SoftenedSettlingIsDeterministicPerSeed) {
+  Scene s = soft_settling_scene();
+  const double dt = choose_time_step(s, time_step_limit(s));
+  const SettleResult a = settle_bed(s, insert_random(s), dt, {}), b = settle_bed(s, insert_random(s), dt, {});
+  EXPECT_EQ(a.bed.x, b.bed.x);
+  EXPECT_EQ(a.bed.z, b.bed.z);
+  EXPECT_EQ(a.steps, b.steps);
+  s.bed.seed = 12;
+  EXPECT_NE(settle_bed(s, insert_random(s), dt, {}).bed.z, a.bed.z);
+}
+
+TEST(Bed, HashCoversEverySettingThatChangesThePacking) {
+  const Scene s = small_scene();
+  const double dt = 1e-5;
+  const std::string base = bed_hash(s, dt);
+  Scene denser = s, softer = s, faster_rest = s;
+  denser.bed.settle.insertion_solid_fraction = 0.3;
+  softer.bed.settle.stiffness_scale = 0.5;
+  faster_rest.bed.settle.rest_speed = 0.01;
+  for (const Scene* o : {&denser, &softer, &faster_rest}) EXPECT_NE(bed_hash(*o, dt), base);
+  EXPECT_NE(bed_hash(denser, dt), bed_hash(softer, dt));
+}
+
+TEST(Bed, SettleOptionsOutOfRangeNameTheFieldAndLimit) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "materials": {"glass": {"youngs_modulus": 1e7, "poisson_ratio": 0.2, "density": 2500}},
+    "interaction_default": {"restitution": 0.5, "friction": 0.5},
+    "classes": [{"diameter": 0.002, "material": "glass", "mass_fraction": 1.0}],
+    "bed": {"size": [0.016, 0.016], "height": 0.004, "plate_material": "glass",
+            "settle": {"stiffness_scale": 0, "insertion_solid_fraction": 0.5}},
+    "ball": {"diameter": 0.006, "material": "glass", "speed": 1.0}
+  })");
+  try {
+    parse_scene(j);
+    FAIL() << "accepted";
+  } catch (const ValidationError& e) {
+    std::set<std::string> pointers;
+    for (const auto& f : e.errors()) pointers.insert(f.pointer + " " + f.reason);
+    const std::string all = [&] { std::string a; for (const auto& p : pointers) a += p + "\n"; return a; }();
+    EXPECT_NE(all.find("/bed/settle/stiffness_scale must be >= 0.0001"), std::string::npos) << all;
+    EXPECT_NE(all.find("/bed/settle/insertion_solid_fraction must be >= 0.01 and <= 0.35"), std::string::npos) << all;
+  }
 }
 
 std::set<std::pair<int, int>> brute_force_pairs(const Particles& p, const Box& box, double skin) {
