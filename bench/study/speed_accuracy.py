@@ -6,7 +6,7 @@ presets.
 Prints a markdown table: F_coarse, F_fine (mean ± standard error), impacts, wall time of the sweep.
 Each variant gets a fresh bed cache, so its cost includes settling its beds.
 
-    python3 bench/study/speed_accuracy.py [--millkin-run build/engine/millkin-run] [--only NAME ...]
+    python3 bench/study/speed_accuracy.py [--millkin-run build/engine/millkin-run] [--only NAME ...] [--seed N]
 """
 import argparse
 import copy
@@ -48,13 +48,15 @@ VARIANTS = [
     variant("dt x0.5", dem={"dt_fraction": 0.5}),
     variant("L x1.5 (same height)", dem={"lateral_scale": 1.5}),
     variant("1 impact/packing", dem={"impacts_per_packing": 1}),
-    variant("settle unsoftened (stiffness x1, before Dec 2026)", dem={"settle_stiffness_scale": 1.0}),
+    variant("settle softened (E x0.1, then relaxed)", dem={"settle_stiffness_scale": 0.1}),
     variant("contacts: ball_particle only", breakage={"contacts": ["ball_particle"]}),
     variant("contacts: no particle_plate", breakage={"contacts": ["ball_particle", "particle_particle"]}),
     variant("energy: elastic_work", breakage={"energy": "elastic_work"}),
     variant("preset draft", dem={"fidelity": "draft"}, replicates=None),
     variant("preset standard", dem={"fidelity": "standard"}),
     variant("preset reference", dem={"fidelity": "reference"}),
+    # Reference with its own stopping rule is hours here; this row measures its cost per replicate and F.
+    variant("reference knobs, 3 replicates per bed", dem={"fidelity": "reference"}, replicates={"min": 3, "max": 3}),
 ]
 # The presets choose their own replicate rule: drop the fixed counts for those rows.
 for name, spec in VARIANTS:
@@ -74,6 +76,7 @@ def main():
     ap.add_argument("--millkin-run", default="build/engine/millkin-run")
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--json-dir", default=None, help="keep each variant's summary here")
+    ap.add_argument("--seed", type=int, default=None, help="DEM seed of every row (default: BASE's 11)")
     args = ap.parse_args()
     work = tempfile.mkdtemp(prefix="millkin-study-bench-")
     rows = []
@@ -83,6 +86,8 @@ def main():
         cache = os.path.join(work, "beds")
         shutil.rmtree(cache, ignore_errors=True)
         spec["dem"]["bed_cache_dir"] = cache
+        if args.seed is not None:
+            spec["dem"]["seed"] = args.seed
         spec_path = os.path.join(work, "spec.json")
         out_path = os.path.join(work, "out.json")
         with open(spec_path, "w") as f:

@@ -16,7 +16,7 @@ struct Fidelity {
   double lateral_scale;         // lateral bed size = given × this, bed mass scaled with the area (same height)
   int impacts_per_packing;      // replicates sharing one settled packing (at other impact points)
   breakage::StoppingRule replicates;
-  double settle_stiffness_scale = 0.1;  // beds settle at E used × this, then relax at E used (dem bed.settle)
+  double settle_stiffness_scale = 1.0;  // beds settle at E used × this, then relax at E used (dem bed.settle)
 };
 
 // "draft" | "standard" | "reference"; nullopt otherwise.
