@@ -4,11 +4,11 @@
 //                [--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE ...] [--impact]
 //
 // The scene is the study's own (study::dem_scene_for, so softening, lateral scale and materials are the
-// preset's) with bed.seed and bed.settle replaced. Per row: particles, wall seconds of insertion and of
-// settling, simulated settle time (softened phase + relaxation), steps, rest state, and the packing
+// preset's) with bed.seed and bed.settle replaced. Per row: particles, seconds of insertion and of
+// settling (process CPU time: run with OMP_NUM_THREADS=1 for one-core figures), simulated settle time (softened phase + relaxation), steps, rest state, and the packing
 // (height, solid fraction, coordination, max overlap). --impact also times one impact on the settled bed.
 // Prints a markdown table, then the per-variant means; nothing is cached.
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -28,8 +28,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Process CPU seconds: with OMP_NUM_THREADS=1 the one-core cost, whatever the machine's load.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -96,9 +100,9 @@ int main(int argc, char** argv) {
     bed.family = study::BedFamily::Polydisperse;
     bed.mass_fractions = fractions;
 
-    std::printf("| variant | seed | particles | insert s | settle s | simulated s (soft + relax) | steps | at rest | rms v m/s "
+    std::printf("| variant | seed | particles | insert CPU s | settle CPU s | simulated s (soft + relax) | steps | at rest | rms v m/s "
                 "| max v m/s | height mm | solid fraction | coordination | max overlap µm |%s\n",
-                impact ? " impact s | impact steps |" : "");
+                impact ? " impact CPU s | impact steps |" : "");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", impact ? "---|---|" : "");
     struct Sum {
       double settle = 0, sim = 0, height = 0, phi = 0, z = 0, overlap = 0;
@@ -114,12 +118,12 @@ int main(int argc, char** argv) {
                                        {"stiffness_scale", v.stiffness_scale}};
         const dem::Scene scene = dem::parse_scene(scene_json);
         const double dt = dem::choose_time_step(scene, dem::time_step_limit(scene));
-        auto t0 = Clock::now();
+        double t0 = cpu_seconds();
         dem::BedParticles loose = dem::insert_random(scene);
-        const double insert_s = seconds_since(t0);
-        t0 = Clock::now();
+        const double insert_s = (cpu_seconds() - t0);
+        t0 = cpu_seconds();
         const dem::SettleResult r = dem::settle_bed(scene, std::move(loose), dt, {});
-        const double settle_s = seconds_since(t0);
+        const double settle_s = (cpu_seconds() - t0);
         const dem::PackingStatistics p = dem::packing_statistics(scene, r.bed);
         std::printf("| %s | %llu | %zu | %.2f | %.1f | %.4f (%.4f + %.4f) | %lld | %s | %.1e | %.1e | %.3f | %.4f | %.3f | %.2f |",
                     v.name.c_str(), static_cast<unsigned long long>(seed), p.particles, insert_s, settle_s,
@@ -127,9 +131,9 @@ int main(int argc, char** argv) {
                     r.at_rest ? "yes" : "no", r.rms_speed, r.max_speed, 1e3 * p.height, p.solid_fraction,
                     p.coordination, 1e6 * p.max_overlap);
         if (impact) {
-          t0 = Clock::now();
+          t0 = cpu_seconds();
           const dem::ImpactResult ir = dem::run_impact(scene, r.bed, dt, {});
-          std::printf(" %.1f | %lld |", seconds_since(t0), static_cast<long long>(ir.performance.steps));
+          std::printf(" %.1f | %lld |", (cpu_seconds() - t0), static_cast<long long>(ir.performance.steps));
         }
         std::printf("\n");
         std::fflush(stdout);
@@ -137,7 +141,7 @@ int main(int argc, char** argv) {
         s.settle += settle_s, s.sim += r.simulated_time, s.height += p.height, s.phi += p.solid_fraction;
         s.z += p.coordination, s.overlap += p.max_overlap, ++s.n;
       }
-    std::printf("\n| variant (mean over seeds) | settle s | simulated s | height mm | solid fraction | coordination | max overlap µm |\n");
+    std::printf("\n| variant (mean over seeds) | settle CPU s | simulated s | height mm | solid fraction | coordination | max overlap µm |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     for (const auto& v : variants) {
       const Sum& s = sums[v.name];

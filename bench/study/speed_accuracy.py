@@ -3,7 +3,9 @@
 and its two mono references, run through `millkin-run study` with one knob changed at a time
 (replicates, E softening, time step, lateral bed size, impacts per packing, bed settling) and the fidelity
 presets.
-Prints a markdown table: F_coarse, F_fine (mean ± standard error), impacts, wall time of the sweep.
+Prints a markdown table: F_coarse, F_fine (mean ± standard error), impacts, wall and CPU time of the sweep
+(CPU = user + system of millkin-run: the small beds step on one thread, so it is the one-core cost and does
+not depend on the machine's load).
 Each variant gets a fresh bed cache, so its cost includes settling its beds.
 
     python3 bench/study/speed_accuracy.py [--millkin-run build/engine/millkin-run] [--only NAME ...] [--seed N]
@@ -12,6 +14,7 @@ import argparse
 import copy
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -54,7 +57,8 @@ VARIANTS = [
     variant("energy: elastic_work", breakage={"energy": "elastic_work"}),
     variant("preset draft", dem={"fidelity": "draft"}, replicates=None),
     variant("preset standard", dem={"fidelity": "standard"}),
-    variant("preset reference", dem={"fidelity": "reference"}),
+    variant("preset standard, settle unsoftened", dem={"fidelity": "standard", "settle_stiffness_scale": 1.0}),
+    variant("preset reference", dem={"fidelity": "reference"}),  # hours on one core: run it only with --only
     # Reference with its own stopping rule is hours here; this row measures its cost per replicate and F.
     variant("reference knobs, 3 replicates per bed", dem={"fidelity": "reference"}, replicates={"min": 3, "max": 3}),
 ]
@@ -93,9 +97,12 @@ def main():
         with open(spec_path, "w") as f:
             json.dump(spec, f)
         t0 = time.time()
+        cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         subprocess.run([args.millkin_run, "study", spec_path, "--json", out_path, "--quiet"], check=True,
                        stdout=subprocess.DEVNULL)
         wall = time.time() - t0
+        cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)  # load-independent cost
         with open(out_path) as f:
             s = json.load(f)
         if args.json_dir:
@@ -103,13 +110,13 @@ def main():
             slug = "".join(c if c.isalnum() else "_" for c in name)[:40]
             shutil.copy(out_path, os.path.join(args.json_dir, slug + ".json"))
         binary = next(b for b in s["beds"] if b["family"] == "binary")
-        rows.append((name, fmt(binary["F"][0]), fmt(binary["F"][1]), s["performance"]["impacts"], wall,
+        rows.append((name, fmt(binary["F"][0]), fmt(binary["F"][1]), s["performance"]["impacts"], wall, cpu,
                      s["settings"]["youngs_modulus_scale"], s["settings"]["dt_fraction"]))
-        print(f"done: {name} ({wall:.0f} s)", file=sys.stderr, flush=True)
-    print("| variant | F_coarse (2 mm) | F_fine (1 mm) | impacts | wall s |")
-    print("|---|---|---|---|---|")
+        print(f"done: {name} ({wall:.0f} s wall, {cpu:.0f} s CPU)", file=sys.stderr, flush=True)
+    print("| variant | F_coarse (2 mm) | F_fine (1 mm) | impacts | wall s | CPU s |")
+    print("|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.0f} |")
+        print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.0f} | {r[5]:.0f} |")
     shutil.rmtree(work, ignore_errors=True)
 
 
