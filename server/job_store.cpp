@@ -1,5 +1,7 @@
 #include "server/job_store.hpp"
 
+#include <variant>
+
 #include "server/clock.hpp"
 
 namespace millkin::server {
@@ -121,74 +123,56 @@ std::map<std::string, long> JobStore::count_by_status() {
   return out;
 }
 
-bool JobStore::start(const std::string& id) {
+bool JobStore::transition_locked(const std::string& id, const std::string& now, const std::string& set,
+                                 const std::string& guard, const std::vector<SqlValue>& values) {
+  // ?1 is the time of the change, ?2 the job id; the caller's values bind from ?3 on.
+  std::string sql = "UPDATE jobs SET " + set + ", updated = ?1 WHERE id = ?2";
+  if (!guard.empty()) sql += " AND " + guard;
+  auto s = db_.prepare(sql);
+  s.bind(1, now).bind(2, id);
+  int index = 3;
+  for (const auto& v : values) std::visit([&](const auto& x) { s.bind(index++, x); }, v);
+  s.run();
+  return db_.changes() == 1;
+}
+
+bool JobStore::transition(const std::string& id, const std::string& set, const std::string& guard,
+                          const std::vector<SqlValue>& values) {
   std::lock_guard lock(db_.mutex());
   WriteTransaction tx(db_);
-  const std::string now = now_rfc3339();
-  auto s = db_.prepare(
-      "UPDATE jobs SET status = 'running', started = ?1, updated = ?1, progress = 0, attempts = attempts + 1 "
-      "WHERE id = ?2 AND status = 'accepted'");
-  s.bind(1, now).bind(2, id).run();
-  const bool started = db_.changes() == 1;
+  const bool changed = transition_locked(id, now_rfc3339(), set, guard, values);
   tx.commit();
-  return started;
+  return changed;
+}
+
+bool JobStore::start(const std::string& id) {
+  return transition(id, "status = 'running', started = ?1, progress = 0, attempts = attempts + 1",
+                    "status = 'accepted'");
 }
 
 void JobStore::set_progress(const std::string& id, int percent, const std::string& message) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  auto s = db_.prepare(
-      "UPDATE jobs SET progress = ?1, message = ?2, updated = ?3 WHERE id = ?4 AND status = 'running'");
-  s.bind(1, std::int64_t{percent}).bind(2, message).bind(3, now_rfc3339()).bind(4, id).run();
-  tx.commit();
+  transition(id, "progress = ?3, message = ?4", "status = 'running'", {std::int64_t{percent}, message});
 }
 
 bool JobStore::finish_successful(const std::string& id, const std::string& summary, const std::string& arrays,
                                  const std::string& result_path, const std::string& checksum) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  const std::string now = now_rfc3339();
-  auto s = db_.prepare(
-      "UPDATE jobs SET status = 'successful', progress = 100, message = 'done', finished = ?1, updated = ?1, "
-      "summary = ?2, arrays = ?3, result_path = ?4, result_checksum = ?5 WHERE id = ?6 AND status = 'running'");
-  s.bind(1, now).bind(2, summary).bind(3, arrays).bind(4, result_path).bind(5, checksum).bind(6, id).run();
-  const bool done = db_.changes() == 1;
-  tx.commit();
-  return done;
+  return transition(id,
+                    "status = 'successful', progress = 100, message = 'done', finished = ?1, summary = ?3, "
+                    "arrays = ?4, result_path = ?5, result_checksum = ?6",
+                    "status = 'running'", {summary, arrays, result_path, checksum});
 }
 
 bool JobStore::finish_failed(const std::string& id, const std::string& reason) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  const std::string now = now_rfc3339();
-  auto s = db_.prepare(
-      "UPDATE jobs SET status = 'failed', message = ?1, finished = ?2, updated = ?2 "
-      "WHERE id = ?3 AND status IN ('accepted', 'running')");
-  s.bind(1, reason).bind(2, now).bind(3, id).run();
-  const bool done = db_.changes() == 1;
-  tx.commit();
-  return done;
+  return transition(id, "status = 'failed', message = ?3, finished = ?1", "status IN ('accepted', 'running')",
+                    {reason});
 }
 
 void JobStore::finish_cancelled(const std::string& id) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  const std::string now = now_rfc3339();
-  auto s = db_.prepare(
-      "UPDATE jobs SET message = 'cancelled while running', finished = ?1, updated = ?1 "
-      "WHERE id = ?2 AND status = 'dismissed' AND finished IS NULL");
-  s.bind(1, now).bind(2, id).run();
-  tx.commit();
+  transition(id, "message = 'cancelled while running', finished = ?1", "status = 'dismissed' AND finished IS NULL");
 }
 
 void JobStore::requeue(const std::string& id, const std::string& message) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  auto s = db_.prepare(
-      "UPDATE jobs SET status = 'accepted', progress = 0, message = ?1, started = NULL, updated = ?2 "
-      "WHERE id = ?3 AND status = 'running'");
-  s.bind(1, message).bind(2, now_rfc3339()).bind(3, id).run();
-  tx.commit();
+  transition(id, "status = 'accepted', progress = 0, message = ?3, started = NULL", "status = 'running'", {message});
 }
 
 std::optional<std::string> JobStore::dismiss(const std::string& id) {
@@ -211,10 +195,8 @@ std::optional<std::string> JobStore::dismiss(const std::string& id) {
   } else {
     return was;  // already dismissed: nothing changes
   }
-  auto u = db_.prepare(
-      "UPDATE jobs SET status = 'dismissed', message = ?1, finished = COALESCE(finished, ?2), updated = ?3 "
-      "WHERE id = ?4");
-  u.bind(1, message).bind(2, finished).bind(3, now).bind(4, id).run();
+  transition_locked(id, now, "status = 'dismissed', message = ?3, finished = COALESCE(finished, ?4)", "",
+                    {message, finished});
   tx.commit();
   return was;
 }
@@ -247,11 +229,10 @@ RecoveryReport JobStore::recover(int max_attempts) {
                       "); queued to run again"
                 : "the server stopped while this job was running, " + std::to_string(attempts) +
                       " attempt(s) of " + std::to_string(max_attempts) + " used; not retried";
-      auto u = db_.prepare(
-          again ? "UPDATE jobs SET status = 'accepted', progress = 0, started = NULL, message = ?1, updated = ?2 "
-                  "WHERE id = ?3"
-                : "UPDATE jobs SET status = 'failed', message = ?1, finished = ?2, updated = ?2 WHERE id = ?3");
-      u.bind(1, message).bind(2, now).bind(3, id).run();
+      transition_locked(id, now,
+                        again ? "status = 'accepted', progress = 0, started = NULL, message = ?3"
+                              : "status = 'failed', message = ?3, finished = ?1",
+                        "", {message});
       (again ? report.requeued : report.failed).push_back(id);
     }
   }

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "server/job_record.hpp"
@@ -67,6 +68,15 @@ class JobStore {
   void release_key(const std::string& key);
 
  private:
+  using SqlValue = std::variant<std::int64_t, std::string, std::optional<std::string>>;
+  // The one guarded write behind every state change: UPDATE jobs SET <set>, updated = ?1 WHERE id = ?2
+  // [AND <guard>], with ?1 = now, ?2 = id and `values` bound from ?3 on; true when the job matched.
+  bool transition(const std::string& id, const std::string& set, const std::string& guard,
+                  const std::vector<SqlValue>& values = {});
+  // The same inside a transaction the caller already holds (with the lock), at the caller's `now`.
+  bool transition_locked(const std::string& id, const std::string& now, const std::string& set,
+                         const std::string& guard, const std::vector<SqlValue>& values);
+
   Database db_;
 };
 
