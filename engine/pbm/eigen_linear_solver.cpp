@@ -1,10 +1,10 @@
 #include "pbm/eigen_linear_solver.hpp"
 
-#include <new>
-
 #include <Eigen/Dense>
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
+
+#include "pbm/sundials_linear_solver_adapter.hpp"
 
 namespace millkin::pbm {
 
@@ -15,10 +15,8 @@ struct Content {
   sunindextype last_flag = 0;
 };
 
-Content& content(SUNLinearSolver S) { return *static_cast<Content*>(S->content); }
+Content& content(SUNLinearSolver S) { return solver_content<Content>(S); }
 
-SUNLinearSolver_Type get_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID get_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int initialize(SUNLinearSolver S) {
   content(S).last_flag = 0;
   return SUNLS_SUCCESS;
@@ -45,34 +43,10 @@ int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   return SUNLS_SUCCESS;
 }
 
-sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
-
-int free_solver(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete static_cast<Content*>(S->content);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
-
 }  // namespace
 
 SUNLinearSolver make_eigen_dense_linear_solver(SUNContext context) {
-  SUNLinearSolver S = SUNLinSolNewEmpty(context);
-  if (!S) return nullptr;
-  S->ops->gettype = get_type;
-  S->ops->getid = get_id;
-  S->ops->initialize = initialize;
-  S->ops->setup = setup;
-  S->ops->solve = solve;
-  S->ops->lastflag = last_flag;
-  S->ops->free = free_solver;
-  S->content = new (std::nothrow) Content;
-  if (!S->content) {
-    SUNLinSolFreeEmpty(S);
-    return nullptr;
-  }
-  return S;
+  return make_direct_linear_solver(context, {setup, solve, initialize}, Content{});
 }
 
 }  // namespace millkin::pbm

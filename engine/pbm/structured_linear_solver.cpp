@@ -1,13 +1,13 @@
 #include "pbm/structured_linear_solver.hpp"
 
 #include <cmath>
-#include <new>
 
 #include <Eigen/Dense>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 
 #include "pbm/kinetics.hpp"
+#include "pbm/sundials_linear_solver_adapter.hpp"
 
 namespace millkin::pbm {
 
@@ -23,11 +23,7 @@ struct Content {
   sunindextype last_flag = 0;
 };
 
-Content& content(SUNLinearSolver S) { return *static_cast<Content*>(S->content); }
-
-SUNLinearSolver_Type get_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID get_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+Content& content(SUNLinearSolver S) { return solver_content<Content>(S); }
 
 int setup(SUNLinearSolver S, SUNMatrix) {
   Content& c = content(S);
@@ -64,16 +60,6 @@ int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   return SUNLS_SUCCESS;
 }
 
-sunindextype last_flag(SUNLinearSolver S) { return content(S).last_flag; }
-
-int free_solver(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete static_cast<Content*>(S->content);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
-
 }  // namespace
 
 bool has_rank_one_structure(const Problem& p) {
@@ -98,21 +84,8 @@ bool evaluate_structured_jacobian(const Problem& p, const Eigen::VectorXd& m, St
 
 SUNLinearSolver make_structured_linear_solver(SUNContext context, const Problem& problem, void* cvode_mem,
                                               const StructuredJacobian* jacobian) {
-  SUNLinearSolver S = SUNLinSolNewEmpty(context);
-  if (!S) return nullptr;
-  S->ops->gettype = get_type;
-  S->ops->getid = get_id;
-  S->ops->initialize = initialize;
-  S->ops->setup = setup;
-  S->ops->solve = solve;
-  S->ops->lastflag = last_flag;
-  S->ops->free = free_solver;
-  S->content = new (std::nothrow) Content{&problem, cvode_mem, jacobian, {}, {}, 1.0, 0};
-  if (!S->content) {
-    SUNLinSolFreeEmpty(S);
-    return nullptr;
-  }
-  return S;
+  return make_direct_linear_solver(context, {setup, solve},
+                                   Content{&problem, cvode_mem, jacobian, {}, {}, 1.0, 0});
 }
 
 }  // namespace millkin::pbm
