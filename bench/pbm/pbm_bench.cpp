@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pbm/breakage_distribution.hpp"
-#include "pbm/breakage_rate.hpp"
+#include "pbm/effectiveness_factor.hpp"
+#include "pbm/example_problem.hpp"
 #include "pbm/solver.hpp"
 
 namespace {
@@ -30,21 +30,12 @@ const std::vector<double> kTimes = {1, 2, 5, 10, 20, 50};
 
 Problem bench_problem(std::size_t n_classes, double kappa = 1.0, double omega = 1.0) {
   const double ratio = std::pow(2.0, kOctaves / static_cast<double>(n_classes - 1));
-  const SizeGrid grid = SizeGrid::geometric(kTop, ratio, n_classes);
-  AustinRateParams rate;
-  rate.A = 0.8;
-  rate.alpha = 1.0;
-  rate.mu = 3e-3;
-  rate.Lambda = 3.0;
-  AustinDistributionParams dist;
-  dist.phi = 0.6;
-  dist.gamma = 1.0;
-  dist.beta = 3.5;
-  Eigen::VectorXd m0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n_classes));
-  m0[0] = 1.0;
   std::shared_ptr<const EffectivenessFactor> F;
-  if (kappa != 0.0) F = std::make_shared<PowerLawEffectiveness>(grid.representative_sizes(), kappa, omega);
-  return make_problem(grid, austin_rates(rate, grid), austin_breakage_matrix(dist, grid), F, m0);
+  if (kappa != 0.0) {
+    const SizeGrid grid = SizeGrid::geometric(kTop, ratio, n_classes);
+    F = std::make_shared<PowerLawEffectiveness>(grid.representative_sizes(), kappa, omega);
+  }
+  return austin_example_problem(n_classes, F, ratio, kTop);
 }
 
 double median(std::vector<double> v) {

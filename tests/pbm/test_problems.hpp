@@ -1,35 +1,21 @@
 #pragma once
 // Small problems shared by the PBM tests.
+#include <cmath>
 #include <memory>
+#include <utility>
 
-#include "pbm/breakage_distribution.hpp"
-#include "pbm/breakage_rate.hpp"
 #include "pbm/effectiveness_factor.hpp"
+#include "pbm/example_problem.hpp"
 #include "pbm/problem.hpp"
 
 namespace millkin::pbm::testing {
 
-inline Eigen::VectorXd feed_in_class(std::size_t n, std::size_t i) {
-  Eigen::VectorXd m0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-  m0[static_cast<Eigen::Index>(i)] = 1.0;
-  return m0;
-}
+using millkin::pbm::feed_in_class;
 
-// Austin S (A 0.8, alpha 1, mu 3 mm, Lambda 3) and B (phi 0.6, gamma 1, beta 3.5) on a sqrt(2) grid from 2 mm.
+// The shared example (pbm/example_problem.hpp) on a sqrt(2) grid from 2 mm unless told otherwise.
 inline Problem austin_problem(std::size_t n, std::shared_ptr<const EffectivenessFactor> F = nullptr,
                               double ratio = std::sqrt(2.0), double top = 2e-3) {
-  const SizeGrid grid = SizeGrid::geometric(top, ratio, n);
-  AustinRateParams rate;
-  rate.A = 0.8;
-  rate.alpha = 1.0;
-  rate.mu = 3e-3;
-  rate.Lambda = 3.0;
-  AustinDistributionParams dist;
-  dist.phi = 0.6;
-  dist.gamma = 1.0;
-  dist.beta = 3.5;
-  return make_problem(grid, austin_rates(rate, grid), austin_breakage_matrix(dist, grid), std::move(F),
-                      feed_in_class(n, 0));
+  return austin_example_problem(n, std::move(F), ratio, top);
 }
 
 inline std::shared_ptr<const EffectivenessFactor> power_law(const Problem& p, double kappa, double omega,
