@@ -5,7 +5,8 @@ compares, on the binary F points (weighted by their DEM SE, floored at 1e-3 as t
   - the power law in the box the study used before (kappa in [-4, 4], omega in [0, 3]),
   - the power law's omega -> 0 limit with ONE exponent, F_i = exp(lam * sum_q m_q ln(x_q/x_i)),
   - the same limit with SEPARATE exponents for coarser (acceleration) and finer (deceleration) neighbours,
-    F_i = exp(lam_a * sum_{q<i} m_q ln(x_q/x_i) + lam_d * sum_{q>i} m_q ln(x_q/x_i)) -- not a PBM engine form.
+    F_i = exp(lam_a * sum_{q<i} m_q ln(x_q/x_i) + lam_d * sum_{q>i} m_q ln(x_q/x_i)), the omega -> 0 limit of
+    the engine's split_power_law (which the engine's fit reaches at its tau = 1/kappa lower bound).
 Per point it prints the pull (model - DEM) / se of each. Pure Python (coarse-to-fine grid search), no SciPy.
 Usage: python3 bench/study/fit_forms_check.py study.json
 """
@@ -63,7 +64,8 @@ def main():
     n = len(pts)
     print(f"{n} binary points")
     for form in s["fit"].get("forms", []):
-        print(f"engine {form['form']:<12} chi2 {form['chi2']:8.2f}  ({n - 2} dof)")
+        p = 3 if form["form"] == "split_power_law" else 2  # kappa, omega_a, omega_d
+        print(f"engine {form['form']:<15} chi2 {form['chi2']:8.2f}  ({n - p} dof)")
     old = grid_min(lambda k, w: chi2_power_law(pts, k, w), 0, 0, 2, box=[(-4.0, 4.0), (0.0, 3.0)])
     print(f"power law, old box       kappa = {old[1][0]:.3f}  omega = {old[1][1]:.3f}  chi2 {old[0]:8.2f}  ({n - 2} dof)")
     one = grid_min(lambda l: chi2(pts, l, l), 0.0, 10.0, 1)

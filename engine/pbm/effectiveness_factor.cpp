@@ -32,6 +32,29 @@ Eigen::VectorXd finer_weighted_sums(const Eigen::VectorXd& step, const Eigen::Ve
   return D;
 }
 
+// C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i: O(N), never overflows.
+Eigen::VectorXd coarser_weighted_sums(const Eigen::VectorXd& step, const Eigen::VectorXd& m) {
+  const Eigen::Index n = m.size();
+  Eigen::VectorXd C(n);
+  for (Eigen::Index i = 0; i < n; ++i) C[i] = (i == 0 ? 0.0 : C[i - 1] / step[i - 1]) + m[i];
+  return C;
+}
+
+// F_i = max(s_i, floor)^kappa; true when the floor was active for some class.
+bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::VectorXd& F) {
+  F.resize(s.size());
+  bool floor_hit = false;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    double si = s[i];
+    if (!(si >= floor)) {
+      si = floor;
+      floor_hit = true;
+    }
+    F[i] = std::pow(si, kappa);
+  }
+  return floor_hit;
+}
+
 }  // namespace
 
 bool NoEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
@@ -51,30 +74,11 @@ PowerLawEffectiveness::PowerLawEffectiveness(std::vector<double> representative_
 }
 
 Eigen::VectorXd PowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
-  const Eigen::Index n = m.size();
-  // C_i = sum_{q<=i} (x_q/x_i)^omega m_q, by C_i = C_{i-1} / step_{i-1} + m_i.
-  Eigen::VectorXd s = finer_weighted_sums(step_, m);
-  double coarser = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    coarser = (i == 0 ? 0.0 : coarser / step_[i - 1]) + m[i];
-    s[i] += coarser;
-  }
-  return s;
+  return coarser_weighted_sums(step_, m) + finer_weighted_sums(step_, m);
 }
 
 bool PowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
-  const Eigen::VectorXd s = weighted_sums(m);
-  F.resize(m.size());
-  bool floor_hit = false;
-  for (Eigen::Index i = 0; i < m.size(); ++i) {
-    double si = s[i];
-    if (!(si >= floor_)) {
-      si = floor_;
-      floor_hit = true;
-    }
-    F[i] = std::pow(si, kappa_);
-  }
-  return floor_hit;
+  return floored_power(weighted_sums(m), kappa_, floor_, F);
 }
 
 bool PowerLawEffectiveness::rank_one_jacobian(const Eigen::VectorXd& m, Eigen::VectorXd& a, Eigen::VectorXd& c) const {
@@ -100,6 +104,34 @@ void PowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double lead = s[i] >= floor_ ? kappa_ * std::pow(s[i], kappa_ - 1.0) : 0.0;
     for (Eigen::Index q = 0; q < n; ++q) dF(i, q) = lead * std::exp(omega_ * (log_x_[q] - log_x_[i]));
+  }
+}
+
+SplitPowerLawEffectiveness::SplitPowerLawEffectiveness(std::vector<double> representative_sizes, double kappa,
+                                                       double omega_a, double omega_d, double floor)
+    : log_x_(log_sizes(representative_sizes)), kappa_(kappa), omega_a_(omega_a), omega_d_(omega_d), floor_(floor) {
+  step_a_ = neighbour_steps(log_x_, omega_a_);
+  step_d_ = neighbour_steps(log_x_, omega_d_);
+}
+
+Eigen::VectorXd SplitPowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
+  return coarser_weighted_sums(step_a_, m) + finer_weighted_sums(step_d_, m);
+}
+
+bool SplitPowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
+  return floored_power(weighted_sums(m), kappa_, floor_, F);
+}
+
+void SplitPowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {
+  const Eigen::VectorXd s = weighted_sums(m);
+  const Eigen::Index n = m.size();
+  dF.resize(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lead = s[i] >= floor_ ? kappa_ * std::pow(s[i], kappa_ - 1.0) : 0.0;
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const double omega = q < i ? omega_a_ : omega_d_;  // q < i: coarser neighbour
+      dF(i, q) = lead * std::exp(omega * (log_x_[q] - log_x_[i]));
+    }
   }
 }
 

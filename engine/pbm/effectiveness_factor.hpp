@@ -1,7 +1,8 @@
 #pragma once
 // Effectiveness factor F_i(m) of the non-linear PBM, k_i = S_i F_i (method.md §2.2), behind one small
 // interface: the value for every class and its analytic Jacobian dF_i/dm_q. Forms here: none (LTINV), the
-// two-parameter power law (default) and the saturating cushioning form; tabulated F is in
+// two-parameter power law (default), the split power law (separate exponents for coarser and finer
+// neighbours) and the saturating cushioning form; tabulated F is in
 // tabulated_effectiveness.hpp.
 //
 // Floor guard: where a form divides by or raises to a negative power a quantity that may approach 0, that
@@ -67,6 +68,30 @@ class PowerLawEffectiveness final : public EffectivenessFactor {
   Eigen::VectorXd step_;  // (x_{i+1}/x_i)^omega
   double log_x_ref_;      // middle of the log-size range, keeps (x/x_ref)^omega representable
   double kappa_, omega_, floor_;
+};
+
+// Split power law (an extension of method.md §2.2, docs/pbm.md): the power law with one weight exponent for
+// the coarser neighbours (acceleration) and another for the finer ones (deceleration):
+//   s_i = sum_{q<i} (x_q/x_i)^omega_a m_q + m_i + sum_{q>i} (x_q/x_i)^omega_d m_q,   F_i = max(s_i, floor)^kappa.
+// omega_a == omega_d is the power law; a mono bed has s_i = 1, F_i = 1. As omega_a, omega_d -> 0 at fixed
+// lambda_a = kappa omega_a, lambda_d = kappa omega_d (and sum m = 1) it tends to
+//   F_i = exp(lambda_a sum_{q<i} m_q ln(x_q/x_i) + lambda_d sum_{q>i} m_q ln(x_q/x_i)).
+// s is O(N) by the two recurrences of the power law; dF_i/dm_q = kappa s_i^(kappa-1) W_iq is rank one in each
+// triangle but not overall, so no rank_one_jacobian: the CVODE Newton solve uses the dense direct solver.
+class SplitPowerLawEffectiveness final : public EffectivenessFactor {
+ public:
+  SplitPowerLawEffectiveness(std::vector<double> representative_sizes, double kappa, double omega_a, double omega_d,
+                             double floor = kDefaultFloor);
+  std::string name() const override { return "split_power_law"; }
+  bool is_identity() const override { return kappa_ == 0.0; }
+  bool evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const override;
+  void jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const override;
+  Eigen::VectorXd weighted_sums(const Eigen::VectorXd& m) const;  // s_i (before the floor)
+
+ private:
+  Eigen::VectorXd log_x_;
+  Eigen::VectorXd step_a_, step_d_;  // (x_{i+1}/x_i)^omega_a, (x_{i+1}/x_i)^omega_d
+  double kappa_, omega_a_, omega_d_, floor_;
 };
 
 // Saturating cushioning (method.md §2.2): F_i = 1 / (1 + kappa sum_{q>i} (x_q/x_i)^omega m_q), kappa >= 0.

@@ -1,7 +1,8 @@
 #pragma once
-// Fits of the two parametric effectiveness factors of method.md §2.2 to observed F values, e.g. the
+// Fits of the parametric effectiveness factors of method.md §2.2 to observed F values, e.g. the
 // mechanistic F of DEM bed impacts (issue 4). Residuals (F_model - F) / sigma, one Ceres set-up for both:
 // - power law   F_i = (sum_q (x_q/x_i)^omega m_q)^kappa
+// - split power law  F_i = (sum_{q<i} (x_q/x_i)^omega_a m_q + m_i + sum_{q>i} (x_q/x_i)^omega_d m_q)^kappa
 // - saturating  F_i = 1 / (1 + kappa sum_{q>i} (x_q/x_i)^omega m_q)
 //
 // Bounds come from the forms, not from a fixed box (see kFCap):
@@ -13,6 +14,12 @@
 //   report with omega at kOmegaMin means "the geometric-mean limit" (kappa as large as the bound allows).
 // - Saturating: kappa >= 0 (kappa < 0 lets the denominator reach 0) and kappa <= kFCap - 1 (finer weights
 //   are <= 1 for omega >= 0, so F >= 1/(1 + kappa) >= 1/kFCap); omega in [0, kOmegaMax].
+// - Split power law (effectiveness_factor.hpp): like the power law, only lambda_a = kappa omega_a and
+//   lambda_d = kappa omega_d set the size dependence; the fit runs in (lambda_a, lambda_d, tau = 1/kappa),
+//   both lambdas in the power law's cap box, tau in [kTauMin, kTauMax] (kappa > 0; tau at kTauMin is the
+//   two-exponent limit F_i = exp(lambda_a sum_{q<i} m_q ln(x_q/x_i) + lambda_d sum_{q>i} m_q ln(x_q/x_i))).
+//   s_i is a mass-weighted mean of the weights, so F_i lies between the smallest and largest (x_q/x_i)^lambda:
+//   inside the cap.
 // A parameter whose optimum lies on a bound is flagged FittedParameter::at_bound.
 #include <vector>
 
@@ -23,6 +30,9 @@ namespace millkin::pbm {
 inline constexpr double kFCap = 100.0;      // no fitted form may give F outside [1/kFCap, kFCap] on its classes
 inline constexpr double kOmegaMin = 1e-3;   // power law: below this it equals its omega -> 0 limit to ~1e-3 in ln F
 inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weighs 1/32: the weights are a step
+
+inline constexpr double kTauMin = 1e-4;    // split power law: 1/kappa; at 1e-4 it equals its tau -> 0 limit closely
+inline constexpr double kTauMax = 100.0;   // kappa >= 0.01
 
 struct EffectivenessObservation {
   std::vector<double> composition;  // bed composition m (N mass fractions)
@@ -37,12 +47,20 @@ struct EffectivenessGuess {
   double omega = 1.0;
 };
 using PowerLawGuess = EffectivenessGuess;
+struct SplitPowerLawGuess {
+  double kappa = 0.5;
+  double omega_a = 1.0, omega_d = 1.0;
+};
 
 // x: representative sizes of the N classes, coarse to fine. Throws std::invalid_argument on inconsistent
 // input (wrong lengths, class index out of range, sigma <= 0, fewer than 2 observations).
 // Power law: parameters kappa, omega and kappa_omega (= lambda).
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
                                       EffectivenessGuess guess = {}, int max_iterations = 200);
+// Split power law: parameters kappa, omega_a, omega_d, kappa_omega_a (= lambda_a), kappa_omega_d (= lambda_d).
+FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
+                                            const std::vector<EffectivenessObservation>& data,
+                                            SplitPowerLawGuess guess = {}, int max_iterations = 200);
 // Saturating: parameters kappa, omega. Note: binary beds of a single size ratio constrain only
 // kappa (x_fine/x_coarse)^omega; kappa and omega separately need two ratios or more (SE infinite otherwise).
 FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,

@@ -308,7 +308,8 @@ std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec,
   if (!spec.contains("effectiveness")) return EffectivenessRead{nullptr, "none"};
   const json& j = spec.at("effectiveness");
   if (!r.object(j, ptr)) return std::nullopt;
-  const auto form = r.choice(j, ptr, "form", {"none", "power_law", "saturating", "table"}, std::string("power_law"));
+  const auto form = r.choice(j, ptr, "form", {"none", "power_law", "split_power_law", "saturating", "table"},
+                             std::string("power_law"));
   if (!form) return std::nullopt;
   if (*form == "none") {
     r.only_keys(j, ptr, {"form"});
@@ -362,21 +363,30 @@ std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec,
       return std::nullopt;
     }
   }
-  r.only_keys(j, ptr, {"form", "kappa", "omega", "floor"});
-  const bool power_law = *form == "power_law";
+  const bool split = *form == "split_power_law";
+  if (split) r.only_keys(j, ptr, {"form", "kappa", "omega_a", "omega_d", "floor"});
+  else r.only_keys(j, ptr, {"form", "kappa", "omega", "floor"});
+  const bool power_law = *form == "power_law" || split;
   const auto kappa = power_law ? r.number(j, ptr, "kappa", -4.0, 4.0, true) : r.number(j, ptr, "kappa", 0.0, 1e6, true);
-  const auto omega = r.number(j, ptr, "omega", 0.0, 3.0, true);
+  // The split form has one weight exponent per side (coarser neighbours omega_a, finer omega_d), same limits.
+  const auto omega = r.number(j, ptr, split ? "omega_a" : "omega", 0.0, 3.0, true);
+  const auto omega_d = split ? r.number(j, ptr, "omega_d", 0.0, 3.0, true) : omega;
   const auto floor = r.number(j, ptr, "floor", 0.0, 1.0, false, true);
-  if (!kappa || !omega || (j.contains("floor") && !floor) || !grid) return std::nullopt;
+  if (!kappa || !omega || !omega_d || (j.contains("floor") && !floor) || !grid) return std::nullopt;
   const auto& x = grid->representative_sizes();
   const double log_span = std::log(x.front() / x.back());
-  if (*omega * log_span > 600.0) {
-    r.error(ptr + "/omega", "omega * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^omega representable), got " +
-                                num(*omega * log_span));
-    return std::nullopt;
-  }
+  // Weights (x_q/x_i)^omega must be representable.
+  const auto representable = [&](const char* name, double value) {
+    if (value * log_span <= 600.0) return true;
+    r.error(ptr + "/" + name, std::string(name) + " * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^" + name +
+                                  " representable), got " + num(value * log_span));
+    return false;
+  };
+  const bool omega_ok = representable(split ? "omega_a" : "omega", *omega);
+  if (!omega_ok || (split && !representable("omega_d", *omega_d))) return std::nullopt;
   EffectivenessRead out{nullptr, *form, *kappa, *omega, floor.value_or(kDefaultFloor)};
-  if (power_law) out.F = std::make_shared<PowerLawEffectiveness>(x, out.kappa, out.omega, out.floor);
+  if (split) out.F = std::make_shared<SplitPowerLawEffectiveness>(x, out.kappa, *omega, *omega_d, out.floor);
+  else if (power_law) out.F = std::make_shared<PowerLawEffectiveness>(x, out.kappa, out.omega, out.floor);
   else out.F = std::make_shared<SaturatingEffectiveness>(x, out.kappa, out.omega, out.floor);
   return out;
 }

@@ -41,7 +41,7 @@ struct PbmSpec {
   Problem problem;
   std::vector<double> times;
   SolverOptions solver;
-  std::string effectiveness_form;  // "none", "power_law", "saturating", "table"
+  std::string effectiveness_form;  // "none", "power_law", "split_power_law", "saturating", "table"
   // Present when the spec uses the Austin forms and a power law or no F (what a batch-milling fit varies).
   std::optional<AustinModel> austin_model;
   std::optional<FitSpec> fit;

@@ -7,12 +7,25 @@
 namespace millkin::study {
 
 std::string_view to_string(EffectivenessForm f) {
-  return f == EffectivenessForm::PowerLaw ? "power_law" : "saturating";
+  switch (f) {
+    case EffectivenessForm::Saturating: return "saturating";
+    case EffectivenessForm::SplitPowerLaw: return "split_power_law";
+    case EffectivenessForm::PowerLaw: break;
+  }
+  return "power_law";
 }
 
+// kappa_omega(_a, _d) in the reports are products of these, not further parameters.
+int free_parameter_count(EffectivenessForm f) { return f == EffectivenessForm::SplitPowerLaw ? 3 : 2; }
+
 std::shared_ptr<pbm::EffectivenessFactor> make_effectiveness(const FittedForm& f, const std::vector<double>& x) {
-  if (f.form == EffectivenessForm::PowerLaw) return std::make_shared<pbm::PowerLawEffectiveness>(x, f.kappa, f.omega);
-  return std::make_shared<pbm::SaturatingEffectiveness>(x, f.kappa, f.omega);
+  switch (f.form) {
+    case EffectivenessForm::Saturating: return std::make_shared<pbm::SaturatingEffectiveness>(x, f.kappa, f.omega);
+    case EffectivenessForm::SplitPowerLaw:
+      return std::make_shared<pbm::SplitPowerLawEffectiveness>(x, f.kappa, f.omega, f.omega_d);
+    case EffectivenessForm::PowerLaw: break;
+  }
+  return std::make_shared<pbm::PowerLawEffectiveness>(x, f.kappa, f.omega);
 }
 
 double model_F(const FittedForm& f, const std::vector<double>& x, const std::vector<double>& m, std::size_t i) {
@@ -39,18 +52,24 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
 
 pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
                         const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
-  if (form == EffectivenessForm::PowerLaw) return pbm::fit_power_law_effectiveness(x, data, guess);
-  return pbm::fit_saturating_effectiveness(x, data, guess);
+  switch (form) {
+    case EffectivenessForm::Saturating: return pbm::fit_saturating_effectiveness(x, data, guess);
+    case EffectivenessForm::SplitPowerLaw:
+      return pbm::fit_split_power_law_effectiveness(x, data, {guess.kappa, guess.omega, guess.omega});
+    case EffectivenessForm::PowerLaw: break;
+  }
+  return pbm::fit_power_law_effectiveness(x, data, guess);
 }
 
 FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report) {
+  if (form == EffectivenessForm::SplitPowerLaw)
+    return {form, report.parameter("kappa").value, report.parameter("omega_a").value, report.parameter("omega_d").value};
   return {form, report.parameter("kappa").value, report.parameter("omega").value};
 }
 
-double akaike(const pbm::FitReport& r) {
+double akaike(const pbm::FitReport& r, int free_parameters) {
   const double n = static_cast<double>(r.residual_count), chi2 = 2.0 * r.final_cost;
-  // Two free parameters in either form (kappa_omega of the power law is kappa × omega, not a third one).
-  return n * std::log(std::max(chi2 / n, 1e-300)) + 2.0 * 2.0;
+  return n * std::log(std::max(chi2 / n, 1e-300)) + 2.0 * free_parameters;
 }
 
 PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vector<BedSpec>& beds,
@@ -92,7 +111,7 @@ FitSelection fit_and_select(const std::vector<EffectivenessForm>& forms, const s
     FormFit f;
     f.report = fit_form(form, x, observations, guess);
     f.model = fitted_form(form, f.report);
-    f.aic = akaike(f.report);
+    f.aic = akaike(f.report, free_parameter_count(form));
     f.prediction = predict_mixtures(x, beds, results, f.model);
     sel.fits.push_back(std::move(f));
   }

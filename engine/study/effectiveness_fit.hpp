@@ -1,6 +1,6 @@
 #pragma once
 // From the DEM F table to a phenomenological form and back (method.md §4.3 step 4): fit one of the PBM
-// engine's parametric F forms (power law or saturating, §2.2) to the binary beds, or each of them and pick
+// engine's parametric F forms (power law, split power law or saturating, §2.2) to the binary beds, or each of them and pick
 // by AIC, then predict the ternary and polydisperse beds and compare with their DEM F.
 #include <memory>
 #include <string>
@@ -14,12 +14,14 @@
 namespace millkin::study {
 
 // The PBM engine's parametric forms (engine/pbm/effectiveness_factor.hpp).
-enum class EffectivenessForm { PowerLaw, Saturating };
+enum class EffectivenessForm { PowerLaw, Saturating, SplitPowerLaw };
 std::string_view to_string(EffectivenessForm f);
+int free_parameter_count(EffectivenessForm f);  // 2, or 3 for the split power law
 
 struct FittedForm {
   EffectivenessForm form = EffectivenessForm::PowerLaw;
-  double kappa = 0.0, omega = 0.0;
+  double kappa = 0.0, omega = 0.0;  // split power law: omega is omega_a (coarser neighbours)
+  double omega_d = 0.0;             // split power law only: exponent of the finer neighbours
 };
 
 // The PBM engine's F of that form over classes of sizes x (coarse to fine).
@@ -39,9 +41,9 @@ pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
                         const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess);
 FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report);
 
-// Akaike information criterion of a least-squares fit with p parameters, n points and unknown common
+// Akaike information criterion of a least-squares fit with p free parameters, n points and unknown common
 // scale of the (weighted) residuals: n ln(chi²/n) + 2p, chi² = 2 × Ceres' final cost. Lower is better.
-double akaike(const pbm::FitReport& report);
+double akaike(const pbm::FitReport& report, int free_parameters);
 
 struct PredictedPoint {
   std::string bed;

@@ -67,7 +67,7 @@ std::string text_report(const ProcessResult& result) {
     o << "\n";
   }
   o << "\nfit of F to the binary beds (power law F_i = (Σ_q (x_q/x_i)^ω m_q)^κ, saturating F_i = 1/(1 + κ Σ_{q>i} "
-       "(x_q/x_i)^ω m_q)): ";
+       "(x_q/x_i)^ω m_q), split power law: ω_a for q < i, ω_d for q > i): ";
   if (j["fit"].contains("forms")) {
     o << j["fit"]["form"].get<std::string>() << " (" << j["fit"]["selected_by"].get<std::string>() << ")\n";
     const auto value = [](const nlohmann::json& p) {
@@ -75,7 +75,10 @@ std::string text_report(const ProcessResult& result) {
     };
     for (const auto& f : j["fit"]["forms"]) {
       const auto& p = f["parameters"];
-      o << "  " << f["form"].get<std::string>() << ": κ = " << value(p["kappa"]) << ", ω = " << value(p["omega"]);
+      o << "  " << f["form"].get<std::string>() << ": κ = " << value(p["kappa"]);
+      if (p.contains("omega")) o << ", ω = " << value(p["omega"]);
+      if (p.contains("omega_a")) o << ", ω_a = " << value(p["omega_a"]) << ", ω_d = " << value(p["omega_d"]);
+      if (p.contains("kappa_omega_a")) o << ", κω_a = " << value(p["kappa_omega_a"]) << ", κω_d = " << value(p["kappa_omega_d"]);
       if (p.contains("kappa_omega")) o << ", κω = " << value(p["kappa_omega"]);
       o << " (RMSE " << num(f["rmse"]) << ", R² " << num(f["r_squared"]) << ", AIC " << num(f["aic"]) << ", "
         << f["points"].get<int>() << " points; mixtures RMSE " << num(f["prediction"]["rmse"]) << ", max |error| "

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "study/dem_scene.hpp"
 
@@ -33,7 +34,9 @@ nlohmann::json nan_as_null(const std::vector<double>& v) {
 std::vector<EffectivenessForm> forms_to_fit(FitFormChoice choice) {
   switch (choice) {
     case FitFormChoice::Saturating: return {EffectivenessForm::Saturating};
-    case FitFormChoice::Auto: return {EffectivenessForm::PowerLaw, EffectivenessForm::Saturating};
+    case FitFormChoice::SplitPowerLaw: return {EffectivenessForm::SplitPowerLaw};
+    case FitFormChoice::Auto:
+      return {EffectivenessForm::PowerLaw, EffectivenessForm::Saturating, EffectivenessForm::SplitPowerLaw};
     case FitFormChoice::PowerLaw: break;
   }
   return {EffectivenessForm::PowerLaw};
@@ -53,6 +56,24 @@ nlohmann::json form_fit_json(const FormFit& f) {
           {"points", f.report.residual_count}, {"converged", f.report.converged}, {"message", f.report.message},
           {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
                           {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}};
+}
+
+// Smallest and largest F_i the fitted form gives on the PBM grid along a solution m(i, t), over the classes that
+// hold mass (> 1e-12): the extrapolation of a form fitted on the DEM classes to the PBM's wider size range.
+std::pair<double, double> F_range_along(const FittedForm& model, const std::vector<double>& sizes,
+                                        const Eigen::MatrixXd& m) {
+  const auto F = make_effectiveness(model, sizes);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  Eigen::VectorXd Ft;
+  for (Eigen::Index t = 0; t < m.cols(); ++t) {
+    F->evaluate(m.col(t), Ft);
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      if (m(i, t) > 1e-12) {
+        lo = std::min(lo, Ft[i]);
+        hi = std::max(hi, Ft[i]);
+      }
+  }
+  return {lo, hi};
 }
 
 }  // namespace
@@ -90,6 +111,8 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
       const double to = sweep_share + (1.0 - sweep_share) * (k + 1) / fits.size();
       PbmComparison c = compare_with_ltinv(*spec.pbm, fits[k].model, ctx.sub(from, to));
       out.pbm_by_form.push_back(c.nonlinear_measures);
+      out.F_range_by_form.push_back(F_range_along(fits[k].model, spec.pbm->problem.grid.representative_sizes(),
+                                                  c.nonlinear.m));
       if (k == out.fit->chosen) out.pbm = std::move(c);
     }
   } else if (spec.pbm) {
@@ -163,21 +186,28 @@ ProcessResult study_result(const StudyOutcome& o) {
   if (o.fit) {
     // The chosen form's kappa / omega at the top (what the PBM ran with), every fitted form under "forms".
     const FormFit& f = o.chosen_fit();
-    const auto& kappa = f.report.parameter("kappa");
-    const auto& omega = f.report.parameter("omega");
     nlohmann::json forms = nlohmann::json::array();
     for (std::size_t k = 0; k < o.fit->fits.size(); ++k) {
       forms.push_back(form_fit_json(o.fit->fits[k]));
       if (k < o.pbm_by_form.size())
         forms.back()["pbm_nonlinear"] = {{"x50", nan_as_null(o.pbm_by_form[k].x50)},
                                          {"x90", nan_as_null(o.pbm_by_form[k].x90)}};
+      if (k < o.F_range_by_form.size()) {
+        forms.back()["pbm_nonlinear"]["F_min"] = o.F_range_by_form[k].first;
+        forms.back()["pbm_nonlinear"]["F_max"] = o.F_range_by_form[k].second;
+      }
     }
     j["fit"] = {{"form", to_string(f.model.form)},
                 {"selected_by", o.fit->fits.size() > 1 ? "lowest AIC" : "spec"},
-                {"kappa", kappa.value}, {"kappa_se", parameter_json(kappa)["se"]}, {"kappa_at_bound", kappa.at_bound},
-                {"omega", omega.value}, {"omega_se", parameter_json(omega)["se"]}, {"omega_at_bound", omega.at_bound},
                 {"rmse", f.report.rmse}, {"r_squared", f.report.r_squared}, {"points", f.report.residual_count},
                 {"converged", f.report.converged}, {"message", f.report.message}, {"forms", forms}};
+    // kappa and omega (split power law: omega_a, omega_d), not the products kappa_omega*.
+    for (const auto& p : f.report.parameters) {
+      if (p.name.rfind("kappa_omega", 0) == 0) continue;
+      j["fit"][p.name] = p.value;
+      j["fit"][p.name + "_se"] = parameter_json(p)["se"];
+      j["fit"][p.name + "_at_bound"] = p.at_bound;
+    }
     const PredictionSummary& pred = f.prediction;
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : pred.points)
@@ -196,6 +226,10 @@ ProcessResult study_result(const StudyOutcome& o) {
                                {"x90", nan_as_null(c.nonlinear_measures.x90)}, {"method", c.nonlinear.stats.method},
                                {"floor_hit", c.nonlinear.floor_hit},
                                {"mass_balance_error", c.nonlinear.mass_balance_error}}}};
+    if (c.model.form == EffectivenessForm::SplitPowerLaw) j["pbm"]["omega_d"] = c.model.omega_d;
+    const auto [F_min, F_max] = F_range_along(c.model, s.pbm->problem.grid.representative_sizes(), c.nonlinear.m);
+    j["pbm"]["nonlinear"]["F_min"] = F_min;
+    j["pbm"]["nonlinear"]["F_max"] = F_max;
     const auto to_vec = [](const Eigen::MatrixXd& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
     // Eigen is column-major: m(i, t) stored with i fastest, i.e. row-major [time][class].
     const std::size_t n = static_cast<std::size_t>(c.ltinv.m.rows()), nt = c.ltinv.times.size();

@@ -3,6 +3,7 @@
 // prediction of the ternary and polydisperse beds → non-linear PBM with the fitted F against LTINV.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/job_context.hpp"
@@ -23,6 +24,7 @@ struct StudyOutcome {
   std::string fit_note;             // why there is no fit, when there is none
   std::optional<PbmComparison> pbm;  // with the chosen form
   std::vector<PsdMeasures> pbm_by_form;  // non-linear PSD measures with each fitted form, as fit->fits
+  std::vector<std::pair<double, double>> F_range_by_form;  // min, max F on the PBM grid along that solution
   std::string pbm_note;
 
   const FormFit& chosen_fit() const { return fit->fits[fit->chosen]; }

@@ -258,10 +258,11 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
   if (auto b = root.object("beds", true)) s.beds = parse_beds(*b, n, errors);
   if (auto f = root.object("fit", false)) {
     f->refuse_unknown({"form", "kappa0", "omega0", "weighted"});
-    const std::string form = f->text("form", "power_law", {"power_law", "saturating", "auto"});
-    s.fit.form = form == "saturating" ? FitFormChoice::Saturating
-                 : form == "auto"     ? FitFormChoice::Auto
-                                      : FitFormChoice::PowerLaw;
+    const std::string form = f->text("form", "power_law", {"power_law", "saturating", "split_power_law", "auto"});
+    s.fit.form = form == "saturating"        ? FitFormChoice::Saturating
+                 : form == "split_power_law" ? FitFormChoice::SplitPowerLaw
+                 : form == "auto"            ? FitFormChoice::Auto
+                                             : FitFormChoice::PowerLaw;
     // Only a starting point: each fit clamps it into its form's bounds (engine/pbm/fit_effectiveness.hpp).
     const double kappa_limit = pbm::kFCap - 1.0;
     s.fit.kappa0 = f->number("kappa0", s.fit.kappa0,

@@ -58,7 +58,7 @@ struct BedSpec {
 };
 
 // Which of the PBM engine's F forms the study fits to the binary beds; auto fits each and picks by AIC.
-enum class FitFormChoice { PowerLaw, Saturating, Auto };
+enum class FitFormChoice { PowerLaw, Saturating, SplitPowerLaw, Auto };
 
 struct FitSettings {
   FitFormChoice form = FitFormChoice::PowerLaw;  // method.md §2.2's default, the only form with acceleration

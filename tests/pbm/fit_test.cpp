@@ -66,6 +66,35 @@ TEST(FitEffectiveness, RecoversSaturatingKappaOmegaFromNoisyBinaryBeds) {
                                omega, sigma);
 }
 
+TEST(FitEffectiveness, RecoversSplitPowerLawFromNoisyBinaryBeds) {
+  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
+  const double kappa = 1.2, omega_a = 0.5, omega_d = 1.4, sigma = 0.005;
+  const auto data = noisy_binary_beds(
+      SplitPowerLawEffectiveness(grid.representative_sizes(), kappa, omega_a, omega_d), sigma, 2024);
+  const FitReport r = fit_split_power_law_effectiveness(grid.representative_sizes(), data, {0.5, 1.0, 1.0});
+  EXPECT_TRUE(r.converged) << r.message;
+  for (const auto& [name, truth] : {std::pair{"kappa", kappa}, std::pair{"omega_a", omega_a},
+                                    std::pair{"omega_d", omega_d}, std::pair{"kappa_omega_a", kappa * omega_a},
+                                    std::pair{"kappa_omega_d", kappa * omega_d}}) {
+    expect_recovered(r.parameter(name), truth);
+    EXPECT_FALSE(r.parameter(name).at_bound) << name;
+  }
+  EXPECT_NEAR(r.rmse, sigma, 0.5 * sigma);
+}
+
+TEST(FitEffectiveness, SplitPowerLawFitsThePowerLawWithEqualExponents) {
+  const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
+  const double kappa = 0.8, omega = 1.2, sigma = 0.01;
+  const auto data = noisy_binary_beds(PowerLawEffectiveness(grid.representative_sizes(), kappa, omega), sigma, 12345);
+  const FitReport r = fit_split_power_law_effectiveness(grid.representative_sizes(), data);
+  const auto& a = r.parameter("omega_a");
+  const auto& d = r.parameter("omega_d");
+  EXPECT_LE(std::abs(a.value - d.value), 3.0 * std::hypot(a.standard_error, d.standard_error));
+  expect_recovered(r.parameter("kappa"), kappa);
+  // Never worse than the power law it contains (up to the solver's tolerance).
+  EXPECT_LE(r.final_cost, fit_power_law_effectiveness(grid.representative_sizes(), data).final_cost * (1 + 1e-6));
+}
+
 TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   const std::size_t n = 12;
   AustinModel truth{SizeGrid::geometric(2e-3, std::sqrt(2.0), n), {}, {}, 0.7, 1.0, kDefaultFloor,

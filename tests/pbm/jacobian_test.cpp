@@ -77,6 +77,17 @@ TEST(Jacobian, SaturatingForm) {
   expect_jacobians_agree(testing::with_effectiveness(base, F), random_composition(10, 3), 1e-6);
 }
 
+TEST(Jacobian, SplitPowerLawAcrossKappaAndBothExponents) {
+  const Problem base = testing::austin_problem(12);
+  for (double kappa : {-2.0, 0.7, 3.0})
+    for (const auto& [omega_a, omega_d] : {std::pair{0.0, 2.0}, std::pair{1.5, 0.3}, std::pair{3.0, 3.0}}) {
+      SCOPED_TRACE("kappa " + std::to_string(kappa) + " omega_a " + std::to_string(omega_a) + " omega_d " +
+                   std::to_string(omega_d));
+      auto F = std::make_shared<SplitPowerLawEffectiveness>(base.grid.representative_sizes(), kappa, omega_a, omega_d);
+      expect_jacobians_agree(testing::with_effectiveness(base, F), random_composition(12, 11), 1e-6);
+    }
+}
+
 TEST(Jacobian, TabulatedInverseDistanceAndFinesFraction) {
   const std::size_t n = 6;
   const Problem base = testing::austin_problem(n);
@@ -131,6 +142,69 @@ TEST(PowerLaw, MonoBedHasUnitFactorAndCoarseAmongFinesDecelerates) {
     for (int q = 0; q < 8; ++q) s += (x[static_cast<std::size_t>(q)] / x[static_cast<std::size_t>(i)]) * binary[q];
     EXPECT_NEAR(values[i], s, 1e-14 * s);
   }
+}
+
+TEST(SplitPowerLaw, MonoBedHasUnitFactorAndTheDirectDoubleSum) {
+  const std::size_t n = 8;
+  const Problem base = testing::austin_problem(n);
+  const auto& x = base.grid.representative_sizes();
+  const double kappa = 1.3, omega_a = 0.6, omega_d = 1.9;
+  const SplitPowerLawEffectiveness split(x, kappa, omega_a, omega_d);
+  Eigen::VectorXd values;
+  for (std::size_t i = 0; i < n; ++i) {
+    split.evaluate(testing::feed_in_class(n, i), values);
+    EXPECT_NEAR(values[static_cast<Eigen::Index>(i)], 1.0, 1e-15) << "mono bed of class " << i;
+  }
+  // O(N) recurrences against the direct double sum with W_iq = (x_q/x_i)^(omega_a if q < i else omega_d).
+  const Eigen::VectorXd m = random_composition(n, 5);
+  split.evaluate(m, values);
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (std::size_t q = 0; q < n; ++q) s += std::pow(x[q] / x[i], q < i ? omega_a : omega_d) * m[static_cast<Eigen::Index>(q)];
+    EXPECT_NEAR(values[static_cast<Eigen::Index>(i)], std::pow(s, kappa), 1e-13 * std::pow(s, kappa)) << i;
+  }
+}
+
+TEST(SplitPowerLaw, EqualExponentsIsThePowerLawAndSmallOnesTheTwoExponentLimit) {
+  const std::size_t n = 10;
+  const Problem base = testing::austin_problem(n);
+  const auto& x = base.grid.representative_sizes();
+  const Eigen::VectorXd m = random_composition(n, 8);
+  Eigen::VectorXd split_F, power_F;
+  SplitPowerLawEffectiveness(x, -1.7, 1.1, 1.1).evaluate(m, split_F);
+  PowerLawEffectiveness(x, -1.7, 1.1).evaluate(m, power_F);
+  EXPECT_LE((split_F - power_F).cwiseAbs().maxCoeff(), 1e-13);
+  // omega -> 0 at fixed lambda = kappa omega: F_i -> exp(lambda_a sum_{q<i} m_q ln(x_q/x_i) + lambda_d sum_{q>i} ...),
+  // the difference being O(omega) in ln F.
+  const double lambda_a = 2.1, lambda_d = 2.9, omega = 1e-5;
+  SplitPowerLawEffectiveness(x, lambda_a / omega, omega, omega * lambda_d / lambda_a).evaluate(m, split_F);
+  for (std::size_t i = 0; i < n; ++i) {
+    double log_F = 0.0;
+    for (std::size_t q = 0; q < n; ++q)
+      if (q != i) log_F += (q < i ? lambda_a : lambda_d) * m[static_cast<Eigen::Index>(q)] * std::log(x[q] / x[i]);
+    EXPECT_NEAR(std::log(split_F[static_cast<Eigen::Index>(i)]), log_F, 1e-3) << i;
+  }
+  // Acceleration only from coarser neighbours, deceleration only from finer ones.
+  Eigen::VectorXd binary = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  binary[2] = binary[6] = 0.5;
+  SplitPowerLawEffectiveness(x, 1.0, 0.0, 1.0).evaluate(binary, split_F);
+  EXPECT_LT(split_F[2], 1.0);
+  EXPECT_DOUBLE_EQ(split_F[6], 1.0);  // omega_a = 0: coarser neighbours weigh as the class itself
+}
+
+TEST(SplitPowerLaw, FloorGuardWithNegativeKappa) {
+  const Problem base = testing::austin_problem(6);
+  const SplitPowerLawEffectiveness split(base.grid.representative_sizes(), -2.0, 1.0, 3.0, 1e-3);
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(6), F;
+  m[5] = 1.0;  // class 0 sees only the finest: s_0 = (x_5/x_0)^3 < 1e-3
+  EXPECT_TRUE(split.evaluate(m, F));
+  EXPECT_DOUBLE_EQ(F[0], std::pow(1e-3, -2.0));
+  EXPECT_FALSE(split.evaluate(testing::feed_in_class(6, 2), F));
+  Eigen::MatrixXd dF;
+  split.jacobian(m, dF);
+  EXPECT_EQ(dF.row(0).cwiseAbs().maxCoeff(), 0.0);  // no derivative through the floor
+  Eigen::VectorXd a, c;
+  EXPECT_FALSE(split.rank_one_jacobian(m, a, c));  // dense Newton solve
 }
 
 }  // namespace

@@ -103,6 +103,44 @@ TEST(PbmSpec, EveryInvalidFieldIsNamed) {
   }
 }
 
+// The reason given for a pointer ("" when that pointer is not reported).
+std::string reason_for(const json& spec, const std::string& pointer) {
+  try {
+    parse_pbm_spec(spec);
+  } catch (const ValidationError& e) {
+    for (const auto& f : e.errors())
+      if (f.pointer == pointer) return f.reason;
+  }
+  return "";
+}
+
+TEST(PbmSpec, SplitPowerLawParsesAndEveryBadFieldIsNamedWithItsLimit) {
+  json spec = valid_spec();
+  spec["effectiveness"] = {{"form", "split_power_law"}, {"kappa", 1.5}, {"omega_a", 0.5}, {"omega_d", 2.0}};
+  const PbmSpec s = parse_pbm_spec(spec);
+  EXPECT_EQ(s.effectiveness_form, "split_power_law");
+  EXPECT_EQ(s.problem.F->name(), "split_power_law");
+  EXPECT_FALSE(s.problem.is_linear());
+  EXPECT_FALSE(s.austin_model.has_value());  // batch-milling fits take the power law (or none) only
+
+  const std::vector<std::pair<std::string, json>> cases = {
+      {"kappa", 4.5}, {"kappa", -4.5}, {"omega_a", -0.1}, {"omega_a", 3.1}, {"omega_d", -0.1}, {"omega_d", 3.1},
+      {"floor", 0.0}, {"omega_d", nullptr}, {"omega_a", nullptr}, {"omega", 1.0}};
+  for (const auto& [field, value] : cases) {
+    json bad = spec;
+    if (value.is_null()) bad["effectiveness"].erase(field);
+    else bad["effectiveness"][field] = value;
+    const std::string reason = reason_for(bad, "/effectiveness/" + field);
+    EXPECT_FALSE(reason.empty()) << field << " = " << value.dump();
+    if (field.rfind("omega_", 0) == 0 && !value.is_null()) {
+      EXPECT_NE(reason.find("[0, 3]"), std::string::npos) << reason;
+    }
+    if (field == "kappa") {
+      EXPECT_NE(reason.find("[-4, 4]"), std::string::npos) << reason;
+    }
+  }
+}
+
 TEST(PbmSpec, BreakageMatrixColumnsAndDiagonalAreChecked) {
   json spec = valid_spec();
   spec["breakage_distribution"] = {{"form", "matrix"},

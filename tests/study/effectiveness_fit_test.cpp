@@ -17,6 +17,7 @@ namespace {
 const std::vector<double> kSizes = {2e-3, 1.4e-3, 1e-3};
 constexpr auto kPowerLaw = EffectivenessForm::PowerLaw;
 constexpr auto kSaturating = EffectivenessForm::Saturating;
+constexpr auto kSplit = EffectivenessForm::SplitPowerLaw;
 
 BedSpec bed(BedFamily family, std::vector<double> m, std::string name) {
   BedSpec b;
@@ -114,6 +115,39 @@ TEST(EffectivenessFit, AutoPicksTheGeneratingFormOnCleanData) {
   }
 }
 
+TEST(EffectivenessFit, SplitPowerLawRecoversKnownParametersFromNoisyBinaryF) {
+  const FittedForm truth{kSplit, 1.5, 0.6, 1.6};
+  const double noise = 0.002;
+  const Synthetic s = synthetic(truth, noise, 7);
+  const auto sel = fit_and_select({kSplit}, kSizes, s.beds, s.results, true, {0.5, 1.0});
+  const FormFit& f = sel.fits[0];
+  ASSERT_TRUE(f.report.converged) << f.report.message;
+  expect_recovered(f.report.parameter("kappa"), 1.5, 1.0);
+  expect_recovered(f.report.parameter("omega_a"), 0.6, 0.5);
+  expect_recovered(f.report.parameter("omega_d"), 1.6, 1.0);
+  expect_recovered(f.report.parameter("kappa_omega_a"), 1.5 * 0.6, 0.1);
+  expect_recovered(f.report.parameter("kappa_omega_d"), 1.5 * 1.6, 0.1);
+  EXPECT_NEAR(f.report.rmse, noise, 0.5 * noise);
+  EXPECT_LT(f.prediction.rmse, 3.0 * noise);
+  EXPECT_NEAR(f.model.omega, f.report.parameter("omega_a").value, 0.0);
+  EXPECT_NEAR(f.model.omega_d, f.report.parameter("omega_d").value, 0.0);
+}
+
+TEST(EffectivenessFit, AutoPicksTheSplitPowerLawOnNoisyDataItGenerates) {
+  // Deceleration per unit log-size twice the acceleration: one exponent cannot give both.
+  const FittedForm truth{kSplit, 1.5, 0.6, 1.6};
+  const Synthetic s = synthetic(truth, 0.01, 11);
+  const auto sel = fit_and_select({kPowerLaw, kSaturating, kSplit}, kSizes, s.beds, s.results, true, {0.5, 1.0});
+  ASSERT_EQ(sel.fits.size(), 3u);
+  EXPECT_EQ(sel.fits[sel.chosen].model.form, kSplit);
+  EXPECT_LT(sel.fits[2].aic, sel.fits[0].aic - 10.0) << "the power law must lose clearly";
+  // And on power-law data the power law keeps the lower AIC: the split form's third parameter buys nothing.
+  const Synthetic p = synthetic({kPowerLaw, 0.8, 1.2}, 0.01, 13);
+  const auto sel_p = fit_and_select({kPowerLaw, kSplit}, kSizes, p.beds, p.results, true, {0.5, 1.0});
+  EXPECT_EQ(sel_p.fits[sel_p.chosen].model.form, kPowerLaw);
+  EXPECT_LE(sel_p.fits[1].report.final_cost, sel_p.fits[0].report.final_cost * (1 + 1e-6));  // nested: never worse
+}
+
 TEST(EffectivenessFit, PowerLawAtItsGeometricMeanLimitIsFlaggedAtBound) {
   // F_i = (x_g / x_i)^λ, ln x_g = Σ_q m_q ln x_q: the power law's ω → 0 limit at fixed λ = κω, where κ alone
   // is not identifiable. The fit must land on ω's lower bound, say so, and still recover λ.
@@ -154,6 +188,14 @@ TEST(EffectivenessFit, FormsAgreeWithTheirEquationsOnABinaryBed) {
   EXPECT_NEAR(model_F({kSaturating, kappa, omega}, kSizes, m, 0), 1.0 / (1.0 + kappa * 0.5 * std::pow(2.0, -omega)), 1e-13);
   EXPECT_DOUBLE_EQ(model_F({kSaturating, kappa, omega}, kSizes, m, 2), 1.0);
   EXPECT_DOUBLE_EQ(model_F({kPowerLaw, kappa, omega}, kSizes, {0.0, 1.0, 0.0}, 1), 1.0);  // mono bed
+  // split power law, omega_a for the coarser class, omega_d for the finer: F_c = (0.5 + 0.5·2^-ω_d)^κ,
+  // F_f = (0.5·2^ω_a + 0.5)^κ.
+  const double omega_d = 2.1;
+  EXPECT_NEAR(model_F({kSplit, kappa, omega, omega_d}, kSizes, m, 0), std::pow(0.5 + 0.5 * std::pow(2.0, -omega_d), kappa),
+              1e-13);
+  EXPECT_NEAR(model_F({kSplit, kappa, omega, omega_d}, kSizes, m, 2), std::pow(0.5 * std::pow(2.0, omega) + 0.5, kappa),
+              1e-13);
+  EXPECT_DOUBLE_EQ(model_F({kSplit, kappa, omega, omega_d}, kSizes, {0.0, 1.0, 0.0}, 1), 1.0);
 }
 
 TEST(EffectivenessFit, AkaikeFavoursTheSmallerChiSquareAtEqualParameterCount) {
@@ -161,8 +203,12 @@ TEST(EffectivenessFit, AkaikeFavoursTheSmallerChiSquareAtEqualParameterCount) {
   a.residual_count = b.residual_count = 10;
   a.final_cost = 0.5 * 10.0;  // chi² 10
   b.final_cost = 0.5 * 20.0;
-  EXPECT_NEAR(akaike(a), 10.0 * std::log(1.0) + 4.0, 1e-12);
-  EXPECT_NEAR(akaike(b) - akaike(a), 10.0 * std::log(2.0), 1e-12);
+  EXPECT_NEAR(akaike(a, 2), 10.0 * std::log(1.0) + 4.0, 1e-12);
+  EXPECT_NEAR(akaike(b, 2) - akaike(a, 2), 10.0 * std::log(2.0), 1e-12);
+  // One more free parameter costs 2; the split power law has 3 (kappa_omega_a, _d are products).
+  EXPECT_NEAR(akaike(a, 3) - akaike(a, 2), 2.0, 1e-12);
+  EXPECT_EQ(free_parameter_count(kSplit), 3);
+  EXPECT_EQ(free_parameter_count(kPowerLaw), 2);
 }
 
 TEST(PsdMapping, NearestClassInLogSizeAndNormalised) {

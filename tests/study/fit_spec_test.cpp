@@ -29,6 +29,7 @@ TEST(FitSpec, FormDefaultsToPowerLawAndAcceptsEachChoice) {
   EXPECT_EQ(parse_study_spec(testing::small_study()).fit.form, FitFormChoice::PowerLaw);
   EXPECT_EQ(parse_study_spec(with_fit({{"form", "saturating"}})).fit.form, FitFormChoice::Saturating);
   EXPECT_EQ(parse_study_spec(with_fit({{"form", "auto"}})).fit.form, FitFormChoice::Auto);
+  EXPECT_EQ(parse_study_spec(with_fit({{"form", "split_power_law"}})).fit.form, FitFormChoice::SplitPowerLaw);
   EXPECT_EQ(parse_study_spec(with_fit({{"form", "power_law"}, {"kappa0", -2.0}})).fit.kappa0, -2.0);
 }
 

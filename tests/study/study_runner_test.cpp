@@ -57,24 +57,27 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
   EXPECT_NE(report.find("x50 LTINV"), std::string::npos);
 }
 
-// fit.form = auto: both forms fitted and reported, the lower AIC chosen, the PBM run with each.
+// fit.form = auto: all three forms fitted and reported, the lower AIC chosen, the PBM run with each.
 TEST(StudyRunner, AutoFitReportsEveryFormAndRunsThePbmWithEach) {
   LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   auto j = with_pbm();
   j["fit"] = {{"form", "auto"}};
   const auto outcome = run_study(parse_study_spec(j), exec, JobContext());
   ASSERT_TRUE(outcome.fit.has_value()) << outcome.fit_note;
-  ASSERT_EQ(outcome.fit->fits.size(), 2u);
-  ASSERT_EQ(outcome.pbm_by_form.size(), 2u);
-  const auto& fits = outcome.fit->fits;
-  EXPECT_LE(outcome.chosen_fit().aic, fits[1 - outcome.fit->chosen].aic);
+  ASSERT_EQ(outcome.fit->fits.size(), 3u);
+  ASSERT_EQ(outcome.pbm_by_form.size(), 3u);
+  ASSERT_EQ(outcome.F_range_by_form.size(), 3u);
+  for (const auto& f : outcome.fit->fits) EXPECT_LE(outcome.chosen_fit().aic, f.aic);
   EXPECT_EQ(outcome.pbm->model.form, outcome.chosen_fit().model.form);
   const auto summary = study_result(outcome).summary;
-  ASSERT_EQ(summary["fit"]["forms"].size(), 2u);
+  ASSERT_EQ(summary["fit"]["forms"].size(), 3u);
+  EXPECT_EQ(summary["fit"]["forms"][2]["form"], "split_power_law");
+  EXPECT_TRUE(summary["fit"]["forms"][2]["parameters"].contains("omega_d"));
   EXPECT_EQ(summary["fit"]["selected_by"], "lowest AIC");
   for (const auto& f : summary["fit"]["forms"]) {
     EXPECT_TRUE(f["parameters"]["kappa"].contains("at_bound")) << f;
     EXPECT_EQ(f["pbm_nonlinear"]["x50"].size(), summary["pbm"]["times"].size());
+    EXPECT_LE(f["pbm_nonlinear"]["F_min"].get<double>(), f["pbm_nonlinear"]["F_max"].get<double>());
   }
 }
 
