@@ -2,6 +2,9 @@
 //   pbm-bench scaling OUT_DIR N1,N2,...   writes OUT_DIR/problem_N.json (the exact problem, for the scipy
 //                                         peer) and OUT_DIR/millkin_N.json (answer, median times)
 //   pbm-bench accuracy                    prints the accuracy-versus-cost table
+//   pbm-bench split N1,N2,...             cost of the split power law's dense Newton solve: the same F
+//                                         (omega_a = omega_d = 1, so the same steps) as the power law with its
+//                                         rank-one structured solve, median times
 // The problem: Austin S (A 0.8, alpha 1, mu 3 mm, Lambda 3), Austin B (phi 0.6, gamma 1, beta 3.5), power-law
 // F (kappa 1, omega 1), feed in class 1, sizes 4 mm down to 4 mm / 2^12 (~1 um): N sets the grid ratio.
 #include <algorithm>
@@ -143,12 +146,40 @@ int accuracy() {
   return 0;
 }
 
+int split(const std::string& list) {
+  std::printf("| N | power law, structured (ms) | power law, SUNDIALS dense (ms) | split power law (auto = dense) (ms) | "
+              "split / structured | steps (both) | max |m_split - m_power| |\n|---|---|---|---|---|---|---|\n");
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto n = static_cast<std::size_t>(std::stoul(item));
+    const Problem power = bench_problem(n);
+    Problem split_problem = power;
+    split_problem.F = std::make_shared<SplitPowerLawEffectiveness>(power.grid.representative_sizes(), 1.0, 1.0, 1.0);
+    SolverOptions o;
+    o.rtol = 1e-6;
+    o.atol = 1e-10;
+    const int repeats = n <= 60 ? 21 : 7;
+    o.linear_solver = LinearSolver::Structured;
+    const auto [t_structured, s_power] = timed_solve(power, o, repeats);
+    o.linear_solver = LinearSolver::SundialsDense;
+    const auto [t_dense, s_dense] = timed_solve(power, o, repeats);
+    o.linear_solver = LinearSolver::Auto;  // no rank-one dF: falls back to the dense direct solver
+    const auto [t_split, s_split] = timed_solve(split_problem, o, repeats);
+    std::printf("| %zu | %.3f | %.3f | %.3f | %.2f | %ld / %ld | %.1e |\n", n, 1e3 * t_structured, 1e3 * t_dense,
+                1e3 * t_split, t_split / t_structured, s_power.stats.steps, s_split.stats.steps,
+                (s_split.m - s_power.m).cwiseAbs().maxCoeff());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "scaling" && argc == 4) return scaling(argv[2], argv[3]);
   if (mode == "accuracy") return accuracy();
-  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench accuracy\n");
+  if (mode == "split" && argc == 3) return split(argv[2]);
+  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench accuracy | pbm-bench split N1,N2,...\n");
   return 2;
 }

@@ -55,6 +55,19 @@ bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::
   return floor_hit;
 }
 
+// dF_i/dm_q = kappa s_i^(kappa-1) (x_q/x_i)^omega, omega = omega_coarser for q < i, omega_finer for q >= i
+// (the diagonal weight is 1 either way); 0 where the floor is active.
+void power_jacobian(const Eigen::VectorXd& s, double kappa, double floor, const Eigen::VectorXd& log_x,
+                    double omega_coarser, double omega_finer, Eigen::MatrixXd& dF) {
+  const Eigen::Index n = s.size();
+  dF.resize(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lead = s[i] >= floor ? kappa * std::pow(s[i], kappa - 1.0) : 0.0;
+    for (Eigen::Index q = 0; q < n; ++q)
+      dF(i, q) = lead * std::exp((q < i ? omega_coarser : omega_finer) * (log_x[q] - log_x[i]));
+  }
+}
+
 }  // namespace
 
 bool NoEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
@@ -98,13 +111,7 @@ bool PowerLawEffectiveness::rank_one_jacobian(const Eigen::VectorXd& m, Eigen::V
 }
 
 void PowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {
-  const Eigen::VectorXd s = weighted_sums(m);
-  const Eigen::Index n = m.size();
-  dF.resize(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double lead = s[i] >= floor_ ? kappa_ * std::pow(s[i], kappa_ - 1.0) : 0.0;
-    for (Eigen::Index q = 0; q < n; ++q) dF(i, q) = lead * std::exp(omega_ * (log_x_[q] - log_x_[i]));
-  }
+  power_jacobian(weighted_sums(m), kappa_, floor_, log_x_, omega_, omega_, dF);
 }
 
 SplitPowerLawEffectiveness::SplitPowerLawEffectiveness(std::vector<double> representative_sizes, double kappa,
@@ -123,16 +130,7 @@ bool SplitPowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::Vecto
 }
 
 void SplitPowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {
-  const Eigen::VectorXd s = weighted_sums(m);
-  const Eigen::Index n = m.size();
-  dF.resize(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double lead = s[i] >= floor_ ? kappa_ * std::pow(s[i], kappa_ - 1.0) : 0.0;
-    for (Eigen::Index q = 0; q < n; ++q) {
-      const double omega = q < i ? omega_a_ : omega_d_;  // q < i: coarser neighbour
-      dF(i, q) = lead * std::exp(omega * (log_x_[q] - log_x_[i]));
-    }
-  }
+  power_jacobian(weighted_sums(m), kappa_, floor_, log_x_, omega_a_, omega_d_, dF);
 }
 
 SaturatingEffectiveness::SaturatingEffectiveness(std::vector<double> representative_sizes, double kappa, double omega,

@@ -21,6 +21,15 @@ struct ObservationTerms {
   double F, sigma;
 };
 
+// s_i = sum_q (x_q/x_i)^omega_q m_q with omega_q = omega_coarser for q < i, omega_finer for q > i (both power laws).
+template <typename T>
+T weighted_sum(const ObservationTerms& t, const T& omega_coarser, const T& omega_finer) {
+  T s(0.0);
+  for (std::size_t q = 0; q < t.m.size(); ++q)
+    if (t.m[q] != 0.0) s += exp((q < t.i ? omega_coarser : omega_finer) * t.log_ratio[q]) * t.m[q];
+  return s;
+}
+
 // Power law in (lambda, omega) (method.md §2.2 with kappa = lambda / omega):
 // F = exp(lambda ln(s) / omega), s = sum_q exp(omega ln(x_q/x_i)) m_q.
 // p = (lambda, omega).
@@ -29,9 +38,7 @@ struct PowerLawResidual {
   ObservationTerms t;
   template <typename T>
   bool operator()(const T* p, T* residual) const {
-    T s(0.0);
-    for (std::size_t q = 0; q < t.m.size(); ++q)
-      if (t.m[q] != 0.0) s += exp(p[1] * t.log_ratio[q]) * t.m[q];
+    const T s = weighted_sum(t, p[1], p[1]);
     if (!(s > T(0.0))) return false;
     residual[0] = (exp(p[0] * log(s) / p[1]) - t.F) / t.sigma;
     return true;
@@ -46,9 +53,7 @@ struct SplitPowerLawResidual {
   ObservationTerms t;
   template <typename T>
   bool operator()(const T* p, T* residual) const {
-    T s(0.0);
-    for (std::size_t q = 0; q < t.m.size(); ++q)
-      if (t.m[q] != 0.0) s += exp((q < t.i ? p[0] : p[1]) * p[2] * t.log_ratio[q]) * t.m[q];
+    const T s = weighted_sum(t, p[0] * p[2], p[1] * p[2]);
     if (!(s > T(0.0))) return false;
     residual[0] = (exp(log(s) / p[2]) - t.F) / t.sigma;
     return true;

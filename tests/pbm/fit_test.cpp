@@ -68,7 +68,8 @@ TEST(FitEffectiveness, RecoversSaturatingKappaOmegaFromNoisyBinaryBeds) {
 
 TEST(FitEffectiveness, RecoversSplitPowerLawFromNoisyBinaryBeds) {
   const SizeGrid grid = SizeGrid::geometric(2e-3, std::sqrt(2.0), 10);
-  const double kappa = 1.2, omega_a = 0.5, omega_d = 1.4, sigma = 0.005;
+  // kappa omega_d = 1.2 inside the cap box |lambda| <= ln 100 / ln(x_1/x_10) = 1.47.
+  const double kappa = 1.0, omega_a = 0.5, omega_d = 1.2, sigma = 0.005;
   const auto data = noisy_binary_beds(
       SplitPowerLawEffectiveness(grid.representative_sizes(), kappa, omega_a, omega_d), sigma, 2024);
   const FitReport r = fit_split_power_law_effectiveness(grid.representative_sizes(), data, {0.5, 1.0, 1.0});

@@ -194,11 +194,11 @@ TEST(SplitPowerLaw, EqualExponentsIsThePowerLawAndSmallOnesTheTwoExponentLimit) 
 
 TEST(SplitPowerLaw, FloorGuardWithNegativeKappa) {
   const Problem base = testing::austin_problem(6);
-  const SplitPowerLawEffectiveness split(base.grid.representative_sizes(), -2.0, 1.0, 3.0, 1e-3);
+  const SplitPowerLawEffectiveness split(base.grid.representative_sizes(), -2.0, 1.0, 3.0, 1e-2);
   Eigen::VectorXd m = Eigen::VectorXd::Zero(6), F;
-  m[5] = 1.0;  // class 0 sees only the finest: s_0 = (x_5/x_0)^3 < 1e-3
+  m[5] = 1.0;  // class 0 sees only the finest: s_0 = (x_5/x_0)^3 = 2^-7.5 < 1e-2
   EXPECT_TRUE(split.evaluate(m, F));
-  EXPECT_DOUBLE_EQ(F[0], std::pow(1e-3, -2.0));
+  EXPECT_DOUBLE_EQ(F[0], std::pow(1e-2, -2.0));
   EXPECT_FALSE(split.evaluate(testing::feed_in_class(6, 2), F));
   Eigen::MatrixXd dF;
   split.jacobian(m, dF);

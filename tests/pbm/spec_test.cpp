@@ -21,16 +21,21 @@ json valid_spec() {
   })");
 }
 
-// The pointers named by the ValidationError of a spec ([] when it is valid).
-std::vector<std::string> error_pointers(const json& spec) {
+// The field errors of a spec's ValidationError ([] when it is valid).
+std::vector<FieldError> field_errors(const json& spec) {
   try {
     parse_pbm_spec(spec);
   } catch (const ValidationError& e) {
-    std::vector<std::string> pointers;
-    for (const auto& f : e.errors()) pointers.push_back(f.pointer);
-    return pointers;
+    return e.errors();
   }
   return {};
+}
+
+// The pointers named ([] when the spec is valid).
+std::vector<std::string> error_pointers(const json& spec) {
+  std::vector<std::string> pointers;
+  for (const auto& f : field_errors(spec)) pointers.push_back(f.pointer);
+  return pointers;
 }
 
 TEST(PbmSpec, ValidSpecParses) {
@@ -105,12 +110,8 @@ TEST(PbmSpec, EveryInvalidFieldIsNamed) {
 
 // The reason given for a pointer ("" when that pointer is not reported).
 std::string reason_for(const json& spec, const std::string& pointer) {
-  try {
-    parse_pbm_spec(spec);
-  } catch (const ValidationError& e) {
-    for (const auto& f : e.errors())
-      if (f.pointer == pointer) return f.reason;
-  }
+  for (const auto& f : field_errors(spec))
+    if (f.pointer == pointer) return f.reason;
   return "";
 }
 

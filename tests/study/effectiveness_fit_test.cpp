@@ -87,18 +87,22 @@ TEST(EffectivenessFit, PowerLawRecoversKnownKappaOmegaFromNoisyBinaryF) {
   EXPECT_LT(predict_mixtures(kSizes, s.beds, s.results, truth).max_abs_error, 1e-12);
 }
 
-TEST(EffectivenessFit, SaturatingRecoversKnownKappaOmegaFromNoisyBinaryF) {
-  // Two size ratios (1.4 and 2) in the binary pairs: one alone would fix only κ (x_fine/x_coarse)^ω.
-  const FittedForm truth{kSaturating, 2.0, 1.5};
-  const double noise = 0.01;
-  const Synthetic s = synthetic(truth, noise, 5);
-  const auto sel = fit_and_select({kSaturating}, kSizes, s.beds, s.results, true, {0.5, 1.0});
-  const FormFit& f = sel.fits[0];
-  ASSERT_TRUE(f.report.converged) << f.report.message;
-  expect_recovered(f.report.parameter("kappa"), 2.0, 0.3);
-  expect_recovered(f.report.parameter("omega"), 1.5, 0.5);
+// One form fitted to the synthetic binary F of `truth` with noise (converged, RMSE at the noise level, mixtures
+// predicted to the noise level).
+FormFit fit_noisy(const FittedForm& truth, double noise, unsigned seed) {
+  const Synthetic s = synthetic(truth, noise, seed);
+  FormFit f = fit_and_select({truth.form}, kSizes, s.beds, s.results, true, {0.5, 1.0}).fits[0];
+  EXPECT_TRUE(f.report.converged) << f.report.message;
   EXPECT_NEAR(f.report.rmse, noise, 0.5 * noise);
   EXPECT_LT(f.prediction.rmse, 3.0 * noise);
+  return f;
+}
+
+TEST(EffectivenessFit, SaturatingRecoversKnownKappaOmegaFromNoisyBinaryF) {
+  // Two size ratios (1.4 and 2) in the binary pairs: one alone would fix only κ (x_fine/x_coarse)^ω.
+  const FormFit f = fit_noisy({kSaturating, 2.0, 1.5}, 0.01, 5);
+  expect_recovered(f.report.parameter("kappa"), 2.0, 0.3);
+  expect_recovered(f.report.parameter("omega"), 1.5, 0.5);
 }
 
 TEST(EffectivenessFit, AutoPicksTheGeneratingFormOnCleanData) {
@@ -116,19 +120,12 @@ TEST(EffectivenessFit, AutoPicksTheGeneratingFormOnCleanData) {
 }
 
 TEST(EffectivenessFit, SplitPowerLawRecoversKnownParametersFromNoisyBinaryF) {
-  const FittedForm truth{kSplit, 1.5, 0.6, 1.6};
-  const double noise = 0.002;
-  const Synthetic s = synthetic(truth, noise, 7);
-  const auto sel = fit_and_select({kSplit}, kSizes, s.beds, s.results, true, {0.5, 1.0});
-  const FormFit& f = sel.fits[0];
-  ASSERT_TRUE(f.report.converged) << f.report.message;
+  const FormFit f = fit_noisy({kSplit, 1.5, 0.6, 1.6}, 0.002, 7);
   expect_recovered(f.report.parameter("kappa"), 1.5, 1.0);
   expect_recovered(f.report.parameter("omega_a"), 0.6, 0.5);
   expect_recovered(f.report.parameter("omega_d"), 1.6, 1.0);
   expect_recovered(f.report.parameter("kappa_omega_a"), 1.5 * 0.6, 0.1);
   expect_recovered(f.report.parameter("kappa_omega_d"), 1.5 * 1.6, 0.1);
-  EXPECT_NEAR(f.report.rmse, noise, 0.5 * noise);
-  EXPECT_LT(f.prediction.rmse, 3.0 * noise);
   EXPECT_NEAR(f.model.omega, f.report.parameter("omega_a").value, 0.0);
   EXPECT_NEAR(f.model.omega_d, f.report.parameter("omega_d").value, 0.0);
 }
