@@ -68,5 +68,21 @@ TEST_F(PbmSchema, BadFieldsAreRefusedByBoth) {
   }
 }
 
+TEST_F(PbmSchema, SplitPowerLawAgreesWithTheEngine) {
+  json spec = load("examples/pbm-nonlinear.json");
+  spec["effectiveness"] = {{"form", "split_power_law"}, {"kappa", 1.0}, {"omega_a", 0.5}, {"omega_d", 1.5}};
+  EXPECT_TRUE(schema_accepts(spec));
+  EXPECT_TRUE(cpp_accepts(spec));
+  const std::vector<std::pair<std::string, json>> cases = {{"kappa", 4.5},   {"omega_a", -0.1}, {"omega_d", 3.5},
+                                                           {"floor", 0.0},   {"omega", 1.0},    {"omega_d", nullptr}};
+  for (const auto& [field, value] : cases) {
+    json bad = spec;
+    if (value.is_null()) bad["effectiveness"].erase(field);
+    else bad["effectiveness"][field] = value;
+    EXPECT_FALSE(schema_accepts(bad)) << field;
+    EXPECT_FALSE(cpp_accepts(bad)) << field;
+  }
+}
+
 }  // namespace
 }  // namespace millkin::pbm
