@@ -7,7 +7,8 @@ compares, on the binary F points (weighted by their DEM SE, floored at 1e-3 as t
   - the same limit with SEPARATE exponents for coarser (acceleration) and finer (deceleration) neighbours,
     F_i = exp(lam_a * sum_{q<i} m_q ln(x_q/x_i) + lam_d * sum_{q>i} m_q ln(x_q/x_i)), the omega -> 0 limit of
     the engine's split_power_law (which the engine's fit reaches at its tau = 1/kappa lower bound).
-Per point it prints the pull (model - DEM) / se of each. Pure Python (coarse-to-fine grid search), no SciPy.
+Per point it prints the pull (model - DEM) / se of each, then the mixture-bed errors of the power law and the split
+power law from the engine's parameters. Pure Python (coarse-to-fine grid search), no SciPy.
 Usage: python3 bench/study/fit_forms_check.py study.json
 """
 import json
@@ -77,6 +78,33 @@ def main():
         p1 = (math.exp(one[1][0] * (c + d)) - F) / se
         p2 = (math.exp(two[1][0] * c + two[1][1] * d) - F) / se
         print(f"  {name:<24} c{i}  {F:6.3f} ± {se:5.3f}   {p1:+6.2f}   {p2:+6.2f}")
+    mixture_errors(s)
+
+
+def mixture_errors(summary):
+    """|model - DEM| on the ternary / polydisperse beds for the engine's power law and split power law, recomputed
+    here from their reported parameters (the engine's JSON holds the points of the chosen form only)."""
+    x = summary["classes"]
+    forms = {f["form"]: f["parameters"] for f in summary["fit"].get("forms", [])}
+    if "power_law" not in forms or "split_power_law" not in forms:
+        return
+    pl, sp = forms["power_law"], forms["split_power_law"]
+
+    def F(m, i, kappa, omega_coarser, omega_finer):
+        s = sum(m[q] * (x[q] / x[i]) ** (omega_coarser if q < i else omega_finer) for q in range(len(x)))
+        return s ** kappa
+
+    print("mixtures: bed, class, DEM F, |error| power law, |error| split power law")
+    for bed in summary["beds"]:
+        if bed["family"] not in ("ternary", "polydisperse"):
+            continue
+        m = bed["mass_fractions"]
+        for i, f in enumerate(bed["F"]):
+            if m[i] > 0 and f is not None:
+                w = pl["omega"]["value"]
+                e1 = abs(F(m, i, pl["kappa"]["value"], w, w) - f["mean"])
+                e2 = abs(F(m, i, sp["kappa"]["value"], sp["omega_a"]["value"], sp["omega_d"]["value"]) - f["mean"])
+                print(f"  {bed['name']:<24} c{i}  {f['mean']:6.3f}   {e1:6.3f}   {e2:6.3f}")
 
 
 if __name__ == "__main__":
