@@ -31,7 +31,7 @@ inline constexpr double kFCap = 100.0;      // no fitted form may give F outside
 inline constexpr double kOmegaMin = 1e-3;   // power law: below this it equals its omega -> 0 limit to ~1e-3 in ln F
 inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weighs 1/32: the weights are a step
 
-inline constexpr double kTauMin = 1e-4;    // split power law: 1/kappa; at 1e-4 it equals its tau -> 0 limit closely
+inline constexpr double kTauMin = 1e-4;    // split power law, tau = 1/kappa: ln F within ~tau (lambda ln(x_q/x_i))^2 of its limit
 inline constexpr double kTauMax = 100.0;   // kappa >= 0.01
 
 struct EffectivenessObservation {
