@@ -32,6 +32,42 @@ Eigen::VectorXd finer_weighted_sums(const Eigen::VectorXd& step, const Eigen::Ve
   return D;
 }
 
+// C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i: O(N), never overflows.
+Eigen::VectorXd coarser_weighted_sums(const Eigen::VectorXd& step, const Eigen::VectorXd& m) {
+  const Eigen::Index n = m.size();
+  Eigen::VectorXd C(n);
+  for (Eigen::Index i = 0; i < n; ++i) C[i] = (i == 0 ? 0.0 : C[i - 1] / step[i - 1]) + m[i];
+  return C;
+}
+
+// F_i = max(s_i, floor)^kappa; true when the floor was active for some class.
+bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::VectorXd& F) {
+  F.resize(s.size());
+  bool floor_hit = false;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    double si = s[i];
+    if (!(si >= floor)) {
+      si = floor;
+      floor_hit = true;
+    }
+    F[i] = std::pow(si, kappa);
+  }
+  return floor_hit;
+}
+
+// dF_i/dm_q = kappa s_i^(kappa-1) (x_q/x_i)^omega, omega = omega_coarser for q < i, omega_finer for q >= i
+// (the diagonal weight is 1 either way); 0 where the floor is active.
+void power_jacobian(const Eigen::VectorXd& s, double kappa, double floor, const Eigen::VectorXd& log_x,
+                    double omega_coarser, double omega_finer, Eigen::MatrixXd& dF) {
+  const Eigen::Index n = s.size();
+  dF.resize(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lead = s[i] >= floor ? kappa * std::pow(s[i], kappa - 1.0) : 0.0;
+    for (Eigen::Index q = 0; q < n; ++q)
+      dF(i, q) = lead * std::exp((q < i ? omega_coarser : omega_finer) * (log_x[q] - log_x[i]));
+  }
+}
+
 }  // namespace
 
 bool NoEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
@@ -51,30 +87,11 @@ PowerLawEffectiveness::PowerLawEffectiveness(std::vector<double> representative_
 }
 
 Eigen::VectorXd PowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
-  const Eigen::Index n = m.size();
-  // C_i = sum_{q<=i} (x_q/x_i)^omega m_q, by C_i = C_{i-1} / step_{i-1} + m_i.
-  Eigen::VectorXd s = finer_weighted_sums(step_, m);
-  double coarser = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    coarser = (i == 0 ? 0.0 : coarser / step_[i - 1]) + m[i];
-    s[i] += coarser;
-  }
-  return s;
+  return coarser_weighted_sums(step_, m) + finer_weighted_sums(step_, m);
 }
 
 bool PowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
-  const Eigen::VectorXd s = weighted_sums(m);
-  F.resize(m.size());
-  bool floor_hit = false;
-  for (Eigen::Index i = 0; i < m.size(); ++i) {
-    double si = s[i];
-    if (!(si >= floor_)) {
-      si = floor_;
-      floor_hit = true;
-    }
-    F[i] = std::pow(si, kappa_);
-  }
-  return floor_hit;
+  return floored_power(weighted_sums(m), kappa_, floor_, F);
 }
 
 bool PowerLawEffectiveness::rank_one_jacobian(const Eigen::VectorXd& m, Eigen::VectorXd& a, Eigen::VectorXd& c) const {
@@ -94,13 +111,26 @@ bool PowerLawEffectiveness::rank_one_jacobian(const Eigen::VectorXd& m, Eigen::V
 }
 
 void PowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {
-  const Eigen::VectorXd s = weighted_sums(m);
-  const Eigen::Index n = m.size();
-  dF.resize(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double lead = s[i] >= floor_ ? kappa_ * std::pow(s[i], kappa_ - 1.0) : 0.0;
-    for (Eigen::Index q = 0; q < n; ++q) dF(i, q) = lead * std::exp(omega_ * (log_x_[q] - log_x_[i]));
-  }
+  power_jacobian(weighted_sums(m), kappa_, floor_, log_x_, omega_, omega_, dF);
+}
+
+SplitPowerLawEffectiveness::SplitPowerLawEffectiveness(std::vector<double> representative_sizes, double kappa,
+                                                       double omega_a, double omega_d, double floor)
+    : log_x_(log_sizes(representative_sizes)), kappa_(kappa), omega_a_(omega_a), omega_d_(omega_d), floor_(floor) {
+  step_a_ = neighbour_steps(log_x_, omega_a_);
+  step_d_ = neighbour_steps(log_x_, omega_d_);
+}
+
+Eigen::VectorXd SplitPowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
+  return coarser_weighted_sums(step_a_, m) + finer_weighted_sums(step_d_, m);
+}
+
+bool SplitPowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
+  return floored_power(weighted_sums(m), kappa_, floor_, F);
+}
+
+void SplitPowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {
+  power_jacobian(weighted_sums(m), kappa_, floor_, log_x_, omega_a_, omega_d_, dF);
 }
 
 SaturatingEffectiveness::SaturatingEffectiveness(std::vector<double> representative_sizes, double kappa, double omega,
