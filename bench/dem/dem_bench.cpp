@@ -112,34 +112,34 @@ int scaling(std::size_t max_particles) {
 }
 
 int accuracy(bool with_real_E) {
-  // One binary bed (2 mm + 1 mm, 30% fines by mass), settled once with E/1000 and shared by every variant,
-  // so only the impact phase sees the softening and the step.
+  // One binary bed (2 mm + 1 mm, 30% fines by mass), settled at rest at each softening's own stiffness
+  // (softened settling + relaxation, dem/bed.hpp) and shared by that softening's time steps, so a stiff row
+  // does not start from the larger overlaps of a softer bed.
   const double E_real = 7e10;
-  Scene settle_scene = base_scene(E_real / 1000.0, 0.3);
-  settle_scene.bed.Lx = settle_scene.bed.Ly = 0.025;
-  settle_scene.bed.height = 0.004;
-  const double dt_settle = choose_time_step(settle_scene, time_step_limit(settle_scene));
-  const PreparedBed bed = prepare_bed(settle_scene, dt_settle, {});
-  std::printf("# accuracy: binary bed of %zu particles (2 mm + 1 mm, 30%% fines), ball 20 mm steel at 2 m/s, until the "
-              "ball has rebounded and the bed is at rest (max 4 ms); 1 thread\n",
-              bed.bed.size());
+  auto bed_scene = [&](double E) {
+    Scene b = base_scene(E, 0.3);
+    b.bed.Lx = b.bed.Ly = 0.025;
+    b.bed.height = 0.004;
+    return b;
+  };
+  std::printf("# accuracy: binary bed (2 mm + 1 mm, 30%% fines, 25 x 25 mm, 4 mm high), ball 20 mm steel at 2 m/s, until "
+              "the ball has rebounded and the bed is at rest (max 4 ms); 1 thread; each E settles its own bed\n");
   std::printf("| E glass | dt / t_R | dt s | steps | wall s | ball-particle | coarse p-p | fine p-p | coarse sum W J/kg | "
               "fine sum W J/kg | fine collisions W > 0.1 J/kg | rebound vz m/s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   omp_set_num_threads(1);
-  for (const double soft : {1.0, 10.0, 100.0, 1000.0})
+  for (const double soft : {1.0, 10.0, 100.0, 1000.0}) {
+    if (soft == 1.0 && !with_real_E) continue;
+    const Scene settle_scene = bed_scene(E_real / soft);
+    const PreparedBed bed = prepare_bed(settle_scene, choose_time_step(settle_scene, time_step_limit(settle_scene)), {});
     for (const double frac : {0.05, 0.1, 0.2, 0.4}) {
-      if (soft == 1.0 && !with_real_E) continue;
-      Scene s = base_scene(E_real / soft, 0.3);
-      s.bed.Lx = s.bed.Ly = 0.025;
-      s.bed.height = 0.004;
+      Scene s = bed_scene(E_real / soft);
       s.end.max_time = 0.004;
       s.time_step.rayleigh_fraction = frac;
       s.time_step.contact_fraction = 1.0;  // the Rayleigh fraction is the variable here
       const TimeStepLimit L = time_step_limit(s);
       s.time_step.dt = frac * L.rayleigh_time;
       s.time_step.check = false;
-      if (soft == 1.0 && frac < 0.1) continue;  // real E at 0.05 t_R: 10 min on this machine; 0.1-0.4 show the trend
       const ImpactResult r = run_impact(s, bed.bed, s.time_step.dt);
       const Aggregates& a = *r.aggregates;
       double fine_hi = 0.0;
@@ -155,6 +155,7 @@ int accuracy(bool with_real_E) {
                   fine_hi, r.ball_final_velocity[2]);
       std::fflush(stdout);
     }
+  }
   return 0;
 }
 
