@@ -1,5 +1,5 @@
 // dem-bench: the DEM engine's own benchmarks (not in CI).
-//   dem-bench scaling [MAX_PARTICLES]   particle-steps/s from 1k to 200k particles, 1 and 2 threads
+//   dem-bench scaling [MAX_PARTICLES] [events-off]   particle-steps/s from 1k to 200k particles, 1 and 2 threads
 //   dem-bench accuracy [soft-only]      E softening x time-step fraction -> runtime, collisions, spectra
 //                                       (soft-only: E/10 .. E/1000, skipping the slow real-E rows)
 // A periodic settled bed tiles seamlessly, so the large beds of the scaling run are copies of one settled
@@ -62,13 +62,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-int scaling(std::size_t max_particles) {
+int scaling(std::size_t max_particles, bool events) {
   Scene s = base_scene(5e8, 0.0);  // softened glass, as the peers' comparison scene
+  s.record.events = s.record.aggregates = events;
   const double dt = choose_time_step(s, time_step_limit(s));
   const PreparedBed tile_bed = prepare_bed(s, dt, {});
   std::printf("# scaling: tile of %zu particles (%s), Hertz-Mindlin with friction, ball 20 mm at 2 m/s, dt %.3g s, "
-              "300 steps from first touch, events on; median of 3\n",
-              tile_bed.bed.size(), tile_bed.source.c_str(), dt);
+              "300 steps from first touch, events %s; median of 3\n",
+              tile_bed.bed.size(), tile_bed.source.c_str(), dt, events ? "on" : "off");
   std::printf("| particles | threads | wall s | particle-steps/s | cost per particle-step vs best (1 thread) |\n");
   std::printf("|---:|---:|---:|---:|---:|\n");
   struct Row {
@@ -163,7 +164,8 @@ int accuracy(bool with_real_E) {
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "scaling") return scaling(argc > 2 ? std::stoul(argv[2]) : 200000);
+  if (mode == "scaling")
+    return scaling(argc > 2 ? std::stoul(argv[2]) : 200000, !(argc > 3 && std::string(argv[3]) == "events-off"));
   if (mode == "accuracy") return accuracy(!(argc > 2 && std::string(argv[2]) == "soft-only"));
   std::fprintf(stderr, "usage: dem-bench scaling [MAX_PARTICLES] | accuracy [soft-only]\n");
   return 2;
