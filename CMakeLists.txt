@@ -14,8 +14,8 @@ option(MILLKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(MILLKIN_BUILD_TESTS "Build the unit and integration tests" ON)
 option(MILLKIN_BUILD_BENCH "Build the benchmarks" ON)
 # Empty: the portable x86-64 baseline (what CI, the Docker image and Debian's peers are built for).
-# "native" or "x86-64-v3" (AVX2 + FMA) lets the compiler use the wider instruction set: the DEM pair loop
-# then runs on about 17% fewer instructions (bench/dem, docs/dem.md). Binaries then need that CPU.
+# "native" or "x86-64-v3" (AVX2 + FMA) compiles everything for that CPU (binaries then need it); the
+# portable build already runs the DEM's hot loops as x86-64-v3 clones where the CPU has it (dem/hot_loop.hpp).
 set(MILLKIN_ARCH "" CACHE STRING "CPU to compile for (-march=...); empty for the portable baseline")
 
 add_compile_options(-Wall -Wextra)
