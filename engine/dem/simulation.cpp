@@ -164,7 +164,7 @@ void Simulation::rebuild_ball_list() {
 // Contact of particle i with a boundary (plate, wall or ball) is assembled by the caller; this is the plate
 // and walls variant where the other body is fixed and infinite.
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], double delta, int thread) {
+void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], double delta) {
   const int mat_other = wall == kPlate ? cfg_.plate_material : cfg_.wall_material;
   const PairCoefficients& c = cfg_.table.pair(p_.material[i], mat_other);
   const double ri = p_.radius[i];
@@ -196,7 +196,6 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
   if constexpr (kRecord)
     track_contact(boundary_track_[static_cast<std::size_t>(i) * kBoundaries + wall], time_, in.m_star, out, delta,
                   cfg_.dt);
-  (void)thread;
 }
 
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
@@ -358,7 +357,7 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
       auto face = [&](int wall, double delta, double nx, double ny, double nz) {
         if (delta > 0.0) {
           const double nrm[3] = {nx, ny, nz};
-          boundary_contact<kModel, kFriction, kRolling, kRecord>(i, wall, nrm, delta, t);
+          boundary_contact<kModel, kFriction, kRolling, kRecord>(i, wall, nrm, delta);
         } else if (touched & (1u << wall)) {
           if constexpr (kFriction) {
             double* h = &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + static_cast<std::size_t>(wall)) * 3];

@@ -70,7 +70,7 @@ class Simulation {
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
   void ball_contacts();
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-  void boundary_contact(std::int32_t i, int wall, const double n[3], double delta, int thread);
+  void boundary_contact(std::int32_t i, int wall, const double n[3], double delta);
   template <NormalModel M, bool F, bool R, bool Rec>
   static ForcePass pass();
   void rebuild();
