@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -427,6 +430,22 @@ bool load_bed_hdf5(const std::string& path, const std::string& definition, BedPa
   return ok;
 }
 
+namespace {
+// One lock per cache path, so that threads of this process wanting the same bed settle it once: the
+// first settles and stores it, the others wait and then read it from the cache. Entries go when no one
+// holds them.
+std::shared_ptr<std::mutex> bed_lock(const std::string& path) {
+  static std::mutex guard;
+  static std::map<std::string, std::weak_ptr<std::mutex>> locks;
+  std::lock_guard<std::mutex> hold(guard);
+  std::erase_if(locks, [](const auto& entry) { return entry.second.expired(); });
+  auto& slot = locks[path];
+  auto lock = slot.lock();
+  if (!lock) slot = lock = std::make_shared<std::mutex>();
+  return lock;
+}
+}  // namespace
+
 PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
   PreparedBed out;
   if (!scene.bed.from_file.empty()) {
@@ -438,6 +457,12 @@ PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
   const std::string definition = bed_definition(scene, dt);
   out.hash = bed_hash(scene, dt);
   out.path = bed_cache_dir(scene) + "/bed-" + out.hash + ".h5";
+  std::shared_ptr<std::mutex> lock;
+  std::unique_lock<std::mutex> settling;
+  if (scene.bed.cache) {
+    lock = bed_lock(out.path);
+    settling = std::unique_lock<std::mutex>(*lock);
+  }
   if (scene.bed.cache && load_bed_hdf5(out.path, definition, out.bed)) {
     out.source = "cache";
     return out;

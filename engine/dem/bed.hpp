@@ -67,7 +67,8 @@ struct PreparedBed {
   bool at_rest = true;
   double settle_time = 0.0;
 };
-// The bed for a scene: from_file, the cache, or insertion + settling (stored in the cache when enabled).
+// The bed for a scene: from_file, the cache, or insertion + settling (stored in the cache when enabled;
+// threads of one process asking for the same uncached bed settle it once, the others wait for it).
 PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx);
 
 }  // namespace millkin::dem

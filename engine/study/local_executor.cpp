@@ -1,12 +1,34 @@
 #include "study/local_executor.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
+#include <map>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
+#include <omp.h>
+
 namespace millkin::study {
+
+std::vector<std::size_t> packing_first_order(const std::vector<ImpactTask>& tasks) {
+  // Tasks with the same bed section and classes drop the ball on the same packing. Rank each task by how
+  // many earlier tasks share its packing and run every packing's rank 0 first: parallel workers then
+  // settle different packings instead of racing to settle the same one.
+  std::map<std::string, std::size_t> seen;
+  std::vector<std::size_t> rank(tasks.size());
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const auto& scene = tasks[k].scene;
+    rank[k] = seen[scene.value("bed", nlohmann::json()).dump() + scene.value("classes", nlohmann::json()).dump()]++;
+  }
+  std::vector<std::size_t> order(tasks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
+  return order;
+}
 
 LocalExecutor::LocalExecutor(ImpactRunner runner, std::size_t workers)
     : runner_(std::move(runner)), workers_(workers == 0 ? 1 : workers) {
@@ -17,12 +39,20 @@ std::vector<dem::ImpactRecord> LocalExecutor::run(const std::vector<ImpactTask>&
   const std::size_t n = tasks.size();
   std::vector<dem::ImpactRecord> records(n);
   std::vector<std::exception_ptr> failures(n);
+  // One worker keeps the given order: each packing's later impacts then read the cache at once.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (workers_ > 1) order = packing_first_order(tasks);
+  // Workers share the cores: each DEM run gets its share of OpenMP threads instead of all of them.
+  const int threads_per_worker = std::max(1, omp_get_max_threads() / static_cast<int>(workers_));
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;  // JobContext's callback need not be thread-safe
 
   auto work = [&] {
-    for (std::size_t k = next.fetch_add(1); k < n; k = next.fetch_add(1)) {
+    if (workers_ > 1) omp_set_num_threads(threads_per_worker);  // this thread's own OpenMP setting
+    for (std::size_t slot = next.fetch_add(1); slot < n; slot = next.fetch_add(1)) {
+      const std::size_t k = order[slot];
       try {
         ctx.throw_if_cancelled();
         // Each task gets its own slice of the progress bar; only the sequential case reports inside a task.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <numbers>
 #include <set>
+#include <string>
+#include <thread>
 
 #include "common/validation.hpp"
 #include "dem/bed.hpp"
@@ -83,6 +85,24 @@ TEST(Bed, TextFormatRoundTripsAndNamesBadLines) {
     EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_bed_text((dir / "bed.txt").string(), 1), std::runtime_error);  // class 1 of 1 classes
+}
+
+TEST(Bed, ThreadsAskingForTheSameUncachedBedSettleItOnce) {
+  // A study's replicates share packings: two workers starting them together must not settle twice.
+  Scene s = small_scene();
+  const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_race_test";
+  std::filesystem::remove_all(dir);
+  s.bed.cache_dir = dir.string();
+  const double dt = choose_time_step(s, time_step_limit(s));
+  PreparedBed a, b;
+  std::thread other([&] { b = prepare_bed(s, dt, {}); });
+  a = prepare_bed(s, dt, {});
+  other.join();
+  const std::multiset<std::string> sources{a.source, b.source};
+  EXPECT_EQ(sources, (std::multiset<std::string>{"cache", "prepared"}));
+  EXPECT_EQ(a.bed.x, b.bed.x);
+  EXPECT_EQ(a.bed.z, b.bed.z);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Bed, CacheStoresTheSettledBedAndReusesIt) {

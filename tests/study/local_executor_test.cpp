@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -34,6 +36,18 @@ TEST(LocalExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
     ASSERT_EQ(records.size(), 16u);
     for (int k = 0; k < 16; ++k) EXPECT_EQ(records[k].ball_impact_speed, k) << "workers " << workers;
   }
+}
+
+TEST(LocalExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
+  // Tasks a0 a1 a2 on packing A, b0 b1 on packing B, c0 on C (same bed section and classes = same packing).
+  std::vector<ImpactTask> t;
+  for (const auto& [id, seed, klass] : std::vector<std::tuple<std::string, int, int>>{
+           {"a0", 1, 0}, {"a1", 1, 0}, {"a2", 1, 0}, {"b0", 2, 0}, {"b1", 2, 0}, {"c0", 1, 1}})
+    t.push_back({id, {{"bed", {{"seed", seed}}}, {"classes", {klass}}}});
+  const auto order = packing_first_order(t);
+  std::vector<std::string> ids;
+  for (std::size_t k : order) ids.push_back(t[k].id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"a0", "b0", "c0", "a1", "b1", "a2"}));
 }
 
 TEST(LocalExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
