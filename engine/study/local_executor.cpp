@@ -14,7 +14,7 @@
 
 namespace millkin::study {
 
-std::vector<std::size_t> packing_first_order(const std::vector<ImpactTask>& tasks) {
+PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks) {
   // Tasks with the same bed section and classes drop the ball on the same packing. Rank each task by how
   // many earlier tasks share its packing and run every packing's rank 0 first: parallel workers then
   // settle different packings instead of racing to settle the same one.
@@ -24,10 +24,10 @@ std::vector<std::size_t> packing_first_order(const std::vector<ImpactTask>& task
     const auto& scene = tasks[k].scene;
     rank[k] = seen[scene.value("bed", nlohmann::json()).dump() + scene.value("classes", nlohmann::json()).dump()]++;
   }
-  std::vector<std::size_t> order(tasks.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
-  return order;
+  PackingSchedule s{std::vector<std::size_t>(tasks.size()), seen.size()};
+  std::iota(s.order.begin(), s.order.end(), std::size_t{0});
+  std::stable_sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
+  return s;
 }
 
 LocalExecutor::LocalExecutor(ImpactRunner runner, std::size_t workers)
@@ -39,24 +39,27 @@ std::vector<dem::ImpactRecord> LocalExecutor::run(const std::vector<ImpactTask>&
   const std::size_t n = tasks.size();
   std::vector<dem::ImpactRecord> records(n);
   std::vector<std::exception_ptr> failures(n);
-  // One worker keeps the given order: each packing's later impacts then read the cache at once.
+  // Never more workers than packings: an extra one would only wait for a packing another is settling,
+  // so its cores go to the OpenMP threads of the others. One worker keeps the given order (each
+  // packing's later impacts then read the cache at once).
+  const PackingSchedule schedule = packing_schedule(tasks);
+  const std::size_t workers = std::max<std::size_t>(1, std::min(workers_, schedule.packings));
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  if (workers_ > 1) order = packing_first_order(tasks);
-  // Workers share the cores: each DEM run gets its share of OpenMP threads instead of all of them.
-  const int threads_per_worker = std::max(1, omp_get_max_threads() / static_cast<int>(workers_));
+  if (workers > 1) order = schedule.order;
+  const int threads_per_worker = std::max(1, omp_get_max_threads() / static_cast<int>(workers));
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;  // JobContext's callback need not be thread-safe
 
   auto work = [&] {
-    if (workers_ > 1) omp_set_num_threads(threads_per_worker);  // this thread's own OpenMP setting
+    if (workers > 1) omp_set_num_threads(threads_per_worker);  // this thread's own OpenMP setting
     for (std::size_t slot = next.fetch_add(1); slot < n; slot = next.fetch_add(1)) {
       const std::size_t k = order[slot];
       try {
         ctx.throw_if_cancelled();
         // Each task gets its own slice of the progress bar; only the sequential case reports inside a task.
-        const JobContext task_ctx = workers_ == 1 ? ctx.sub(double(k) / n, double(k + 1) / n) : JobContext();
+        const JobContext task_ctx = workers == 1 ? ctx.sub(double(k) / n, double(k + 1) / n) : JobContext();
         records[k] = runner_(tasks[k].scene, task_ctx);
       } catch (...) {
         failures[k] = std::current_exception();
@@ -66,11 +69,11 @@ std::vector<dem::ImpactRecord> LocalExecutor::run(const std::vector<ImpactTask>&
       ctx.report(double(finished) / n, "impact " + tasks[k].id);
     }
   };
-  if (workers_ == 1 || n <= 1) {
+  if (workers == 1) {
     work();
   } else {
     std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < std::min(workers_, n); ++w) pool.emplace_back(work);
+    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(work);
     for (auto& t : pool) t.join();
   }
   for (auto& f : failures)

@@ -1,15 +1,19 @@
 #pragma once
 // In-process executor: with one worker the tasks run sequentially in index order and the DEM engine's
 // own OpenMP threads use the cores (the default: a DEM step parallelises better than two impacts
-// competing for two cores' caches). With several, `workers` threads share the OpenMP threads and take
-// the first impact of every packing before any packing's second (packing_first_order).
+// competing for two cores' caches). With several, up to `workers` threads (no more than the batch has
+// packings) share the OpenMP threads and take the first impact of every packing before any second.
 #include "study/impact_executor.hpp"
 
 namespace millkin::study {
 
-// A permutation of task indices: tasks ranked by how many earlier tasks share their packing (same bed
-// section and classes), stably; so [a0, a1, b0, b1] runs as [a0, b0, a1, b1].
-std::vector<std::size_t> packing_first_order(const std::vector<ImpactTask>& tasks);
+// order: a permutation of task indices, tasks ranked by how many earlier tasks share their packing (same
+// bed section and classes), stably, so [a0, a1, b0, b1] runs as [a0, b0, a1, b1]; packings: how many.
+struct PackingSchedule {
+  std::vector<std::size_t> order;
+  std::size_t packings;
+};
+PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks);
 
 class LocalExecutor final : public ImpactExecutor {
  public:

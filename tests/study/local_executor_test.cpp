@@ -1,5 +1,6 @@
 #include "study/local_executor.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -24,7 +25,7 @@ dem::ImpactRecord slow_first(const nlohmann::json& scene, const JobContext&) {
 
 std::vector<ImpactTask> tasks(int n) {
   std::vector<ImpactTask> t;
-  for (int k = 0; k < n; ++k) t.push_back({std::to_string(k), {{"k", k}}});
+  for (int k = 0; k < n; ++k) t.push_back({std::to_string(k), {{"k", k}, {"bed", {{"seed", k}}}}});  // a packing each
   return t;
 }
 
@@ -44,10 +45,30 @@ TEST(LocalExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
   for (const auto& [id, seed, klass] : std::vector<std::tuple<std::string, int, int>>{
            {"a0", 1, 0}, {"a1", 1, 0}, {"a2", 1, 0}, {"b0", 2, 0}, {"b1", 2, 0}, {"c0", 1, 1}})
     t.push_back({id, {{"bed", {{"seed", seed}}}, {"classes", {klass}}}});
-  const auto order = packing_first_order(t);
+  const auto schedule = packing_schedule(t);
   std::vector<std::string> ids;
-  for (std::size_t k : order) ids.push_back(t[k].id);
+  for (std::size_t k : schedule.order) ids.push_back(t[k].id);
   EXPECT_EQ(ids, (std::vector<std::string>{"a0", "b0", "c0", "a1", "b1", "a2"}));
+  EXPECT_EQ(schedule.packings, 3u);
+}
+
+TEST(LocalExecutor, RunsTasksOfASinglePackingInOneWorker) {
+  // Four impacts on one packing: a second worker would only wait for the settle, so one runs them all.
+  std::atomic<int> running{0}, most{0};
+  auto runner = [&](const nlohmann::json& scene, const JobContext& ctx) {
+    const int now = ++running;
+    for (int seen = most; now > seen && !most.compare_exchange_weak(seen, now);) {
+    }
+    auto r = slow_first(scene, ctx);
+    --running;
+    return r;
+  };
+  auto t = tasks(4);
+  for (auto& task : t) task.scene["bed"] = {{"seed", 7}};
+  LocalExecutor exec(runner, 2);
+  const auto records = exec.run(t, JobContext());
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(records[k].ball_impact_speed, k);
+  EXPECT_EQ(most.load(), 1);
 }
 
 TEST(LocalExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
