@@ -25,9 +25,10 @@ std::vector<int> mono_bed_of_class(const std::vector<BedSpec>& beds, std::size_t
 
 namespace {
 
-std::vector<bool> present(const BedSpec& bed) {
+// Classes the bed holds: given a mass fraction and at least one particle in every packing.
+std::vector<bool> present(const BedSpec& bed, const BedResult& result) {
   std::vector<bool> p(bed.mass_fractions.size());
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = bed.mass_fractions[i] > 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = bed.mass_fractions[i] > 0.0 && result.fewest_particles[i] > 0;
   return p;
 }
 
@@ -65,8 +66,12 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
     for (std::size_t t = 0; t < records.size(); ++t) {
       to_study_classes(records[t], present_classes(beds[task_bed[t]]), class_diameters);
       const auto k = breakage::impact_breakage(records[t], model);
-      results[task_bed[t]].k.add(k.k);
-      results[task_bed[t]].analysis.add(records[t], k);
+      BedResult& result = results[task_bed[t]];
+      result.k.add(k.k);
+      result.analysis.add(records[t], k);
+      for (std::size_t i = 0; i < k.particles.size(); ++i)
+        if (result.fewest_particles[i] < 0 || k.particles[i] < result.fewest_particles[i])
+          result.fewest_particles[i] = k.particles[i];
     }
     std::vector<std::size_t> still;
     for (std::size_t b : open) {
@@ -115,7 +120,7 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std
   }
 
   auto judge_mixture = [&](std::size_t b) {
-    results[b].F = breakage::mechanistic_effectiveness(results[b].k.per_class(), reference, present(beds[b]));
+    results[b].F = breakage::mechanistic_effectiveness(results[b].k.per_class(), reference, present(beds[b], results[b]));
     StopReason s = StopReason::TargetReached;
     for (std::size_t i = 0; i < classes; ++i)
       // A class the bed holds too little of to get a particle, or whose reference never breaks, has no F

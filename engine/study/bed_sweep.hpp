@@ -26,9 +26,12 @@ struct BedResult {
   breakage::ClassRateStats k;
   BedAnalysis analysis;
   std::vector<breakage::Estimate> F;  // per class; NaN where the bed holds none of the class
+  // Per class, the fewest particles any replicate's packing held: a class given a mass fraction too small
+  // for one particle has no F (NaN), and a handful of particles gives an F of little meaning.
+  std::vector<int> fewest_particles;
   breakage::StopReason stop = breakage::StopReason::NotYet;
   std::size_t replicates() const { return k.replicates(); }
-  BedResult(std::size_t classes) : k(classes), analysis(classes) {}
+  BedResult(std::size_t classes) : k(classes), analysis(classes), fewest_particles(classes, -1) {}
 };
 
 // Records come back in the scene's class numbering (dem_scene.hpp) and are mapped to the study's.

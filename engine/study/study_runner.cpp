@@ -159,7 +159,7 @@ ProcessResult study_result(const StudyOutcome& o) {
     }
     nlohmann::json k = stats_json(r.k.per_class());
     for (std::size_t i = 0; i < nc; ++i)
-      if (!(bed.mass_fractions[i] > 0.0)) k[i] = nullptr;
+      if (!(bed.mass_fractions[i] > 0.0) || r.fewest_particles[i] == 0) k[i] = nullptr;  // no particle: no rate
     const auto h = r.analysis.force_histogram_per_impact();
     hist.insert(hist.end(), h.begin(), h.end());
     nlohmann::json entry = {
@@ -167,6 +167,7 @@ ProcessResult study_result(const StudyOutcome& o) {
         {"family", to_string(bed.family)},
         {"mass_fractions", bed.mass_fractions},
         {"replicates", r.replicates()},
+        {"fewest_particles", r.fewest_particles},
         {"stop", breakage::to_string(r.stop)},
         {"k", k},
         {"F", F},

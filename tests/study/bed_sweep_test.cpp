@@ -1,5 +1,6 @@
 #include "study/bed_sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -58,6 +59,24 @@ TEST(BedSweep, MonoBedsHaveFOneAndEveryBedMeetsTheTargetOrTheCap) {
   ASSERT_EQ(s.spec.beds[4].fines_fraction, 0.5);
   EXPECT_LT(half.F[0].mean + 3 * half.F[0].se, 1.0);
   EXPECT_GT(half.F[2].mean - 3 * half.F[2].se, 1.0);
+}
+
+TEST(BedSweep, AClassWithoutAParticleHasNoFNotAZeroF) {
+  // A PSD taken from a PBM result can give a class a mass fraction too small for one particle.
+  auto j = testing::small_study();
+  j["beds"]["ternary"] = {{{"name", "trace"}, {"mass_fractions", {1e-4, 0.4999, 0.5}}}};
+  const StudySpec spec = parse_study_spec(j);
+  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, 1);
+  const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
+  const auto results = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, exec, JobContext());
+  const auto trace = std::find_if(spec.beds.begin(), spec.beds.end(), [](const BedSpec& b) { return b.name == "trace"; });
+  ASSERT_NE(trace, spec.beds.end());
+  const BedResult& r = results[std::size_t(trace - spec.beds.begin())];
+  EXPECT_EQ(r.fewest_particles[0], 0);
+  EXPECT_TRUE(std::isnan(r.F[0].mean));
+  EXPECT_GT(r.fewest_particles[1], 0);
+  EXPECT_TRUE(std::isfinite(r.F[1].mean));
+  EXPECT_TRUE(std::isfinite(r.F[2].mean));
 }
 
 TEST(BedSweep, TighterTargetNeedsMoreReplicates) {

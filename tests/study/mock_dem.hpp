@@ -23,7 +23,8 @@ inline dem::ImpactRecord mock_impact(const nlohmann::json& scene) {
     const double f = classes[c].at("mass_fraction").get<double>();
     if (c > 0) fines += f;
     r.class_diameter.push_back(d);
-    const int n = std::max(1, static_cast<int>(std::lround(40.0 * f * std::pow(2e-3 / d, 2.0))));
+    // A mass fraction too small for one particle gets none, as in a real bed.
+    const int n = static_cast<int>(std::lround(40.0 * f * std::pow(2e-3 / d, 2.0)));
     for (int k = 0; k < n; ++k) {
       r.particle_diameter.push_back(d);
       r.particle_mass.push_back(rho * M_PI * d * d * d / 6.0);
