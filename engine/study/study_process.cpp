@@ -66,6 +66,17 @@ std::string text_report(const ProcessResult& result) {
     for (const auto& f : b["F"]) o << "  " << pm(f) << " ";
     o << "\n";
   }
+  // An F from a handful of particles (a PSD's trace classes) is mostly chance; say so next to the table.
+  constexpr int kFewParticles = 10;
+  std::string few;
+  for (const auto& b : j.at("beds"))
+    for (std::size_t i = 0; i < b["fewest_particles"].size(); ++i) {
+      const int n = b["fewest_particles"][i].get<int>();
+      if (n > 0 && n < kFewParticles && b["mass_fractions"][i].get<double>() > 0.0)
+        few += "  " + b["name"].get<std::string>() + " class " + std::to_string(i) + ": " + std::to_string(n) + "\n";
+    }
+  if (!few.empty())
+    o << "F from fewer than " << kFewParticles << " particles in some packing (read with care), fewest per packing:\n" << few;
   o << "\nfit of F to the binary beds (power law F_i = (Σ_q (x_q/x_i)^ω m_q)^κ, saturating F_i = 1/(1 + κ Σ_{q>i} "
        "(x_q/x_i)^ω m_q), split power law: ω_a for q < i, ω_d for q > i): ";
   if (j["fit"].contains("forms")) {

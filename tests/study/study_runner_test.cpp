@@ -53,6 +53,16 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
   }
   const std::string report = text_report(res);
   EXPECT_NE(report.find("κ = "), std::string::npos) << report;
+  // Classes with a handful of particles are pointed out under the table, and only those.
+  ProcessResult trace = res;
+  for (auto& b : trace.summary["beds"])
+    for (auto& n : b["fewest_particles"]) n = n.get<int>() > 0 ? 100 : 0;
+  EXPECT_EQ(text_report(trace).find("fewer than 10 particles"), std::string::npos) << text_report(trace);
+  trace.summary["beds"].back()["fewest_particles"][0] = 3;
+  EXPECT_NE(text_report(trace).find("fewer than 10 particles in some packing (read with care), fewest per packing:\n"
+                                    "  from-pbm class 0: 3\n\n"),
+            std::string::npos)
+      << text_report(trace);
   EXPECT_NE(report.find("binary-0-2-fines-0.5"), std::string::npos);
   EXPECT_NE(report.find("x50 LTINV"), std::string::npos);
 }
