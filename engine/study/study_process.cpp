@@ -72,7 +72,7 @@ std::string text_report(const ProcessResult& result) {
   for (const auto& b : j.at("beds"))
     for (std::size_t i = 0; i < b["fewest_particles"].size(); ++i) {
       const int n = b["fewest_particles"][i].get<int>();
-      if (n > 0 && n < kFewParticles && b["mass_fractions"][i].get<double>() > 0.0)
+      if (n > 0 && n < kFewParticles)  // 0: the class is absent and has no F at all
         few += "  " + b["name"].get<std::string>() + " class " + std::to_string(i) + ": " + std::to_string(n) + "\n";
     }
   if (!few.empty())
