@@ -10,6 +10,7 @@
 #include "server/checksum.hpp"
 #include "server/clock.hpp"
 #include "server/job_runner.hpp"
+#include "server/json_text.hpp"
 #include "server/problem.hpp"
 #include "server/sqlite_db.hpp"
 
@@ -23,7 +24,7 @@ constexpr int kMaxPageSize = 1000;
 HttpApi::Reply json_reply(int status, const nlohmann::json& body) {
   HttpApi::Reply r;
   r.status = status;
-  r.body = body.dump();
+  r.body = to_json_text(body);
   return r;
 }
 
@@ -127,10 +128,18 @@ HttpError to_http_error(std::exception_ptr ep) {
   }
 }
 
-void write_problem(httplib::Response& res, const HttpError& e, const std::string& instance) {
-  res.status = e.status();
-  for (const auto& [k, v] : e.headers()) res.set_header(k, v);
-  res.set_content(e.body(instance).dump(), "application/problem+json");
+// Never throws: it is the last thing a handler does, and an exception escaping it would reach httplib.
+void write_problem(httplib::Response& res, const HttpError& e, const std::string& instance) noexcept {
+  try {
+    res.status = e.status();
+    for (const auto& [k, v] : e.headers()) res.set_header(k, v);
+    res.set_content(to_json_text(e.body(instance)), "application/problem+json");
+  } catch (...) {
+    res.status = 500;
+    res.set_content(R"({"type":"urn:millkin:problem:internal-error","title":"Internal server error","status":500,)"
+                    R"("detail":"the server failed to describe its error"})",
+                    "application/problem+json");
+  }
 }
 
 std::optional<std::string> query(const httplib::Request& req, const char* name) {
@@ -360,7 +369,9 @@ HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
   const ProcessInfo& process = process_or_404(req.matches[1]);
   if (req.has_header("Content-Type")) {
     const std::string type = req.get_header_value("Content-Type");
-    if (type.rfind("application/json", 0) != 0)
+    // The media type exactly, parameters allowed ("application/json; charset=utf-8"), nothing else.
+    const std::string media = type.substr(0, type.find(';'));
+    if (media.substr(0, media.find_last_not_of(' ') + 1) != "application/json")
       throw HttpError(415, problem::kUnsupportedMediaType, "Unsupported media type",
                       "the body must be application/json, got '" + type + "'");
   }

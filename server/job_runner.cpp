@@ -5,6 +5,7 @@
 
 #include "common/validation.hpp"
 #include "server/checksum.hpp"
+#include "server/json_text.hpp"
 #include "server/result_file.hpp"
 
 namespace millkin::server {
@@ -74,7 +75,7 @@ void JobRunner::run(const std::string& job_id, RunControl& control) {
     write_result_file(data_dir_ / relative, result,
                       {job_id, job->process, job->engine_version, job->input_hash, job->spec});
     const std::string checksum = file_checksum(data_dir_ / relative);
-    if (store_.finish_successful(job_id, result.summary.dump(), describe_arrays(result).dump(), relative, checksum))
+    if (store_.finish_successful(job_id, to_json_text(result.summary), to_json_text(describe_arrays(result)), relative, checksum))
       end = "successful";
     else {  // cancelled after the engine's last safe point: the user asked for no result
       store_.finish_cancelled(job_id);

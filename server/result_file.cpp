@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "server/json_text.hpp"
+
 namespace millkin::server {
 
 namespace {
@@ -94,7 +96,7 @@ void write_result_file(const std::filesystem::path& path, const ProcessResult& r
     write_string_attribute(file, "engine_version", p.engine_version);
     write_string_attribute(file, "input_hash", p.input_hash);
     write_string_dataset(file, "/spec_json", p.spec);
-    write_string_dataset(file, "/summary_json", result.summary.dump());
+    write_string_dataset(file, "/summary_json", to_json_text(result.summary));
     for (const auto& a : result.arrays) write_array(file, link_props, a);
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "H5Fflush");
   } catch (...) {

@@ -2,7 +2,10 @@
 // Test helpers: temporary data directories, the real server started in-process on an ephemeral
 // loopback port (stopped by scope), the real binary started as a child process (for SIGKILL), and
 // polling of job status with a deadline.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -128,6 +131,33 @@ class ChildServer {
   pid_t pid_ = -1;
   int port_ = 0;
 };
+
+// Sends `request` byte for byte (no client library to escape or refuse it) and returns the whole
+// response text, or "" if the connection closed without one (what a crashed server gives).
+inline std::string raw_http(int port, const std::string& request) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) throw std::runtime_error("socket failed");
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval tv{10, 0};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return "";
+  }
+  for (std::size_t sent = 0; sent < request.size();) {
+    const auto n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  std::string response;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) response.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  return response;
+}
 
 inline nlohmann::json body_of(const httplib::Result& r) {
   if (!r) throw std::runtime_error("no HTTP response: " + httplib::to_string(r.error()));
