@@ -1,5 +1,8 @@
 #include "breakage/collision_energy.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace millkin::breakage {
 
 bool parse_energy_definition(std::string_view name, EnergyDefinition& out) {
@@ -13,14 +16,55 @@ std::string_view to_string(EnergyDefinition def) {
   return def == EnergyDefinition::NormalKinetic ? "normal_kinetic" : "elastic_work";
 }
 
-double specific_energy(const dem::ContactEvent& event, double particle_mass, EnergyDefinition def) {
+bool parse_energy_partition(std::string_view name, EnergyPartition& out) {
+  if (name == "compliance") out = EnergyPartition::Compliance;
+  else if (name == "equal") out = EnergyPartition::Equal;
+  else if (name == "whole_pair") out = EnergyPartition::WholePair;
+  else return false;
+  return true;
+}
+
+std::string_view to_string(EnergyPartition partition) {
+  switch (partition) {
+    case EnergyPartition::Compliance: return "compliance";
+    case EnergyPartition::Equal: return "equal";
+    case EnergyPartition::WholePair: return "whole_pair";
+  }
+  return "";
+}
+
+double collision_energy(const dem::ContactEvent& event, EnergyDefinition def) {
   switch (def) {
-    case EnergyDefinition::NormalKinetic:
-      return 0.5 * event.m_eff * event.v_n * event.v_n / particle_mass;  // method.md §4.1
-    case EnergyDefinition::ElasticWork:
-      return event.elastic_work_max / particle_mass;
+    case EnergyDefinition::NormalKinetic: return 0.5 * event.m_eff * event.v_n * event.v_n;
+    case EnergyDefinition::ElasticWork: return event.elastic_work_max;
   }
   return 0.0;
+}
+
+namespace {
+double particle_compliance(const dem::ImpactRecord& r, std::int32_t p) {
+  const auto cls = static_cast<std::size_t>(r.particle_class.at(static_cast<std::size_t>(p)));
+  if (cls >= r.class_compliance.size())
+    throw std::invalid_argument("impact record: no compliance for class " + std::to_string(cls) +
+                                " (the record predates the energy partition; rerun the impact)");
+  return r.class_compliance[cls];
+}
+}  // namespace
+
+EventCompliances event_compliances(const dem::ImpactRecord& r, const dem::ContactEvent& e) {
+  using dem::ContactKind;
+  switch (e.kind) {
+    case ContactKind::BallParticle: return {particle_compliance(r, e.a), r.ball_compliance};
+    case ContactKind::ParticleParticle: return {particle_compliance(r, e.a), particle_compliance(r, e.b)};
+    case ContactKind::ParticlePlate: return {particle_compliance(r, e.a), r.plate_compliance};
+    case ContactKind::ParticleWall: return {particle_compliance(r, e.a), r.wall_compliance};
+    case ContactKind::BallPlate: return {r.ball_compliance, r.plate_compliance};
+  }
+  return {};
+}
+
+double specific_energy(const dem::ContactEvent& event, double particle_mass, double share, EnergyDefinition def) {
+  return share * collision_energy(event, def) / particle_mass;
 }
 
 }  // namespace millkin::breakage

@@ -48,11 +48,11 @@ ImpactBreakage impact_breakage(const dem::ImpactRecord& record, const BreakageMo
 
   // Σ_c (W_{c,p} − W_min(x_p))⁺ per particle; both forms start from it.
   std::vector<double> particle_excess(n_particles, 0.0);
-  auto stress = [&](const dem::ContactEvent& e, std::int32_t p) {
+  auto stress = [&](const dem::ContactEvent& e, std::int32_t p, double share) {
     if (!is_particle(record, p)) return;
     const double m_p = record.particle_mass[p];
     const double x_p = record.particle_diameter[p];
-    const double w = specific_energy(e, m_p, model.energy);
+    const double w = specific_energy(e, m_p, share, model.energy.definition);
     const double excess = excess_energy(model.material, x_p, w);
     const auto cls = record.particle_class[p];
     particle_excess[p] += excess;
@@ -62,8 +62,9 @@ ImpactBreakage impact_breakage(const dem::ImpactRecord& record, const BreakageMo
   };
   for (const auto& e : record.events) {
     if (!model.contacts.counts(e.kind)) continue;
-    stress(e, e.a);
-    if (e.kind == dem::ContactKind::ParticleParticle) stress(e, e.b);
+    const EventCompliances c = event_compliances(record, e);
+    stress(e, e.a, energy_share(model.energy.partition, c.a, c.b));
+    if (e.kind == dem::ContactKind::ParticleParticle) stress(e, e.b, energy_share(model.energy.partition, c.b, c.a));
   }
 
   if (model.form == RateForm::Rate) {

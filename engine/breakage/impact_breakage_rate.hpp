@@ -21,7 +21,7 @@ std::string_view to_string(RateForm form);
 
 struct BreakageModel {
   BreakageMaterial material;
-  EnergyDefinition energy = EnergyDefinition::NormalKinetic;
+  EnergyAccounting energy;  // normal kinetic energy, shared by compliance (method.md §4.1)
   ContactSelection contacts = ContactSelection::all();
   RateForm form = RateForm::Rate;
 };
@@ -35,7 +35,8 @@ struct ImpactBreakage {
   std::vector<double> excess_energy;  // J/kg, Σ_{c,p∈i} (W_{c,p} − W_min(x_p))⁺
 };
 
-// Both particles of a particle–particle contact are stressed, each with its own mass m_p and size x_p.
+// Both particles of a particle–particle contact are stressed, each with its share of the collision's
+// energy (model.energy.partition), its own mass m_p and size x_p.
 // x_i is the record's nominal class diameter; x_p the particle's own diameter.
 ImpactBreakage impact_breakage(const dem::ImpactRecord& record, const BreakageModel& model);
 

@@ -1,5 +1,6 @@
 #include "breakage/mechanistic_effectiveness.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -19,15 +20,25 @@ std::vector<Estimate> mechanistic_effectiveness(const std::vector<RunningStats>&
   return f;
 }
 
-void ClassRateStats::add(const std::vector<double>& k) {
-  if (k.size() != stats_.size()) throw std::invalid_argument("ClassRateStats::add: wrong number of classes");
-  for (std::size_t i = 0; i < k.size(); ++i) stats_[i].add(k[i]);
+void ClassRateStats::add(std::size_t packing, const std::vector<double>& k) {
+  if (k.size() != classes_) throw std::invalid_argument("ClassRateStats::add: wrong number of classes");
+  auto it = std::find_if(packings_.begin(), packings_.end(), [&](const Packing& p) { return p.label == packing; });
+  if (it == packings_.end()) it = packings_.insert(packings_.end(), Packing{packing, 0, std::vector<double>(classes_, 0.0)});
+  ++it->impacts;
+  for (std::size_t i = 0; i < classes_; ++i) it->sum[i] += k[i];
+  ++impacts_;
+}
+
+std::vector<RunningStats> ClassRateStats::per_class() const {
+  std::vector<RunningStats> stats(classes_);
+  for (const auto& p : packings_)
+    for (std::size_t i = 0; i < classes_; ++i) stats[i].add(p.sum[i] / static_cast<double>(p.impacts));
+  return stats;
 }
 
 std::vector<Estimate> ClassRateStats::estimates() const {
   std::vector<Estimate> e;
-  e.reserve(stats_.size());
-  for (const auto& s : stats_) e.push_back(s.estimate());
+  for (const auto& s : per_class()) e.push_back(s.estimate());
   return e;
 }
 

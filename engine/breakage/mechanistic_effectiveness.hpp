@@ -2,6 +2,8 @@
 // Mechanistic effectiveness factor (method.md §4.2): F_i(bed) = k_i(bed) / k_i(mono bed of class i),
 // the mono bed having the same ball, impact speed and bed mass (or height). Replicate means and their
 // standard errors are propagated through the ratio (the bed and the reference are independent runs).
+// The SE of ln F, how F enters the kinetics, is se_F / F to first order (the same delta method).
+#include <cstddef>
 #include <vector>
 
 #include "breakage/replicate_statistics.hpp"
@@ -14,17 +16,30 @@ std::vector<Estimate> mechanistic_effectiveness(const std::vector<RunningStats>&
                                                 const std::vector<Estimate>& mono_k,
                                                 const std::vector<bool>& present);
 
-// Per-class replicate statistics of k, fed one impact (a vector of k_i) at a time.
+// Per-class statistics of k over a bed's impacts, grouped by the packing each impact hit. Impacts on one
+// packing share its particle arrangement and are not independent replicates: the packing is the unit,
+// so the mean and its standard error come from the per-packing means (a cluster estimate). With one
+// impact per packing this is the plain mean and s/√n.
 class ClassRateStats {
  public:
-  explicit ClassRateStats(std::size_t classes) : stats_(classes) {}
-  void add(const std::vector<double>& k);
-  const std::vector<RunningStats>& per_class() const { return stats_; }
+  explicit ClassRateStats(std::size_t classes) : classes_(classes) {}
+  // One impact on packing `packing` (any label; impacts of a packing need not arrive together).
+  void add(std::size_t packing, const std::vector<double>& k);
+  // Over the packing means, per class.
+  std::vector<RunningStats> per_class() const;
   std::vector<Estimate> estimates() const;
-  std::size_t replicates() const { return stats_.empty() ? 0 : stats_.front().count(); }
+  std::size_t impacts() const { return impacts_; }
+  std::size_t packings() const { return packings_.size(); }
 
  private:
-  std::vector<RunningStats> stats_;
+  struct Packing {
+    std::size_t label;
+    std::size_t impacts = 0;
+    std::vector<double> sum;
+  };
+  std::size_t classes_;
+  std::size_t impacts_ = 0;
+  std::vector<Packing> packings_;  // in order of first impact, so the result does not depend on labels
 };
 
 }  // namespace millkin::breakage

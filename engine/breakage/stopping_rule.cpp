@@ -13,8 +13,8 @@ std::string_view to_string(StopReason r) {
   return "";
 }
 
-StopReason StoppingRule::check(const Estimate& f, std::size_t replicates) const {
-  if (replicates >= min_replicates && std::isfinite(f.se)) {
+StopReason StoppingRule::check(const Estimate& f, std::size_t replicates, std::size_t packings) const {
+  if (replicates >= min_replicates && packings >= kMinPackings && std::isfinite(f.se)) {
     if (target_se_absolute > 0.0 && f.se <= target_se_absolute) return StopReason::TargetReached;
     if (target_se_relative > 0.0 && f.se <= target_se_relative * std::fabs(f.mean)) return StopReason::TargetReached;
   }

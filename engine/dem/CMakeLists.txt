@@ -13,4 +13,5 @@ add_library(millkin_dem STATIC
   impact.cpp
   impact_record_json.cpp
   dem_process.cpp)
-target_link_libraries(millkin_dem PUBLIC millkin_common OpenMP::OpenMP_CXX hdf5::hdf5)
+# breakage: the energy accounting of the result (its headers only use dem/contact_event.hpp, no dem code).
+target_link_libraries(millkin_dem PUBLIC millkin_common millkin_breakage OpenMP::OpenMP_CXX hdf5::hdf5)

@@ -52,6 +52,10 @@ struct ImpactRecord {
   std::vector<double> particle_mass;      // kg, by particle index
   std::vector<std::int32_t> particle_class;
   std::vector<double> class_diameter;     // m, nominal diameter of each class
+  // Compliance (1 − ν²)/E of each body, 1/Pa, from the materials' moduli: how a collision's energy is
+  // shared between its two bodies (method.md §4.1). Uniform softening of E leaves the shares unchanged.
+  std::vector<double> class_compliance;   // per class
+  double ball_compliance = 0.0, plate_compliance = 0.0, wall_compliance = 0.0;
   double ball_mass = 0.0;                 // kg
   double ball_impact_speed = 0.0;         // m/s at first touch of the bed
   double simulated_time = 0.0;            // s

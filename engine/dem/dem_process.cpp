@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "breakage/energy_accounting_spec.hpp"
+#include "breakage/energy_balance.hpp"
 #include "common/validation.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
@@ -84,7 +86,11 @@ ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
   s["max_particle_ke"] = r.max_particle_ke;
   s["memory_bytes"] = r.memory_bytes;
   s["neighbor_rebuilds"] = r.neighbor_rebuilds;
-  if (scene.record.events) s["events"] = r.record.events.size();
+  if (scene.record.events) {
+    s["events"] = r.record.events.size();
+    s["energy_balance"] = breakage::to_json(breakage::energy_balance(r.record, scene.energy));
+    s["energy_balance"]["accounting"] = breakage::to_json(scene.energy);
+  }
   if (r.aggregates) s["aggregates"] = to_json(*r.aggregates);
   if (scene.record.impact_record) s["impact_record"] = impact_record_to_json(r.record);
 
@@ -123,6 +129,14 @@ std::string text_report(const ProcessResult& result) {
     o << "collisions:";
     for (const auto& [k, v] : s["aggregates"]["collisions"].items()) o << " " << k << " " << v;
     o << "\nenergy dissipated " << s["aggregates"].value("energy_dissipated_J", 0.0) << " J\n";
+  }
+  if (s.contains("energy_balance")) {
+    const auto& e = s["energy_balance"];
+    const auto& a = e["attributed_energy_J"];
+    o << "energy balance (" << e["accounting"].value("definition", "") << " shared by " << e["accounting"].value("partition", "")
+      << "): collisions " << e.value("collision_energy_J", 0.0) << " J; particles " << a.value("particles", 0.0)
+      << ", ball " << a.value("ball", 0.0) << ", plate " << a.value("plate", 0.0) << ", walls " << a.value("walls", 0.0)
+      << " J (attributed / collisions " << e.value("attributed_over_collision", 0.0) << ")\n";
   }
   return o.str();
 }

@@ -1,5 +1,7 @@
 #include "dem/events.hpp"
 
+#include "dem/contact/effective_properties.hpp"
+
 namespace millkin::dem {
 
 ImpactRecord make_impact_record(const Simulation& sim, const Scene& scene, double ball_impact_speed) {
@@ -10,7 +12,17 @@ ImpactRecord make_impact_record(const Simulation& sim, const Scene& scene, doubl
   for (std::size_t i = 0; i < p.size(); ++i) r.particle_diameter[i] = 2.0 * p.radius[i];
   r.particle_mass = p.mass;
   r.particle_class = p.klass;
-  for (const auto& c : scene.classes) r.class_diameter.push_back(c.diameter);
+  auto compliance = [&](int material) {
+    const MaterialProps& m = scene.materials.at(static_cast<std::size_t>(material)).props;
+    return normal_compliance(m.E, m.nu);
+  };
+  for (const auto& c : scene.classes) {
+    r.class_diameter.push_back(c.diameter);
+    r.class_compliance.push_back(compliance(c.material));
+  }
+  r.ball_compliance = compliance(scene.ball.material);
+  r.plate_compliance = compliance(scene.bed.plate_material);
+  r.wall_compliance = compliance(scene.bed.wall_material);
   r.ball_mass = sim.ball().present ? sim.ball().mass : 0.0;
   r.ball_impact_speed = ball_impact_speed;
   r.simulated_time = sim.time();

@@ -51,6 +51,10 @@ nlohmann::json impact_record_to_json(const ImpactRecord& r) {
           {"particle_mass", r.particle_mass},
           {"particle_class", r.particle_class},
           {"class_diameter", r.class_diameter},
+          {"class_compliance", r.class_compliance},
+          {"ball_compliance", r.ball_compliance},
+          {"plate_compliance", r.plate_compliance},
+          {"wall_compliance", r.wall_compliance},
           {"ball_mass", r.ball_mass},
           {"ball_impact_speed", r.ball_impact_speed},
           {"simulated_time", r.simulated_time}};
@@ -64,6 +68,12 @@ ImpactRecord impact_record_from_json(const nlohmann::json& j) {
   r.particle_diameter = column<double>(j, "particle_diameter", np, true);
   r.particle_mass = column<double>(j, "particle_mass", np, true);
   r.class_diameter = column<double>(j, "class_diameter", 0, false);
+  // Optional: a study sets the compliances of its own real materials on every record it collects.
+  if (j.contains("class_compliance") && !j.at("class_compliance").empty())
+    r.class_compliance = column<double>(j, "class_compliance", r.class_diameter.size(), true);
+  r.ball_compliance = j.value("ball_compliance", 0.0);
+  r.plate_compliance = j.value("plate_compliance", 0.0);
+  r.wall_compliance = j.value("wall_compliance", 0.0);
   r.ball_mass = j.value("ball_mass", 0.0);
   r.ball_impact_speed = j.value("ball_impact_speed", 0.0);
   r.simulated_time = j.value("simulated_time", 0.0);

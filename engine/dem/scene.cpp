@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "breakage/energy_accounting_spec.hpp"
 #include "common/validation.hpp"
 
 namespace millkin::dem {
@@ -366,6 +367,7 @@ Scene parse_scene(const json& spec) {
     s.skin_fraction = r.number("skin", 0.1, 0.0, 2.0, true);
     r.finish();
   }
+  s.energy = breakage::parse_energy_accounting(root.get("energy"), "/energy", errors);
   root.has("$schema");
   root.has("description");
   root.finish();

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "breakage/collision_energy.hpp"
 #include "dem/contact/contact_table.hpp"
 
 namespace millkin::dem {
@@ -101,6 +102,8 @@ struct Scene {
   EndSpec end;
   RecordSpec record;
   double skin_fraction = 0.1;     // Verlet skin as a fraction of the smallest particle diameter
+  // How the result's energy_balance shares each collision's energy (method.md §4.1); simulates nothing.
+  breakage::EnergyAccounting energy;
 
   const PairProps& pair(int a, int b) const {
     return pairs[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];

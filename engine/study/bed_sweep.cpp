@@ -40,10 +40,16 @@ StopReason combine(StopReason a, StopReason b) {
 }
 
 // Runs rounds over the listed beds until judge() says each is finished.
-void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& results, const std::vector<BedSpec>& beds,
-                const breakage::BreakageModel& model, const StoppingRule& rule, const SceneBuilder& scene,
-                ImpactExecutor& executor, const std::vector<double>& class_diameters,
+void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& results, const StudySpec& spec,
+                const StoppingRule& rule, const SceneBuilder& scene, ImpactExecutor& executor,
                 const std::function<StopReason(std::size_t bed)>& judge, const JobContext& ctx) {
+  const std::vector<BedSpec>& beds = spec.beds;
+  const std::size_t per_packing = spec.dem.fidelity.impacts_per_packing;
+  // Whole packings, at least kMinPackings of them, never beyond the maximum.
+  const auto whole_packings = [&](std::size_t impacts) {
+    return std::min(rule.max_replicates, (impacts + per_packing - 1) / per_packing * per_packing);
+  };
+  const std::size_t first = whole_packings(std::max(rule.min_replicates, StoppingRule::kMinPackings * per_packing));
   std::vector<std::size_t> open = which;
   const double budget = double(which.size() * rule.max_replicates);
   double done = 0.0;
@@ -51,24 +57,26 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
     ctx.throw_if_cancelled();
     // First round: the minimum; later: spread the executor's width over the open beds.
     std::vector<ImpactTask> tasks;
-    std::vector<std::size_t> task_bed;
+    std::vector<std::size_t> task_bed, task_replicate;
     const std::size_t later = std::max<std::size_t>(1, executor.parallelism() / open.size());
     for (std::size_t b : open) {
       const std::size_t have = results[b].replicates();
-      const std::size_t want = std::min(rule.max_replicates, have == 0 ? rule.min_replicates : have + later);
+      const std::size_t want = have == 0 ? first : whole_packings(have + later);
       for (std::size_t r = have; r < want; ++r) {
         tasks.push_back({beds[b].name + "/rep-" + std::to_string(r), scene(b, r)});
         task_bed.push_back(b);
+        task_replicate.push_back(r);
       }
     }
     auto records = executor.run(tasks, ctx.sub(done / budget, (done + tasks.size()) / budget));
     done += double(tasks.size());
     for (std::size_t t = 0; t < records.size(); ++t) {
-      to_study_classes(records[t], present_classes(beds[task_bed[t]]), class_diameters);
-      const auto k = breakage::impact_breakage(records[t], model);
+      to_study_classes(records[t], present_classes(beds[task_bed[t]]), spec);
+      const auto k = breakage::impact_breakage(records[t], spec.breakage);
       BedResult& result = results[task_bed[t]];
-      result.k.add(k.k);
+      result.k.add(task_replicate[t] / per_packing, k.k);
       result.analysis.add(records[t], k);
+      result.energy_balance.add(breakage::energy_balance(records[t], spec.breakage.energy));
       for (std::size_t i = 0; i < k.particles.size(); ++i)
         if (result.fewest_particles[i] < 0 || k.particles[i] < result.fewest_particles[i])
           result.fewest_particles[i] = k.particles[i];
@@ -84,10 +92,11 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
 
 }  // namespace
 
-std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std::vector<double>& class_diameters,
-                                     const breakage::BreakageModel& model, const StoppingRule& rule,
-                                     const SceneBuilder& scene, ImpactExecutor& executor, const JobContext& ctx) {
-  const std::size_t classes = class_diameters.size();
+std::vector<BedResult> run_bed_sweep(const StudySpec& spec, const SceneBuilder& scene, ImpactExecutor& executor,
+                                     const JobContext& ctx) {
+  const std::vector<BedSpec>& beds = spec.beds;
+  const StoppingRule& rule = spec.replicates;
+  const std::size_t classes = spec.class_diameters.size();
   std::vector<BedResult> results(beds.size(), BedResult(classes));
   const auto mono = mono_bed_of_class(beds, classes);
   std::vector<std::size_t> monos, mixtures;
@@ -102,10 +111,11 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std
   auto class_of_mono = [&](std::size_t b) {
     return std::size_t(std::find(mono.begin(), mono.end(), int(b)) - mono.begin());
   };
-  run_rounds(monos, results, beds, model, reference_rule, scene, executor, class_diameters,
+  run_rounds(monos, results, spec, reference_rule, scene, executor,
              [&](std::size_t b) {
                const std::size_t i = class_of_mono(b);
-               return reference_rule.check(results[b].k.per_class()[i].estimate(), results[b].replicates());
+               return reference_rule.check(results[b].k.per_class()[i].estimate(), results[b].replicates(),
+                                           results[b].packings());
              },
              ctx.sub(0.0, mono_share));
 
@@ -126,10 +136,10 @@ std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std
       // A class the bed holds too little of to get a particle, or whose reference never breaks, has no F
       // to converge: it is reported as NaN and does not hold the bed back.
       if (beds[b].mass_fractions[i] > 0.0 && !std::isnan(results[b].F[i].mean))
-        s = combine(s, rule.check(results[b].F[i], results[b].replicates()));
+        s = combine(s, rule.check(results[b].F[i], results[b].replicates(), results[b].packings()));
     return s;
   };
-  run_rounds(mixtures, results, beds, model, rule, scene, executor, class_diameters, judge_mixture, ctx.sub(mono_share, 1.0));
+  run_rounds(mixtures, results, spec, rule, scene, executor, judge_mixture, ctx.sub(mono_share, 1.0));
   return results;
 }
 

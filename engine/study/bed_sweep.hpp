@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "breakage/energy_balance.hpp"
 #include "breakage/impact_breakage_rate.hpp"
 #include "breakage/mechanistic_effectiveness.hpp"
 #include "breakage/stopping_rule.hpp"
@@ -23,21 +24,24 @@ namespace millkin::study {
 using SceneBuilder = std::function<nlohmann::json(std::size_t bed, std::size_t replicate)>;
 
 struct BedResult {
-  breakage::ClassRateStats k;
+  breakage::ClassRateStats k;  // grouped by packing: its SE treats the packing as the unit
   BedAnalysis analysis;
+  breakage::EnergyBalanceMean energy_balance;  // where the collision energy went, mean over impacts
   std::vector<breakage::Estimate> F;  // per class; NaN where the bed holds none of the class
   // Per class, the fewest particles any replicate's packing held: a class given a mass fraction too small
   // for one particle has no F (NaN), and a handful of particles gives an F of little meaning.
   std::vector<int> fewest_particles;
   breakage::StopReason stop = breakage::StopReason::NotYet;
-  std::size_t replicates() const { return k.replicates(); }
+  std::size_t replicates() const { return k.impacts(); }
+  std::size_t packings() const { return k.packings(); }
   BedResult(std::size_t classes) : k(classes), analysis(classes), fewest_particles(classes, -1) {}
 };
 
-// Records come back in the scene's class numbering (dem_scene.hpp) and are mapped to the study's.
-std::vector<BedResult> run_bed_sweep(const std::vector<BedSpec>& beds, const std::vector<double>& class_diameters,
-                                     const breakage::BreakageModel& model, const breakage::StoppingRule& rule,
-                                     const SceneBuilder& scene, ImpactExecutor& executor, const JobContext& ctx);
+// The beds, classes, breakage model, replicate rule and packing size come from the spec. Records come back
+// in the scene's class numbering (dem_scene.hpp) and are mapped to the study's. Replicate r of a bed hits
+// packing r / impacts_per_packing; rounds ask for whole packings and never stop before kMinPackings.
+std::vector<BedResult> run_bed_sweep(const StudySpec& spec, const SceneBuilder& scene, ImpactExecutor& executor,
+                                     const JobContext& ctx);
 
 // Index of the mono bed of each class among beds (-1 where there is none).
 std::vector<int> mono_bed_of_class(const std::vector<BedSpec>& beds, std::size_t classes);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dem/contact/effective_properties.hpp"
+
 namespace millkin::study {
 
 std::vector<int> present_classes(const BedSpec& bed) {
@@ -61,7 +63,7 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
   return scene;
 }
 
-void to_study_classes(dem::ImpactRecord& r, const std::vector<int>& present, const std::vector<double>& class_diameters) {
+void to_study_classes(dem::ImpactRecord& r, const std::vector<int>& present, const StudySpec& spec) {
   auto map = [&](std::int32_t& c) {
     if (c == dem::kNotAParticle) return;
     if (c < 0 || static_cast<std::size_t>(c) >= present.size())
@@ -71,7 +73,11 @@ void to_study_classes(dem::ImpactRecord& r, const std::vector<int>& present, con
   };
   for (auto& c : r.particle_class) map(c);
   for (auto& e : r.events) map(e.class_a), map(e.class_b);
-  r.class_diameter = class_diameters;
+  r.class_diameter = spec.class_diameters;
+  const auto compliance = [](const MaterialProperties& m) { return dem::normal_compliance(m.youngs_modulus, m.poisson_ratio); };
+  r.class_compliance.assign(spec.class_diameters.size(), compliance(spec.dem.particle));
+  r.ball_compliance = compliance(spec.dem.ball);
+  r.plate_compliance = r.wall_compliance = compliance(spec.dem.plate);  // the study's box has no walls
 }
 
 }  // namespace millkin::study

@@ -24,7 +24,8 @@ std::uint64_t derived_seed(std::uint64_t base, std::size_t bed, std::size_t inde
 nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::size_t bed_index, std::size_t replicate);
 
 // Rewrites the classes of a record made from dem_scene_for(bed) into study class indices; class_diameter
-// becomes the study's list.
-void to_study_classes(dem::ImpactRecord& record, const std::vector<int>& present, const std::vector<double>& class_diameters);
+// becomes the study's list, and the compliances those of the study's real, unsoftened materials (the
+// energy partition must not depend on a numerical device; method.md §4.1).
+void to_study_classes(dem::ImpactRecord& record, const std::vector<int>& present, const StudySpec& spec);
 
 }  // namespace millkin::study

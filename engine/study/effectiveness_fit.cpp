@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace millkin::study {
@@ -72,6 +73,35 @@ double akaike(const pbm::FitReport& r, int free_parameters) {
   return n * std::log(std::max(chi2 / n, 1e-300)) + 2.0 * free_parameters;
 }
 
+double akaike_corrected(const pbm::FitReport& r, int p) {
+  const double n = static_cast<double>(r.residual_count);
+  if (n <= p + 1.0) return std::numeric_limits<double>::infinity();
+  return akaike(r, p) + 2.0 * p * (p + 1.0) / (n - p - 1.0);
+}
+
+LeaveOneOut leave_one_out(EffectivenessForm form, const std::vector<double>& x,
+                          const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
+  LeaveOneOut out;
+  if (data.size() < 3) return out;
+  double ss = 0.0;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    std::vector<pbm::EffectivenessObservation> rest;
+    for (std::size_t q = 0; q < data.size(); ++q)
+      if (q != k) rest.push_back(data[q]);
+    try {
+      const FittedForm model = fitted_form(form, fit_form(form, x, rest, guess));
+      const double err = model_F(model, x, data[k].composition, data[k].class_index) - data[k].F;
+      ss += err * err;
+      out.max_abs_error = std::max(out.max_abs_error, std::fabs(err));
+      ++out.points;
+    } catch (const std::invalid_argument&) {
+      // too few points left for this form: the point is not counted
+    }
+  }
+  if (out.points > 0) out.rmse = std::sqrt(ss / static_cast<double>(out.points));
+  return out;
+}
+
 PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vector<BedSpec>& beds,
                                    const std::vector<BedResult>& results, const FittedForm& model) {
   PredictionSummary s;
@@ -112,11 +142,13 @@ FitSelection fit_and_select(const std::vector<EffectivenessForm>& forms, const s
     f.report = fit_form(form, x, observations, guess);
     f.model = fitted_form(form, f.report);
     f.aic = akaike(f.report, free_parameter_count(form));
+    f.aicc = akaike_corrected(f.report, free_parameter_count(form));
+    f.loo = leave_one_out(form, x, observations, guess);
     f.prediction = predict_mixtures(x, beds, results, f.model);
     sel.fits.push_back(std::move(f));
   }
   for (std::size_t k = 1; k < sel.fits.size(); ++k)
-    if (sel.fits[k].aic < sel.fits[sel.chosen].aic) sel.chosen = k;
+    if (sel.fits[k].aicc < sel.fits[sel.chosen].aicc) sel.chosen = k;
   return sel;
 }
 

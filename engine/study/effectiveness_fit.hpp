@@ -1,7 +1,7 @@
 #pragma once
 // From the DEM F table to a phenomenological form and back (method.md §4.3 step 4): fit one of the PBM
 // engine's parametric F forms (power law, split power law or saturating, §2.2) to the binary beds, or each of them and pick
-// by AIC, then predict the ternary and polydisperse beds and compare with their DEM F.
+// by AICc, then predict the ternary and polydisperse beds and compare with their DEM F.
 #include <memory>
 #include <string>
 #include <string_view>
@@ -44,6 +44,19 @@ FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report);
 // Akaike information criterion of a least-squares fit with p free parameters, n points and unknown common
 // scale of the (weighted) residuals: n ln(chi²/n) + 2p, chi² = 2 × Ceres' final cost. Lower is better.
 double akaike(const pbm::FitReport& report, int free_parameters);
+// AICc, the small-sample correction (Hurvich & Tsai 1989): AIC + 2p(p + 1)/(n − p − 1); +∞ when n ≤ p + 1.
+// With 6 binary points and 2–3 parameters the correction (4 or 12) is as large as the differences AIC sees.
+double akaike_corrected(const pbm::FitReport& report, int free_parameters);
+
+// Leave-one-out error on the binary beds: each point refitted without it and predicted, RMSE of
+// F_model − F_dem over the held-out points (and the largest error): how the form predicts a bed it
+// has not seen, beside its error on the mixtures.
+struct LeaveOneOut {
+  double rmse = 0.0, max_abs_error = 0.0;
+  std::size_t points = 0;  // held-out points that could be refitted (a refit needs 2 points left)
+};
+LeaveOneOut leave_one_out(EffectivenessForm form, const std::vector<double>& x,
+                          const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess);
 
 struct PredictedPoint {
   std::string bed;
@@ -63,10 +76,11 @@ PredictionSummary predict_mixtures(const std::vector<double>& x, const std::vect
 struct FormFit {
   FittedForm model;
   pbm::FitReport report;
-  double aic = 0.0;
+  double aic = 0.0, aicc = 0.0;
+  LeaveOneOut loo;
   PredictionSummary prediction;
 };
-// Fits each of `forms` to the binary beds; `chosen` is the index of the lowest AIC. Throws
+// Fits each of `forms` to the binary beds; `chosen` is the index of the lowest AICc. Throws
 // std::invalid_argument as the PBM engine's fit does (e.g. fewer than 2 binary F values).
 struct FitSelection {
   std::vector<FormFit> fits;

@@ -6,8 +6,10 @@ std::optional<Fidelity> fidelity_preset(std::string_view name) {
   // Stopping rules: {relative SE target, absolute SE target, min, max replicates}; then the settling
   // softening: standard and reference settle at a tenth of their E (never softer than draft's E), draft
   // not at all (at E x 1e-5 the packing came out 1.5 % denser; docs/study.md).
-  if (name == "draft") return Fidelity{"draft", 1e-4, 1.0, 1.0, 4, {0.10, 0.0, 3, 8}, 1.0};
-  if (name == "standard") return Fidelity{"standard", 1e-3, 1.0, 1.0, 2, {0.05, 0.0, 4, 20}, 0.1};
+  // The SE is taken over packings and needs at least 4 of them (StoppingRule::kMinPackings): two impacts
+  // per packing, so the minimum is 8 impacts on 4 packings.
+  if (name == "draft") return Fidelity{"draft", 1e-4, 1.0, 1.0, 2, {0.10, 0.0, 8, 16}, 1.0};
+  if (name == "standard") return Fidelity{"standard", 1e-3, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1};
   if (name == "reference") return Fidelity{"reference", 1e-2, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
   return std::nullopt;
 }

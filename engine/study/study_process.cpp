@@ -50,21 +50,43 @@ std::string text_report(const ProcessResult& result) {
   o << "fidelity " << j["settings"]["fidelity"].get<std::string>() << ", E × "
     << num(j["settings"]["youngs_modulus_scale"]) << ", dt × " << num(j["settings"]["dt_fraction"])
     << ", reference " << j["settings"]["reference"].get<std::string>() << ", energy "
-    << j["settings"]["energy"].get<std::string>() << ", " << j["settings"]["rate_form"].get<std::string>() << " form\n\n";
-  o << "bed                              reps  stop            ";
-  for (std::size_t i = 0; i < classes.size(); ++i) {
-    char h[64];
-    std::snprintf(h, sizeof h, "  F_c%zu (%.3g mm) ", i, classes[i].get<double>() * 1e3);
-    o << h;
-  }
-  o << "\n";
-  for (const auto& b : j.at("beds")) {
-    char line[96];
-    std::snprintf(line, sizeof line, "%-32.32s %4d  %-15s ", b["name"].get<std::string>().c_str(), b["replicates"].get<int>(),
-                  b["stop"].get<std::string>().c_str());
-    o << line;
-    for (const auto& f : b["F"]) o << "  " << pm(f) << " ";
+    << j["settings"]["energy"]["definition"].get<std::string>() << " shared by "
+    << j["settings"]["energy"]["partition"].get<std::string>() << ", " << j["settings"]["rate_form"].get<std::string>()
+    << " form\n";
+  o << "standard errors from per-packing means (the packing is the unit; "
+    << j["settings"]["impacts_per_packing"].get<int>() << " impacts per packing); mono beds are their own reference "
+       "(F = 1 by construction)\n\n";
+  // F and ln F side by side: ln F is how F multiplies the rate, and on it the two effects compare fairly.
+  for (const char* key : {"F", "ln_F"}) {
+    o << "bed                              imp/pk  stop            ";
+    for (std::size_t i = 0; i < classes.size(); ++i) {
+      char h[64];
+      std::snprintf(h, sizeof h, " %4s_c%zu (%.3g mm) ", key, i, classes[i].get<double>() * 1e3);
+      o << h;
+    }
     o << "\n";
+    for (const auto& b : j.at("beds")) {
+      char line[96];
+      std::snprintf(line, sizeof line, "%-32.32s %3d/%-2d  %-15s ", b["name"].get<std::string>().c_str(),
+                    b["impacts"].get<int>(), b["packings"].get<int>(), b["stop"].get<std::string>().c_str());
+      o << line;
+      for (const auto& f : b[key]) o << "  " << pm(f) << " ";
+      o << "\n";
+    }
+    o << "\n";
+  }
+  o << "energy balance per impact (mean): collision energy Σ E_c, the shares given to particles / ball / plate, "
+       "attributed ÷ Σ E_c, and the share of elastic work in contacts that existed before the ball arrived\n";
+  for (const auto& b : j.at("beds")) {
+    const auto& e = b["energy_balance"];
+    const double total = e["collision_energy_J"].get<double>();
+    const auto share = [&](const char* body) { return num(total > 0 ? nlohmann::json(e["attributed_energy_J"][body].get<double>() / total) : nlohmann::json(nullptr), "%.3f"); };
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-32.32s %10s J  %6s / %6s / %6s  %6s  pre-existing %5s\n",
+                  b["name"].get<std::string>().c_str(), num(e["collision_energy_J"]).c_str(), share("particles").c_str(),
+                  share("ball").c_str(), share("plate").c_str(), num(e["attributed_over_collision"], "%.4f").c_str(),
+                  num(e["pre_existing_contacts"]["elastic_work_share"], "%.3f").c_str());
+    o << line;
   }
   // An F from a handful of particles (a PSD's trace classes) is mostly chance; say so next to the table.
   constexpr int kFewParticles = 10;
@@ -91,8 +113,9 @@ std::string text_report(const ProcessResult& result) {
       if (p.contains("omega_a")) o << ", ω_a = " << value(p["omega_a"]) << ", ω_d = " << value(p["omega_d"]);
       if (p.contains("kappa_omega_a")) o << ", κω_a = " << value(p["kappa_omega_a"]) << ", κω_d = " << value(p["kappa_omega_d"]);
       if (p.contains("kappa_omega")) o << ", κω = " << value(p["kappa_omega"]);
-      o << " (RMSE " << num(f["rmse"]) << ", R² " << num(f["r_squared"]) << ", AIC " << num(f["aic"]) << ", "
-        << f["points"].get<int>() << " points; mixtures RMSE " << num(f["prediction"]["rmse"]) << ", max |error| "
+      o << " (RMSE " << num(f["rmse"]) << ", R² " << num(f["r_squared"]) << ", AICc " << num(f["aicc"]) << ", "
+        << f["points"].get<int>() << " points; leave-one-out RMSE " << num(f["leave_one_out"]["rmse"])
+        << "; mixtures RMSE " << num(f["prediction"]["rmse"]) << ", max |error| "
         << num(f["prediction"]["max_abs_error"]) << ")\n";
     }
   } else {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "breakage/energy_accounting_spec.hpp"
 #include "study/dem_scene.hpp"
 
 namespace millkin::study {
@@ -17,6 +18,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 nlohmann::json estimate_json(const breakage::Estimate& e) {
   if (!std::isfinite(e.mean)) return nullptr;
   return {{"mean", e.mean}, {"se", std::isfinite(e.se) ? nlohmann::json(e.se) : nlohmann::json(nullptr)}};
+}
+
+// ln F ± se_F / F (delta method): F multiplies the rate, so its effects add on this scale (method.md §4.1).
+nlohmann::json log_estimate_json(const breakage::Estimate& e) {
+  if (!std::isfinite(e.mean) || !(e.mean > 0.0)) return nullptr;
+  const double se = e.se / e.mean;
+  return {{"mean", std::log(e.mean)}, {"se", std::isfinite(se) ? nlohmann::json(se) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json stats_json(const std::vector<breakage::RunningStats>& s) {
@@ -53,6 +61,8 @@ nlohmann::json form_fit_json(const FormFit& f) {
   for (const auto& p : f.report.parameters) parameters[p.name] = parameter_json(p);
   return {{"form", to_string(f.model.form)}, {"parameters", parameters}, {"rmse", f.report.rmse},
           {"r_squared", f.report.r_squared}, {"chi2", 2.0 * f.report.final_cost}, {"aic", f.aic},
+          {"aicc", std::isfinite(f.aicc) ? nlohmann::json(f.aicc) : nlohmann::json(nullptr)},
+          {"leave_one_out", {{"rmse", f.loo.rmse}, {"max_abs_error", f.loo.max_abs_error}, {"points", f.loo.points}}},
           {"points", f.report.residual_count}, {"converged", f.report.converged}, {"message", f.report.message},
           {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
                           {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}};
@@ -88,8 +98,7 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
 
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
   const double sweep_share = spec.pbm ? 0.9 : 0.98;
-  out.beds = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, executor,
-                           ctx.sub(0.0, sweep_share));
+  out.beds = run_bed_sweep(spec, scene, executor, ctx.sub(0.0, sweep_share));
   out.sweep_seconds = seconds_since(t0);
   for (const auto& r : out.beds) out.impacts += r.replicates();
 
@@ -136,7 +145,8 @@ ProcessResult study_result(const StudyOutcome& o) {
       {"dt_fraction", s.dem.fidelity.dt_fraction},
       {"lateral_size", s.dem.lateral_size * s.dem.fidelity.lateral_scale},
       {"reference", s.dem.target == BedTarget::SameMass ? "same_mass" : "same_height"},
-      {"energy", breakage::to_string(s.breakage.energy)},
+      {"energy", breakage::to_json(s.breakage.energy)},
+      {"impacts_per_packing", s.dem.fidelity.impacts_per_packing},
       {"rate_form", breakage::to_string(s.breakage.form)},
       {"contacts", s.breakage.contacts.names()},
       {"replicates", {{"target_se_relative", s.replicates.target_se_relative},
@@ -149,9 +159,10 @@ ProcessResult study_result(const StudyOutcome& o) {
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& bed = s.beds[b];
     const auto& r = o.beds[b];
-    nlohmann::json F = nlohmann::json::array();
+    nlohmann::json F = nlohmann::json::array(), ln_F = nlohmann::json::array();
     for (std::size_t i = 0; i < nc; ++i) {
       F.push_back(estimate_json(r.F[i]));
+      ln_F.push_back(log_estimate_json(r.F[i]));
       F_mean[b * nc + i] = r.F[i].mean, F_se[b * nc + i] = r.F[i].se;
       const auto& ks = r.k.per_class()[i];
       const bool has = bed.mass_fractions[i] > 0.0;
@@ -167,10 +178,14 @@ ProcessResult study_result(const StudyOutcome& o) {
         {"family", to_string(bed.family)},
         {"mass_fractions", bed.mass_fractions},
         {"replicates", r.replicates()},
+        {"impacts", r.replicates()},
+        {"packings", r.packings()},
         {"fewest_particles", r.fewest_particles},
         {"stop", breakage::to_string(r.stop)},
         {"k", k},
         {"F", F},
+        {"ln_F", ln_F},
+        {"energy_balance", breakage::to_json(r.energy_balance.mean())},
         {"analysis",
          {{"collisions_per_impact", r.analysis.collisions_per_impact()},
           {"energy_per_impact_J", stats_json(r.analysis.energy())},
@@ -199,7 +214,7 @@ ProcessResult study_result(const StudyOutcome& o) {
       }
     }
     j["fit"] = {{"form", to_string(f.model.form)},
-                {"selected_by", o.fit->fits.size() > 1 ? "lowest AIC" : "spec"},
+                {"selected_by", o.fit->fits.size() > 1 ? "lowest AICc" : "spec"},
                 {"rmse", f.report.rmse}, {"r_squared", f.report.r_squared}, {"points", f.report.residual_count},
                 {"converged", f.report.converged}, {"message", f.report.message}, {"forms", forms}};
     // kappa and omega (split power law: omega_a, omega_d), not the products kappa_omega*.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "breakage/energy_accounting_spec.hpp"
 #include "pbm/fit_effectiveness.hpp"
 #include "study/spec_reader.hpp"
 
@@ -38,12 +39,12 @@ MaterialProperties parse_material(const SpecObject& o, MaterialProperties d) {
           o.number("density", d.density, {1.0, 1e5, false, false})};
 }
 
-breakage::BreakageModel parse_breakage(const SpecObject& o) {
+breakage::BreakageModel parse_breakage(const SpecObject& o, FieldErrors& errors) {
   o.refuse_unknown({"f_mat", "x_w_min", "energy", "rate_form", "contacts"});
   breakage::BreakageModel m;
   m.material.f_mat = o.required_number("f_mat", Range::positive());
   m.material.x_w_min = o.required_number("x_w_min", Range::non_negative());
-  breakage::parse_energy_definition(o.text("energy", "normal_kinetic", {"normal_kinetic", "elastic_work"}), m.energy);
+  m.energy = breakage::parse_energy_accounting(o.get("energy"), o.pointer_of("energy"), errors);
   breakage::parse_rate_form(o.text("rate_form", "rate", {"rate", "probability"}), m.form);
   if (const auto* c = o.get("contacts")) {
     m.contacts = breakage::ContactSelection::none();
@@ -252,10 +253,17 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
   for (std::size_t k = 1; k < s.class_diameters.size(); ++k)
     if (!(s.class_diameters[k] < s.class_diameters[k - 1]))
       errors.add("/class_diameters/" + std::to_string(k), "must be smaller than the previous (coarse to fine)");
-  if (auto b = root.object("breakage", true)) s.breakage = parse_breakage(*b);
+  if (auto b = root.object("breakage", true)) s.breakage = parse_breakage(*b, errors);
   if (auto d = root.object("dem", true)) s.dem = parse_dem(*d, errors);
   s.replicates = s.dem.fidelity.replicates;
   if (auto r = root.object("replicates", false)) s.replicates = parse_replicates(*r, s.replicates);
+  // The SE comes from packing means: a bed must be allowed at least kMinPackings packings.
+  const std::size_t fewest = breakage::StoppingRule::kMinPackings * s.dem.fidelity.impacts_per_packing;
+  if (s.replicates.max_replicates < fewest)
+    errors.add(j.contains("replicates") ? "/replicates/max" : "/dem/impacts_per_packing",
+               "replicates.max must allow " + std::to_string(breakage::StoppingRule::kMinPackings) +
+                   " packings of impacts_per_packing (" + std::to_string(s.dem.fidelity.impacts_per_packing) +
+                   ") impacts, i.e. be >= " + std::to_string(fewest) + ", got " + std::to_string(s.replicates.max_replicates));
   const std::size_t n = s.class_diameters.size();
   if (auto b = root.object("beds", true)) s.beds = parse_beds(*b, n, errors);
   if (auto f = root.object("fit", false)) {

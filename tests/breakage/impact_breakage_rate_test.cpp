@@ -67,18 +67,25 @@ TEST(ImpactBreakageRate, EnergyBelowThresholdDoesNotBreak) {
   EXPECT_GT(out.energy[0], 0.0);  // the energy still counts in the analysis
 }
 
-// A particle–particle contact stresses both particles, each with its own mass: ½ m* v² / m_p.
-TEST(ImpactBreakageRate, ParticleParticleContactStressesBothWithTheirOwnMass) {
+// A particle–particle contact stresses both particles, each with its share of the collision's energy and its
+// own mass: two glass particles share equally (method.md §4.1), so W_p = ½ E_c / m_p.
+TEST(ImpactBreakageRate, ParticleParticleContactStressesBothWithTheirShareAndOwnMass) {
   auto r = bed_of({2e-3, 1e-3}, {1, 1});
-  const double w0 = 50.0;  // per unit mass of the coarse particle
+  const double w0 = 50.0;  // E_c per unit mass of the coarse particle
   r.events.push_back(event_with_energy(r, ContactKind::ParticleParticle, 0, 1, w0));
   auto model = glass_like();
   model.material.x_w_min = 0.0;
   const auto out = impact_breakage(r, model);
   const double w1 = w0 * r.particle_mass[0] / r.particle_mass[1];  // 8× for a size ratio of 2
-  EXPECT_NEAR(out.k[0], model.material.f_mat * 2e-3 * w0, 1e-12);
-  EXPECT_NEAR(out.k[1], model.material.f_mat * 1e-3 * w1, 1e-12);
-  EXPECT_NEAR(out.energy[0], out.energy[1], 1e-15);  // ½ m* v² each
+  EXPECT_NEAR(out.k[0], model.material.f_mat * 2e-3 * 0.5 * w0, 1e-12);
+  EXPECT_NEAR(out.k[1], model.material.f_mat * 1e-3 * 0.5 * w1, 1e-12);
+  const double E_c = w0 * r.particle_mass[0];
+  EXPECT_NEAR(out.energy[0] + out.energy[1], E_c, 1e-12 * E_c);  // counted once
+  // whole_pair charges each partner all of it: twice the collision's energy in the bed.
+  model.energy.partition = EnergyPartition::WholePair;
+  const auto doubled = impact_breakage(r, model);
+  EXPECT_NEAR(doubled.energy[0] + doubled.energy[1], 2.0 * E_c, 1e-12 * E_c);
+  EXPECT_NEAR(doubled.k[0], 2.0 * out.k[0], 1e-12);
 }
 
 TEST(ImpactBreakageRate, ContactSelectionExcludesKinds) {
@@ -107,7 +114,7 @@ TEST(ImpactBreakageRate, ElasticWorkOption) {
   r.events.push_back(event_with_energy(r, ContactKind::BallParticle, 0, -1, 60.0));
   auto model = glass_like();
   model.material.x_w_min = 0.0;
-  model.energy = EnergyDefinition::ElasticWork;
+  model.energy.definition = EnergyDefinition::ElasticWork;
   EXPECT_NEAR(impact_breakage(r, model).k[0], model.material.f_mat * 2e-3 * 30.0, 1e-12);
 }
 

@@ -32,7 +32,7 @@ dem::ImpactRecord random_impact(std::mt19937_64& rng, int n_coarse, int n_fine) 
 ClassRateStats replicates(const BreakageModel& model, int n_coarse, int n_fine, int reps, unsigned seed) {
   std::mt19937_64 rng(seed);
   ClassRateStats stats(2);
-  for (int k = 0; k < reps; ++k) stats.add(impact_breakage(random_impact(rng, n_coarse, n_fine), model).k);
+  for (int k = 0; k < reps; ++k) stats.add(k, impact_breakage(random_impact(rng, n_coarse, n_fine), model).k);
   return stats;
 }
 
@@ -43,7 +43,8 @@ BreakageModel model_with(double f_mat) {
   return m;
 }
 
-// The reference against itself: F = 1 exactly.
+// The reference against itself: F = 1 exactly, by construction (labelled so: a check of the arithmetic, not of
+// physics); the second half compares independent replicates, which can fail.
 TEST(MechanisticEffectiveness, MonoBedAgainstItselfGivesOne) {
   const auto mono = replicates(model_with(2.0), 30, 0, 8, 7);
   const auto f = mechanistic_effectiveness(mono.per_class(), mono.estimates(), {true, false});
@@ -54,6 +55,41 @@ TEST(MechanisticEffectiveness, MonoBedAgainstItselfGivesOne) {
   const auto g = mechanistic_effectiveness(again.per_class(), mono.estimates(), {true, false});
   EXPECT_NE(g[0].mean, 1.0);
   EXPECT_LT(std::fabs(g[0].mean - 1.0), 3.0 * g[0].se);
+}
+
+// Impacts on one packing share its arrangement: the SE is that of the packing means. Two packings whose k
+// differ by a lot, each hit many times with a tiny spread: the naive SE over impacts would be small, the
+// cluster SE is |a − b| / 2 (the SE of the mean of two values a, b is |a − b| / 2).
+TEST(ClassRateStats, TheSeIsOverPackingMeansNotImpacts) {
+  ClassRateStats stats(1);
+  RunningStats naive;
+  for (int k = 0; k < 50; ++k) {
+    const double wobble = 1e-3 * ((k % 5) - 2);
+    stats.add(7, {1.0 + wobble});
+    stats.add(3, {3.0 + wobble});  // interleaved, labels in any order
+    naive.add(1.0 + wobble), naive.add(3.0 + wobble);
+  }
+  EXPECT_EQ(stats.impacts(), 100u);
+  EXPECT_EQ(stats.packings(), 2u);
+  const Estimate e = stats.estimates()[0];
+  EXPECT_NEAR(e.mean, 2.0, 1e-12);
+  EXPECT_NEAR(e.se, 1.0, 1e-12);
+  EXPECT_LT(naive.standard_error(), 0.11);  // what the old per-impact SE said: ten times too sure
+}
+
+// Equal-sized packings: the mean of packing means is the mean of all impacts.
+TEST(ClassRateStats, EqualPackingsKeepThePlainMean) {
+  ClassRateStats stats(2);
+  RunningStats plain;
+  for (int k = 0; k < 12; ++k) {
+    const double v = 0.5 + 0.1 * k * k;
+    stats.add(k / 3, {v, 2.0 * v});
+    plain.add(v);
+  }
+  EXPECT_EQ(stats.packings(), 4u);
+  EXPECT_NEAR(stats.per_class()[0].mean(), plain.mean(), 1e-12);
+  EXPECT_NEAR(stats.per_class()[1].mean(), 2.0 * plain.mean(), 1e-12);
+  EXPECT_THROW(stats.add(0, {1.0}), std::invalid_argument);
 }
 
 // Rate form: k ∝ f_Mat, so F does not depend on it (the same packings, different strength).

@@ -20,7 +20,7 @@ ReplicateRun run_until(const StoppingRule& rule, double mean, double sigma, unsi
   ReplicateRun run;
   while (run.reason == StopReason::NotYet) {
     run.stats.add(draw(rng));
-    run.reason = rule.check(run.stats.estimate(), run.stats.count());
+    run.reason = rule.check(run.stats.estimate(), run.stats.count(), run.stats.count());  // one impact per packing
   }
   return run;
 }
@@ -40,7 +40,7 @@ TEST(StoppingRule, StopsAtTheFirstReplicateWhoseRelativeSeMeetsTheTarget) {
   std::normal_distribution<double> draw(0.8, 0.1);
   RunningStats shorter;
   for (std::size_t k = 0; k + 1 < run.stats.count(); ++k) shorter.add(draw(rng));
-  EXPECT_EQ(rule.check(shorter.estimate(), shorter.count()), StopReason::NotYet);
+  EXPECT_EQ(rule.check(shorter.estimate(), shorter.count(), shorter.count()), StopReason::NotYet);
 }
 
 TEST(StoppingRule, AbsoluteTargetAndMaxCount) {
@@ -61,10 +61,21 @@ TEST(StoppingRule, AbsoluteTargetAndMaxCount) {
 
 TEST(StoppingRule, NeverStopsBeforeMinimumEvenWithoutSpread) {
   StoppingRule rule;
-  rule.min_replicates = 4;
-  EXPECT_EQ(rule.check({1.0, 0.0}, 3), StopReason::NotYet);
-  EXPECT_EQ(rule.check({1.0, 0.0}, 4), StopReason::TargetReached);
-  EXPECT_EQ(rule.check({1.0, std::numeric_limits<double>::infinity()}, 4), StopReason::NotYet);
+  rule.min_replicates = 5;
+  EXPECT_EQ(rule.check({1.0, 0.0}, 4, 4), StopReason::NotYet);
+  EXPECT_EQ(rule.check({1.0, 0.0}, 5, 5), StopReason::TargetReached);
+  EXPECT_EQ(rule.check({1.0, std::numeric_limits<double>::infinity()}, 5, 5), StopReason::NotYet);
+}
+
+// Impacts on one packing are not independent: whatever their number, fewer than 4 packings never stop.
+TEST(StoppingRule, NeverStopsBeforeFourPackings) {
+  StoppingRule rule;
+  rule.min_replicates = 2;
+  EXPECT_EQ(StoppingRule::kMinPackings, 4u);
+  EXPECT_EQ(rule.check({1.0, 0.001}, 12, 3), StopReason::NotYet);
+  EXPECT_EQ(rule.check({1.0, 0.001}, 12, 4), StopReason::TargetReached);
+  rule.max_replicates = 12;
+  EXPECT_EQ(rule.check({1.0, 0.001}, 12, 3), StopReason::MaxReplicates);
 }
 
 TEST(StoppingRule, ReferenceTargetIsTighterByRootTwo) {

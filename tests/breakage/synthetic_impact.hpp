@@ -1,16 +1,23 @@
 #pragma once
 // Hand-built impact records for the breakage tests: no DEM involved, every number known in closed form.
+#include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "dem/contact_event.hpp"
 
 namespace millkin::breakage::testing {
 
-// A record with n particles of each listed class diameter (solid spheres of density rho).
+// Compliance (1 − ν²)/E of soda-lime glass (E 63 GPa, ν 0.2), 1/Pa.
+inline constexpr double kGlassCompliance = (1.0 - 0.2 * 0.2) / 6.3e10;
+
+// A record with n particles of each listed class diameter (solid spheres of density rho), all of glass;
+// ball, plate and walls rigid (compliance 0), so a particle takes the whole energy of a contact with them.
 inline dem::ImpactRecord bed_of(const std::vector<double>& class_diameter, const std::vector<int>& count,
                                 double rho = 2500.0) {
   dem::ImpactRecord r;
   r.class_diameter = class_diameter;
+  r.class_compliance.assign(class_diameter.size(), kGlassCompliance);
   for (std::size_t c = 0; c < class_diameter.size(); ++c)
     for (int k = 0; k < count[c]; ++k) {
       const double d = class_diameter[c];
@@ -24,7 +31,8 @@ inline dem::ImpactRecord bed_of(const std::vector<double>& class_diameter, const
   return r;
 }
 
-// An event of the given kind whose normal kinetic energy per unit mass of particle a is exactly w.
+// An event of the given kind whose normal kinetic energy ½ m* v_n², per unit mass of particle a, is exactly w
+// (the collision's whole energy: particle a's share of it depends on the partition).
 inline dem::ContactEvent event_with_energy(const dem::ImpactRecord& r, dem::ContactKind kind, std::int32_t a,
                                            std::int32_t b, double w_for_a) {
   dem::ContactEvent e{};

@@ -24,7 +24,7 @@ Sweep sweep(std::size_t workers, double target = 0.05) {
   Sweep s{parse_study_spec(j), {}};
   LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, workers);
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(s.spec, s.spec.beds[b], b, r); };
-  s.results = run_bed_sweep(s.spec.beds, s.spec.class_diameters, s.spec.breakage, s.spec.replicates, scene, exec, JobContext());
+  s.results = run_bed_sweep(s.spec, scene, exec, JobContext());
   return s;
 }
 
@@ -44,6 +44,8 @@ TEST(BedSweep, MonoBedsHaveFOneAndEveryBedMeetsTheTargetOrTheCap) {
       continue;
     }
     EXPECT_GE(res.replicates(), s.spec.replicates.min_replicates);
+    EXPECT_GE(res.packings(), breakage::StoppingRule::kMinPackings);
+    EXPECT_EQ(res.replicates() % s.spec.dem.fidelity.impacts_per_packing, 0u) << "whole packings";
     ASSERT_NE(res.stop, breakage::StopReason::NotYet);
     for (int i : present_classes(bed)) {
       ASSERT_TRUE(std::isfinite(res.F[i].mean)) << bed.name << " class " << i;
@@ -68,7 +70,7 @@ TEST(BedSweep, AClassWithoutAParticleHasNoFNotAZeroF) {
   const StudySpec spec = parse_study_spec(j);
   LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, 1);
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
-  const auto results = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, exec, JobContext());
+  const auto results = run_bed_sweep(spec, scene, exec, JobContext());
   const auto trace = std::find_if(spec.beds.begin(), spec.beds.end(), [](const BedSpec& b) { return b.name == "trace"; });
   ASSERT_NE(trace, spec.beds.end());
   const BedResult& r = results[std::size_t(trace - spec.beds.begin())];
@@ -103,8 +105,8 @@ TEST(BedSweep, ResultsAreBitIdenticalWhateverTheThreadCount) {
   const StudySpec spec = parse_study_spec(testing::small_study());
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
   FixedWidth one(1), three(3);
-  const auto a = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, one, JobContext());
-  const auto b = run_bed_sweep(spec.beds, spec.class_diameters, spec.breakage, spec.replicates, scene, three, JobContext());
+  const auto a = run_bed_sweep(spec, scene, one, JobContext());
+  const auto b = run_bed_sweep(spec, scene, three, JobContext());
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].replicates(), b[k].replicates());
     for (std::size_t i = 0; i < 3; ++i) {
@@ -121,14 +123,18 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   ASSERT_EQ(scene.at("classes").size(), 2u);
   EXPECT_EQ(scene["classes"][1]["diameter"], 0.001);
   EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-4);  // draft softening
-  // Draft: 4 impacts per packing, so replicates 0-3 share a bed and differ in the impact point.
-  EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 3)["bed"]["seed"]);
-  EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 3)["ball"]["impact_seed"]);
-  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 4)["bed"]["seed"]);
+  // Draft: 2 impacts per packing, so replicates 0-1 share a bed and differ in the impact point.
+  EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
+  EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 1)["ball"]["impact_seed"]);
+  EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 2)["bed"]["seed"]);
   EXPECT_NE(scene["bed"]["seed"], dem_scene_for(spec, binary, 4, 0)["bed"]["seed"]);
   dem::ImpactRecord r = testing::mock_impact(scene);
-  to_study_classes(r, present_classes(binary), spec.class_diameters);
+  to_study_classes(r, present_classes(binary), spec);
   EXPECT_EQ(r.class_diameter.size(), 3u);
+  // The real (unsoftened) glass and steel, not the draft's E x 1e-4.
+  ASSERT_EQ(r.class_compliance.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.class_compliance[2], (1.0 - 0.2 * 0.2) / 6.3e10);
+  EXPECT_DOUBLE_EQ(r.ball_compliance, (1.0 - 0.3 * 0.3) / 2.1e11);
   EXPECT_EQ(r.particle_class.back(), 2);
   EXPECT_EQ(r.events.front().class_a, 0);
 }

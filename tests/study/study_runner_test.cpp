@@ -77,13 +77,13 @@ TEST(StudyRunner, AutoFitReportsEveryFormAndRunsThePbmWithEach) {
   ASSERT_EQ(outcome.fit->fits.size(), 3u);
   ASSERT_EQ(outcome.pbm_by_form.size(), 3u);
   ASSERT_EQ(outcome.F_range_by_form.size(), 3u);
-  for (const auto& f : outcome.fit->fits) EXPECT_LE(outcome.chosen_fit().aic, f.aic);
+  for (const auto& f : outcome.fit->fits) EXPECT_LE(outcome.chosen_fit().aicc, f.aicc);
   EXPECT_EQ(outcome.pbm->model.form, outcome.chosen_fit().model.form);
   const auto summary = study_result(outcome).summary;
   ASSERT_EQ(summary["fit"]["forms"].size(), 3u);
   EXPECT_EQ(summary["fit"]["forms"][2]["form"], "split_power_law");
   EXPECT_TRUE(summary["fit"]["forms"][2]["parameters"].contains("omega_d"));
-  EXPECT_EQ(summary["fit"]["selected_by"], "lowest AIC");
+  EXPECT_EQ(summary["fit"]["selected_by"], "lowest AICc");
   for (const auto& f : summary["fit"]["forms"]) {
     EXPECT_TRUE(f["parameters"]["kappa"].contains("at_bound")) << f;
     EXPECT_EQ(f["pbm_nonlinear"]["x50"].size(), summary["pbm"]["times"].size());
