@@ -319,7 +319,8 @@ void HttpApi::validate_spec(const ProcessInfo& process, const nlohmann::json& sp
   process.validate(spec);
 }
 
-JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse) {
+JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse,
+                           const std::string& idempotency_key) {
   JobRecord j;
   j.id = new_job_id();
   j.process = process.id;
@@ -340,7 +341,7 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
       j.result_path = prior->result_path;
       j.result_checksum = prior->result_checksum;
       j.reused_from = prior->id;
-      store_.insert(j);
+      store_.insert(j, idempotency_key);
       metrics_.job_reused();
       return j;
     }
@@ -355,7 +356,7 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
   j.status = status::kAccepted;
   j.message = "queued";
   try {
-    store_.insert(j);
+    store_.insert(j, idempotency_key);
   } catch (...) {
     executor_.release_reservation();
     throw;
@@ -403,12 +404,12 @@ HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
   JobRecord j;
   try {
     validate_spec(process, spec);
-    j = enqueue(process, spec, allow_reuse);
+    j = enqueue(process, spec, allow_reuse, key);
   } catch (...) {
     if (!key.empty()) store_.release_key(key);  // a refused request does not use up its key
     throw;
   }
-  if (!key.empty()) store_.bind_key(key, j.id);
+  if (config_.after_job_stored) config_.after_job_stored(j.id);
   Reply r = json_reply(201, job_json(j));
   r.headers = {{"Location", "/jobs/" + j.id}};
   return r;

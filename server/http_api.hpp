@@ -55,7 +55,8 @@ class HttpApi {
   JobRecord job_or_404(const std::string& id);
   JobRecord finished_job_or_problem(const std::string& id);
   void validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const;
-  JobRecord enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse);
+  JobRecord enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse,
+                    const std::string& idempotency_key);
 
   const ServerConfig& config_;
   const std::vector<ProcessInfo>& registry_;

@@ -81,7 +81,7 @@ JobStore::JobStore(const std::filesystem::path& db_file) : db_(db_file) {
   tx.commit();
 }
 
-void JobStore::insert(const JobRecord& j) {
+void JobStore::insert(const JobRecord& j, const std::string& idempotency_key) {
   std::lock_guard lock(db_.mutex());
   WriteTransaction tx(db_);
   auto s = db_.prepare(
@@ -93,6 +93,10 @@ void JobStore::insert(const JobRecord& j) {
   s.bind(11, j.finished).bind(12, j.updated).bind(13, std::int64_t{j.attempts}).bind(14, j.summary);
   s.bind(15, j.arrays).bind(16, j.result_path).bind(17, j.result_checksum).bind(18, j.reused_from);
   s.run();
+  if (!idempotency_key.empty()) {
+    auto k = db_.prepare("UPDATE idempotency_keys SET job_id = ? WHERE key = ?");
+    k.bind(1, j.id).bind(2, idempotency_key).run();
+  }
   tx.commit();
 }
 
@@ -262,14 +266,6 @@ KeyClaim JobStore::claim_key(const std::string& key, const std::string& body_has
   i.bind(1, key).bind(2, body_hash).bind(3, now_rfc3339()).run();
   tx.commit();
   return {KeyOutcome::kClaimed, {}};
-}
-
-void JobStore::bind_key(const std::string& key, const std::string& job_id) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  auto s = db_.prepare("UPDATE idempotency_keys SET job_id = ? WHERE key = ?");
-  s.bind(1, job_id).bind(2, key).run();
-  tx.commit();
 }
 
 void JobStore::release_key(const std::string& key) {

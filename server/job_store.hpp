@@ -37,7 +37,9 @@ class JobStore {
  public:
   explicit JobStore(const std::filesystem::path& db_file);
 
-  void insert(const JobRecord& job);
+  // With a non-empty idempotency_key (claimed by claim_key), the job row and the key's binding to it are
+  // one transaction: a crash can leave neither or both, never a job whose key a restart would free.
+  void insert(const JobRecord& job, const std::string& idempotency_key = "");
   std::optional<JobRecord> get(const std::string& id);
   std::vector<JobRecord> list(const JobFilter& filter);
   std::map<std::string, long> count_by_status();
@@ -64,7 +66,6 @@ class JobStore {
   RecoveryReport recover(int max_attempts);
 
   KeyClaim claim_key(const std::string& key, const std::string& body_hash);
-  void bind_key(const std::string& key, const std::string& job_id);
   void release_key(const std::string& key);
 
  private:

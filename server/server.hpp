@@ -1,6 +1,7 @@
 #pragma once
 // The whole service as an object: store, recovery, executor, HTTP. Tests start the real thing on an
 // ephemeral loopback port and stop it by scope; millkin-server's main is server_main() below.
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -61,6 +62,8 @@ class Server {
 };
 
 // The millkin-server command line: parses flags, runs until SIGINT/SIGTERM. Returns the exit code.
-int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry);
+// `adjust` (tests only) may change the configuration read from the command line before the server starts.
+int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
+                const std::function<void(ServerConfig&)>& adjust = {});
 
 }  // namespace millkin::server

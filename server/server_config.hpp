@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct ServerConfig {
   int max_attempts = 2;                 // starts of one job across server crashes
   int retry_after_s = 5;                // advice on a 503
   std::vector<ResourceLimit> limits;
+  // Test hook: called once a submitted job is stored, before the 201 is sent (the crash tests kill the
+  // process here). Never set by millkin-server itself.
+  std::function<void(const std::string& job_id)> after_job_stored;
 };
 
 }  // namespace millkin::server

@@ -10,7 +10,8 @@
 
 namespace millkin::server {
 
-int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry) {
+int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
+                const std::function<void(ServerConfig&)>& adjust) {
   ServerConfig c;
   CLI::App app{"millkin-server: the millkin job service (OGC API - Processes style)"};
   app.set_version_flag("--version", kEngineVersion);
@@ -46,6 +47,8 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry)
     std::cerr << "millkin-server: " << e.what() << "\n";
     return 2;
   }
+
+  if (adjust) adjust(c);
 
   // Signals are taken by sigwait below, so every thread started from here on has them blocked.
   sigset_t stop_signals;

@@ -36,6 +36,33 @@ TEST(CrashRecovery, KilledMidJobRunsItAndTheQueuedOnesAgain) {
   EXPECT_EQ(body_of(c.Get(("/jobs/" + running_id + "/results").c_str())).at("summary").at("steps_done"), 40);
 }
 
+// Killed after the job is stored and before the client hears back: the client retries with its key and
+// must get the same job, not a second one (the key used to be bound in a second transaction, and a
+// restart freed a claimed-but-unbound key).
+TEST(CrashRecovery, KilledBeforeAnsweringARetryWithTheSameKeyGetsTheSameJob) {
+  TempDir dir;
+  const std::string body = R"({"values": [1, 2, 3]})";
+  const httplib::Headers key = {{"Idempotency-Key", "retry-after-crash"}};
+  {
+    setenv("MILLKIN_TEST_KILL_AFTER_STORE", "1", 1);
+    ChildServer first(server_args(dir, 2));
+    unsetenv("MILLKIN_TEST_KILL_AFTER_STORE");
+    auto c = first.client();
+    const auto r = c.Post("/processes/echo/execution", key, body, "application/json");
+    EXPECT_FALSE(r && r->status == 201) << "the server was to die before answering";
+  }
+  ChildServer second(server_args(dir, 2));
+  auto c = second.client();
+  const json before = body_of(c.Get("/jobs"));
+  ASSERT_EQ(before.at("jobs").size(), 1u) << "the job was stored before the crash";
+  const auto retry = c.Post("/processes/echo/execution", key, body, "application/json");
+  ASSERT_TRUE(retry);
+  ASSERT_EQ(retry->status, 201) << retry->body;
+  EXPECT_EQ(retry->get_header_value("Idempotent-Replayed"), "true");
+  EXPECT_EQ(json::parse(retry->body).at("jobID"), before.at("jobs").at(0).at("jobID"));
+  EXPECT_EQ(body_of(c.Get("/jobs")).at("jobs").size(), 1u) << "a second job was made for a retried key";
+}
+
 TEST(CrashRecovery, OutOfAttemptsTheJobFailsWithTheReason) {
   TempDir dir;
   std::string id;

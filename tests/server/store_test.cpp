@@ -80,7 +80,7 @@ TEST(JobStore, IdempotencyKeys) {
   EXPECT_EQ(s.claim_key("k", "h1").outcome, KeyOutcome::kClaimed);
   EXPECT_EQ(s.claim_key("k", "h1").outcome, KeyOutcome::kInProgress);
   EXPECT_EQ(s.claim_key("k", "h2").outcome, KeyOutcome::kDifferentBody);
-  s.bind_key("k", "job-1");
+  s.insert(job("job-1", "echo"), "k");  // the job and its key in one transaction
   const KeyClaim replay = s.claim_key("k", "h1");
   EXPECT_EQ(replay.outcome, KeyOutcome::kReplay);
   EXPECT_EQ(replay.job_id, "job-1");
