@@ -143,6 +143,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '409':
           $ref: '#/components/responses/Conflict'
+        '411':
+          $ref: '#/components/responses/LengthRequired'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -308,6 +310,11 @@ components:
           schema: {$ref: '#/components/schemas/Problem'}
     PayloadTooLarge:
       description: The body exceeds the server's limit
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    LengthRequired:
+      description: The body came chunked; send it with a Content-Length (checked against the limit before it is read)
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

@@ -228,6 +228,24 @@ void HttpApi::install(httplib::Server& http) {
   http.Get(R"(/jobs/([^/]+)/results\.h5)", route(Access::kRead, &HttpApi::job_result_file));
   http.Delete(R"(/jobs/([^/]+))", route(Access::kWrite, &HttpApi::dismiss_job));
 
+  // Runs once the headers are read and before httplib reads any body: a write without the token, or a
+  // chunked body (which httplib reads whole, past set_payload_max_length), is refused unread.
+  http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    try {
+      if (req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS") check_token(req);
+      if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos)
+        throw HttpError(411, problem::kLengthRequired, "Length required",
+                        "send the body with a Content-Length (at most " + std::to_string(config_.max_body_bytes) +
+                            " bytes); chunked request bodies are not accepted");
+      return httplib::Server::HandlerResponse::Unhandled;
+    } catch (...) {
+      write_problem(res, to_http_error(std::current_exception()), req.path);
+      res.set_header("Connection", "close");  // the unread body must not be taken for the next request
+      metrics_.request(res.status, 0.0);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+  });
+
   // What the router or the HTTP layer refused before any handler (unknown path, oversize body, bad request).
   http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;

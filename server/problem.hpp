@@ -22,6 +22,7 @@ inline constexpr const char* kMalformedJson = "urn:millkin:problem:malformed-jso
 inline constexpr const char* kInvalidParameter = "urn:millkin:problem:invalid-parameter";
 inline constexpr const char* kUnsupportedMediaType = "urn:millkin:problem:unsupported-media-type";
 inline constexpr const char* kPayloadTooLarge = "urn:millkin:problem:payload-too-large";
+inline constexpr const char* kLengthRequired = "urn:millkin:problem:length-required";
 inline constexpr const char* kUnauthorized = "urn:millkin:problem:unauthorized";
 inline constexpr const char* kQueueFull = "urn:millkin:problem:queue-full";
 inline constexpr const char* kIdempotencyKeyReused = "urn:millkin:problem:idempotency-key-reused";

@@ -73,5 +73,33 @@ TEST(HostileRequests, JsonWithParametersIsStillJson) {
   EXPECT_EQ(status_of(response), 201) << response;
 }
 
+// A chunked body used to bypass --max-body-bytes and be read whole before the token check (512 MiB
+// without a token: 655 MB of RSS, then 401). Now the token is checked and chunked bodies refused on the
+// headers alone.
+TEST(HostileRequests, ChunkedOrUnauthorisedBodiesAreRefusedUnread) {
+  TempDir dir;
+  auto cfg = test_config(dir.path());
+  cfg.token = "s3cret";
+  cfg.max_body_bytes = 4096;
+  InProcessServer server(cfg);
+  std::string chunks;
+  for (int k = 0; k < 64; ++k) chunks += "4000\r\n" + std::string(0x4000, ' ') + "\r\n";  // 1 MiB of spaces
+  chunks += "0\r\n\r\n";
+  const auto chunked = [&](const std::string& auth) {
+    return "POST /processes/echo/execution HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" + auth +
+           "Transfer-Encoding: chunked\r\n\r\n" + chunks;
+  };
+  const std::string no_token = raw_http(server.port(), chunked(""));
+  EXPECT_EQ(status_of(no_token), 401) << no_token.substr(0, 200);
+  const std::string with_token = raw_http(server.port(), chunked("Authorization: Bearer s3cret\r\n"));
+  EXPECT_EQ(status_of(with_token), 411) << with_token.substr(0, 200);
+  EXPECT_NE(body_text(with_token).find("4096 bytes"), std::string::npos);
+  // A plain oversize body without the token: 401 before its size matters; DELETE without it: 401 too.
+  const std::string big = R"({"values": [)" + std::string(8000, ' ') + "1]}";
+  EXPECT_EQ(status_of(raw_http(server.port(), post("/processes/echo/execution", "application/json", big))), 401);
+  EXPECT_EQ(status_of(raw_http(server.port(), "DELETE /jobs/x HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")), 401);
+  EXPECT_EQ(status_of(raw_http(server.port(), get("/health"))), 200);
+}
+
 }  // namespace
 }  // namespace millkin::server::testing
