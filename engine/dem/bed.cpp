@@ -81,7 +81,28 @@ std::vector<std::int64_t> class_counts(const Scene& s) {
   return n;
 }
 
+BedEstimate estimate_bed(const Scene& s) {
+  BedEstimate e;
+  for (const auto n : class_counts(s)) e.particles += n;
+  e.memory_bytes = kBytesPerParticle * static_cast<double>(e.particles);
+  return e;
+}
+
+void check_bed_size(const Scene& s, FieldErrors& errors) {
+  if (!s.bed.from_file.empty()) return;  // a stored bed is as large as its file
+  const BedEstimate e = estimate_bed(s);
+  if (e.particles <= kMaxParticles) return;
+  char b[256];
+  std::snprintf(b, sizeof b, "the bed would hold %lld particles (about %.1f GB of memory at %.0f bytes each); at most %lld",
+                static_cast<long long>(e.particles), e.memory_bytes / 1e9, kBytesPerParticle,
+                static_cast<long long>(kMaxParticles));
+  errors.add("/bed", b);
+}
+
 BedParticles insert_random(const Scene& s) {
+  FieldErrors too_large;
+  check_bed_size(s, too_large);  // before the particle list is allocated, whoever calls
+  too_large.throw_if_any();
   std::mt19937_64 rng(s.bed.seed);
   auto uniform = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   const auto counts = class_counts(s);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/job_context.hpp"
+#include "common/validation.hpp"
 #include "dem/scene.hpp"
 #include "dem/setup.hpp"
 
@@ -17,6 +18,19 @@ void save_bed_text(const std::string& path, const BedParticles& bed);
 
 // Particle counts per class from mass fractions and the bed mass or height (or the given counts).
 std::vector<std::int64_t> class_counts(const Scene& scene);
+
+// What a bed costs before anything is allocated: its particles and the memory the simulation will hold
+// for them. kBytesPerParticle is the RSS growth per particle measured by
+// Memory.TwoHundredThousandParticlesFitAndStep (200k particles, events on; docs/dem.md).
+inline constexpr std::int64_t kMaxParticles = 2'000'000;  // ≈ 2.3 GB: a 2-core, 24 GB server runs a few at once
+inline constexpr double kBytesPerParticle = 1126.0;
+struct BedEstimate {
+  std::int64_t particles = 0;
+  double memory_bytes = 0.0;
+};
+BedEstimate estimate_bed(const Scene& scene);
+// Adds an error at /bed (with the estimate and the limit) when the bed would hold more than kMaxParticles.
+void check_bed_size(const Scene& scene, FieldErrors& errors);
 
 // Random sequential insertion without overlaps in a loose box above the plate.
 BedParticles insert_random(const Scene& scene);

@@ -7,6 +7,7 @@
 #include "breakage/energy_accounting_spec.hpp"
 #include "breakage/energy_balance.hpp"
 #include "common/validation.hpp"
+#include "dem/bed.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
 #include "dem/impact_record_json.hpp"
@@ -53,6 +54,9 @@ void validate_spec(const nlohmann::json& spec) {
     e.add("/bed/from_file", "cannot be read: '" + scene.bed.from_file + "'");
     e.throw_if_any();
   }
+  FieldErrors size;
+  check_bed_size(scene, size);
+  size.throw_if_any();
   choose_time_step(scene, time_step_limit(scene));
 }
 

@@ -3,9 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
+#include "dem/bed.hpp"
+#include "dem/scene.hpp"
 #include "study/dem_runner.hpp"
+#include "study/dem_scene.hpp"
 #include "study/local_executor.hpp"
 #include "study/slurm_executor.hpp"
 #include "study/study_runner.hpp"
@@ -13,7 +17,30 @@
 
 namespace millkin::study {
 
-void validate_spec(const nlohmann::json& spec) { parse_study_spec(spec); }
+void validate_spec(const nlohmann::json& spec) {
+  const StudySpec s = parse_study_spec(spec);
+  // The largest bed of a study is the mono bed of its finest class (same mass or height, smallest particles):
+  // refuse the study before any impact if that bed would not fit.
+  for (std::size_t b = s.beds.size(); b-- > 0;) {
+    if (s.beds[b].family != BedFamily::Mono) continue;
+    FieldErrors too_large, remapped;
+    std::optional<dem::Scene> scene;
+    try {
+      scene = dem::parse_scene(dem_scene_for(s, s.beds[b], b, 0));
+    } catch (const ValidationError&) {
+      continue;  // a scene the DEM refuses is reported, with its reason, when its impact runs
+    }
+    dem::check_bed_size(*scene, too_large);
+    try {
+      too_large.throw_if_any();
+    } catch (const ValidationError& e) {
+      for (const auto& f : e.errors())
+        remapped.add(s.dem.target == BedTarget::SameMass ? "/dem/bed_mass" : "/dem/bed_height",
+                     "bed " + s.beds[b].name + ": " + f.reason);
+      remapped.throw_if_any();
+    }
+  }
+}
 
 ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx) {
   StudySpec spec = parse_study_spec(spec_json);

@@ -136,5 +136,23 @@ TEST(TimeStep, AutomaticIsMinOfRayleighAndContactFractions) {
   EXPECT_NEAR(tR, 3.14159265358979 * 0.475e-3 * std::sqrt(2500 / G) / (0.1631 * 0.2 + 0.8766), 1e-15);
 }
 
+// A bed too large for the server is refused before anything is allocated, with what it would cost
+// (issue 11 finding 4: a 10^7-particle job was accepted in 10 ms and grew past 1.2 GB).
+TEST(SceneValidation, ABedOfTenMillionParticlesIsRefusedWithItsEstimate) {
+  auto j = valid_scene();
+  j["classes"] = {{{"diameter", 0.001}, {"material", "glass"}, {"mass_fraction", 1.0}}};
+  const double one = 2500.0 * 3.14159265358979 / 6.0 * 1e-9;  // kg per 1 mm glass sphere
+  j["bed"]["mass"] = 1e7 * one;
+  j["bed"]["size"] = {1.0, 1.0};
+  const auto p = pointers(j);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].rfind("/bed ", 0), 0u) << p[0];
+  EXPECT_NE(p[0].find("10000000 particles"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("11.3 GB"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("at most 2000000"), std::string::npos) << p[0];
+  j["bed"]["mass"] = 1e5 * one;  // 10^5 particles: fine
+  EXPECT_EQ(pointers(j), std::vector<std::string>{"ok"});
+}
+
 }  // namespace
 }  // namespace millkin::dem

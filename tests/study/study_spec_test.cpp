@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/validation.hpp"
+#include "study/study_process.hpp"
 
 #include "study_spec_example.hpp"
 
@@ -76,6 +77,23 @@ TEST(StudySpec, FromPbmNeedsThePbmSection) {
   auto j = testing::small_study();
   j["beds"]["polydisperse"] = {{{"name", "p"}, {"from_pbm_time", 10.0}}};
   EXPECT_TRUE(names(errors_of(j), "/beds/polydisperse/0/from_pbm_time"));
+}
+
+// The study's largest bed (the finest class's mono bed) is checked before any impact runs.
+TEST(StudySpec, AStudyWhoseFinestMonoBedIsTooLargeIsRefusedAtBedMass) {
+  auto j = testing::small_study();
+  j["dem"]["lateral_size"] = 2.0;
+  j["dem"]["bed_mass"] = 20.0;  // 20 kg of 1 mm glass: 1.5e7 particles
+  try {
+    validate_spec(j);
+    FAIL() << "accepted";
+  } catch (const ValidationError& e) {
+    ASSERT_FALSE(e.errors().empty());
+    EXPECT_EQ(e.errors()[0].pointer, "/dem/bed_mass");
+    EXPECT_NE(e.errors()[0].reason.find("mono-2"), std::string::npos) << e.errors()[0].reason;
+    EXPECT_NE(e.errors()[0].reason.find("at most 2000000"), std::string::npos) << e.errors()[0].reason;
+  }
+  EXPECT_NO_THROW(validate_spec(testing::small_study()));
 }
 
 }  // namespace
