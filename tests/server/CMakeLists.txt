@@ -43,7 +43,11 @@ if(MILLKIN_NODE AND MILLKIN_NPM)
                    ${CMAKE_CURRENT_SOURCE_DIR}/schemas
            WORKING_DIRECTORY ${contract_dir})
   set_tests_properties(contract_openapi PROPERTIES FIXTURES_REQUIRED contract_node_modules LABELS integration)
-else()
+elseif(MILLKIN_ALLOW_NO_CONTRACT_TEST)
   add_test(NAME contract_openapi COMMAND sh -c "echo 'contract test skipped: node and npm are not installed'; exit 77")
   set_tests_properties(contract_openapi PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
+else()
+  # The contract test must not quietly vanish from CI: scripts/install-deps.sh installs node and npm.
+  message(FATAL_ERROR "node and npm are needed for the contract test (bash scripts/install-deps.sh installs them); "
+                      "-DMILLKIN_ALLOW_NO_CONTRACT_TEST=ON builds without it")
 endif()
