@@ -19,6 +19,7 @@ packages=(
   libomp-dev                    # OpenMP runtime headers (g++ uses libgomp)
   python3 python3-numpy python3-scipy   # PBM peer (scipy BDF)
   curl
+  ccache                        # compiler cache: rebuilds in a fresh clone reuse earlier compiles
 )
 # Peers for the benchmarks only; not needed for the tests.
 bench_packages=(lammps liggghts wrk hyperfine)
