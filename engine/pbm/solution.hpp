@@ -6,9 +6,13 @@
 
 #include <Eigen/Dense>
 
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/grid.hpp"
 
 namespace millkin::pbm {
+
+// Below this mass fraction a class counts as empty for the bound's share (an empty class's F multiplies nothing).
+inline constexpr double kHeldMass = 1e-12;
 
 struct SolverStats {
   std::string method;         // "exact-reid", "exact-matrix-exponential", "cvode-bdf"
@@ -33,6 +37,12 @@ struct Solution {
   bool floor_hit = false;           // the effectiveness factor's floor guard was active at some point
   double mass_balance_error = 0.0;  // max over outputs of |sum_i m_i - 1|
   double min_mass = 0.0;            // smallest m_i over all outputs
+  // With a bound on F (bounded_effectiveness.hpp): bound_active(i, t) when F_i was held at lo or hi at times[t],
+  // and the share of (class, output time) points where it was, over the points where F_i matters: the class
+  // breaks (S_i > 0) and holds mass (m_i > kHeldMass). Without a bound: no bounds, an empty matrix, share 0.
+  std::optional<EffectivenessBounds> bounds{};
+  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> bound_active;
+  double bound_active_share = 0.0;
 };
 
 // Cumulative passing P(u_i) = sum_{q >= i} m_q at every upper size u_i (P(u_1) = 1).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/cvode_solver.hpp"
 #include "pbm/exact_solver.hpp"
 #include "pbm/kinetics.hpp"
@@ -14,6 +15,28 @@ Method chosen_method(const Problem& problem, const SolverOptions& options) {
   if (options.method != Method::Auto) return options.method;
   return problem.is_linear() ? Method::Exact : Method::Cvode;
 }
+
+namespace {
+
+void record_bound_activity(const Problem& problem, Solution& sol) {
+  const BoundedEffectiveness* bounded = as_bounded(problem.F.get());
+  if (!bounded) return;
+  const Eigen::Index n = sol.m.rows(), nt = sol.m.cols();
+  sol.bounds = bounded->bounds();
+  sol.bound_active.resize(n, nt);
+  long counted = 0, active_points = 0;
+  for (Eigen::Index t = 0; t < nt; ++t) {
+    sol.bound_active.col(t) = bounded->active(sol.m.col(t));
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (problem.S[i] > 0.0 && sol.m(i, t) > kHeldMass) {
+        ++counted;
+        active_points += sol.bound_active(i, t) ? 1 : 0;
+      }
+  }
+  sol.bound_active_share = counted ? double(active_points) / double(counted) : 0.0;
+}
+
+}  // namespace
 
 Solution solve(const Problem& problem, const std::vector<double>& times, const SolverOptions& options,
                const JobContext& ctx) {
@@ -41,6 +64,7 @@ Solution solve(const Problem& problem, const std::vector<double>& times, const S
     sol.k.col(t) = k;
     sol.mass_balance_error = std::max(sol.mass_balance_error, std::abs(m.sum() - 1.0));
   }
+  record_bound_activity(problem, sol);
   sol.stats.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;
 }

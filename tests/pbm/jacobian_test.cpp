@@ -1,9 +1,12 @@
 // Analytic Jacobians (effectiveness factors and the PBM right-hand side) against central differences.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/kinetics.hpp"
 #include "pbm/tabulated_effectiveness.hpp"
 #include "test_problems.hpp"
@@ -105,6 +108,62 @@ TEST(Jacobian, TabulatedInverseDistanceAndFinesFraction) {
   const double phi = fines->fines_fraction(m);
   SCOPED_TRACE("fines fraction " + std::to_string(phi));
   expect_jacobians_agree(testing::with_effectiveness(base, fines), m, 1e-6);
+}
+
+// Bounds that clip F at m on some classes but not all: lo between the two smallest F below 1, hi between the
+// two largest above 1 (where there are two), so no F lies within a difference step of a bound.
+EffectivenessBounds bounds_clipping_some(const EffectivenessFactor& F, const Eigen::VectorXd& m) {
+  Eigen::VectorXd values;
+  F.evaluate(m, values);
+  std::vector<double> below, above;
+  for (double f : values) (f < 1.0 ? below : above).push_back(f);
+  std::sort(below.begin(), below.end());
+  std::sort(above.begin(), above.end());
+  EffectivenessBounds b{0.0, std::numeric_limits<double>::infinity()};
+  if (below.size() >= 2) b.lo = 0.5 * (below[0] + below[1]);
+  if (above.size() >= 2 && above[above.size() - 2] > 1.0) b.hi = 0.5 * (above[above.size() - 2] + above.back());
+  return b;
+}
+
+void expect_bounded_jacobians_agree(const Problem& base, std::shared_ptr<const EffectivenessFactor> F,
+                                    const Eigen::VectorXd& m) {
+  const auto bounded = std::make_shared<BoundedEffectiveness>(F, bounds_clipping_some(*F, m));
+  const BoundMask clipped = bounded->active(m);
+  SCOPED_TRACE(F->name() + ", bounds [" + std::to_string(bounded->bounds().lo) + ", " +
+               std::to_string(bounded->bounds().hi) + "], " + std::to_string(clipped.count()) + " classes clipped");
+  ASSERT_GE(clipped.count(), 1);  // the bound is active somewhere ...
+  ASSERT_LT(clipped.count(), clipped.size() - 1);  // ... and some breaking classes keep their derivative
+  Eigen::MatrixXd dF;
+  bounded->jacobian(m, dF);
+  for (Eigen::Index i = 0; i < clipped.size(); ++i)
+    if (clipped[i]) {
+      EXPECT_EQ(dF.row(i).cwiseAbs().maxCoeff(), 0.0) << "row " << i;
+    }
+  Eigen::VectorXd a, c, a_inner, c_inner;
+  EXPECT_EQ(bounded->rank_one_jacobian(m, a, c), F->rank_one_jacobian(m, a_inner, c_inner));  // structure kept
+  expect_jacobians_agree(testing::with_effectiveness(base, bounded), m, 1e-6);
+}
+
+TEST(Jacobian, BoundedFormsWithTheBoundActiveOnSomeClasses) {
+  const std::size_t n = 12;
+  const Problem base = testing::austin_problem(n);
+  const auto& x = base.grid.representative_sizes();
+  const Eigen::VectorXd m = random_composition(n, 7);
+  expect_bounded_jacobians_agree(base, std::make_shared<PowerLawEffectiveness>(x, 2.0, 1.0), m);  // rank one
+  expect_bounded_jacobians_agree(base, std::make_shared<PowerLawEffectiveness>(x, -2.0, 1.5), m);
+  expect_bounded_jacobians_agree(base, std::make_shared<SplitPowerLawEffectiveness>(x, 3.0, 1.5, 0.3), m);
+  expect_bounded_jacobians_agree(base, std::make_shared<SaturatingEffectiveness>(x, 2.5, 1.2), m);
+  std::vector<TabulatedPoint> points;
+  for (unsigned k = 0; k < 4; ++k) {
+    const Eigen::VectorXd c = random_composition(n, 10 + k), F = 0.2 + 2.0 * random_composition(n, 20 + k).array() * n;
+    points.push_back({{c.data(), c.data() + n}, {F.data(), F.data() + n}});
+  }
+  expect_bounded_jacobians_agree(
+      base, std::make_shared<TabulatedEffectiveness>(n, points, TabulatedEffectiveness::Interpolation::InverseDistance), m);
+  expect_bounded_jacobians_agree(
+      base,
+      std::make_shared<TabulatedEffectiveness>(n, points, TabulatedEffectiveness::Interpolation::FinesFraction, 2.0, 2),
+      m);
 }
 
 TEST(TabulatedEffectiveness, ExactAtTablePointsAndLinearInFinesFraction) {
