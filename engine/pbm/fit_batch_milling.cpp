@@ -72,6 +72,7 @@ struct PassingResidual {
 Problem AustinModel::problem() const {
   std::shared_ptr<const EffectivenessFactor> F;
   if (kappa != 0.0) F = std::make_shared<PowerLawEffectiveness>(grid.representative_sizes(), kappa, omega, floor);
+  if (F && bounds) F = std::make_shared<BoundedEffectiveness>(F, *bounds);
   return make_problem(grid, austin_rates(rate, grid), austin_breakage_matrix(distribution, grid), F, m0);
 }
 

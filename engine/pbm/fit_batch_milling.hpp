@@ -4,11 +4,13 @@
 // Residuals: the modelled minus the measured cumulative passing at every sieve u_2..u_N and every time > 0
 // (P(u_1) = 1 carries no information). Each residual evaluation solves the PBM (exact when kappa = 0,
 // CVODE otherwise); the Jacobian is Ceres' central difference.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/breakage_distribution.hpp"
 #include "pbm/breakage_rate.hpp"
 #include "pbm/fit_report.hpp"
@@ -26,6 +28,7 @@ struct AustinModel {
   double omega = 0.0;
   double floor = kDefaultFloor;
   Eigen::VectorXd m0;
+  std::optional<EffectivenessBounds> bounds{};  // on F, kept through the fit (bounded_effectiveness.hpp)
 
   Problem problem() const;  // throws std::invalid_argument when the parameters give no valid model
 };

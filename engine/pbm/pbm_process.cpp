@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/fit_batch_milling.hpp"
 #include "pbm/fit_effectiveness.hpp"
 #include "pbm/solver.hpp"
@@ -52,6 +53,19 @@ json stats_json(const SolverStats& s) {
           {"wall_seconds", s.wall_seconds}};
 }
 
+// Per output time the classes whose F the bound held, and the share of (breaking class, time) points.
+json bounds_json(const Solution& sol) {
+  json classes = json::array();
+  for (Eigen::Index t = 0; t < sol.bound_active.cols(); ++t) {
+    json at_t = json::array();
+    for (Eigen::Index i = 0; i < sol.bound_active.rows(); ++i)
+      if (sol.bound_active(i, t)) at_t.push_back(i);
+    classes.push_back(at_t);
+  }
+  return {{"lo", sol.bounds->lo}, {"hi", sol.bounds->hi}, {"active_share", sol.bound_active_share},
+          {"active_classes", classes}};
+}
+
 json fit_json(const FitReport& f) {
   json params = json::array();
   for (const auto& p : f.parameters)
@@ -70,7 +84,8 @@ Problem refit_problem(const PbmSpec& spec, const FitReport& report) {
   const Problem& p = spec.problem;
   const auto x = p.grid.representative_sizes();
   const double kappa = report.parameter("kappa").value, omega = report.parameter("omega").value;
-  auto F = std::make_shared<PowerLawEffectiveness>(x, kappa, omega);
+  std::shared_ptr<const EffectivenessFactor> F = std::make_shared<PowerLawEffectiveness>(x, kappa, omega);
+  if (spec.effectiveness_bounds) F = std::make_shared<BoundedEffectiveness>(F, *spec.effectiveness_bounds);
   return make_problem(p.grid, p.S, p.b, F, p.m0);
 }
 
@@ -134,6 +149,7 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
   summary["mass_balance_error"] = sol.mass_balance_error;
   summary["min_mass"] = sol.min_mass;
   summary["floor_hit"] = sol.floor_hit;
+  if (sol.bounds) summary["bounds"] = bounds_json(sol);
   if (sol.floor_hit)
     summary["notes"].push_back("the effectiveness factor's floor guard was active: F was evaluated at the floor "
                                "for some class at some time");
@@ -163,6 +179,9 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
   result.arrays.push_back(time_by_class("pbm/cumulative_passing", passing, "1", "mass fraction finer than u_i"));
   result.arrays.push_back(time_by_class("pbm/effectiveness_factor", sol.F, "1", "F_i(t)"));
   result.arrays.push_back(time_by_class("pbm/breakage_rate", sol.k, "1/time", "k_i(t) = S_i F_i(t)"));
+  if (sol.bounds)
+    result.arrays.push_back(time_by_class("pbm/bound_active", sol.bound_active.cast<double>().matrix(), "1",
+                                          "1 where the bound held F_i(t) at lo or hi"));
   ctx.report(1.0, "done");
   return result;
 }
@@ -221,6 +240,12 @@ std::string text_report(const ProcessResult& result) {
                 s.at("mass_balance_error").get<double>(), s.at("min_mass").get<double>(),
                 s.at("floor_hit").get<bool>() ? ", effectiveness floor was active" : "");
   out << line;
+  if (s.contains("bounds")) {
+    const json& b = s.at("bounds");
+    std::snprintf(line, sizeof line, "F bounded to [%g, %g]: active at %.1f %% of (class, output time) points that break and hold mass\n",
+                  b.at("lo").get<double>(), b.at("hi").get<double>(), 100.0 * b.at("active_share").get<double>());
+    out << line;
+  }
   if (s.contains("notes"))
     for (const auto& note : s.at("notes")) out << "note: " << note.get<std::string>() << "\n";
   return out.str();

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/validation.hpp"
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/effectiveness_factor.hpp"
 #include "pbm/tabulated_effectiveness.hpp"
 
@@ -132,6 +133,18 @@ class Reader {
  private:
   FieldErrors& errors_;
 };
+
+// [lo, hi] with 0 < lo <= 1 <= hi <= kMaxEffectivenessBound; each end named by its own pointer.
+std::optional<EffectivenessBounds> read_bounds(Reader& r, const json& v, const std::string& where) {
+  if (!v.is_array() || v.size() != 2) {
+    r.error(where, "must be [lo, hi], two numbers with 0 < lo <= 1 <= hi <= " + num(kMaxEffectivenessBound));
+    return std::nullopt;
+  }
+  const auto lo = r.check_number(v[0], where + "/0", 0.0, 1.0, true);
+  const auto hi = r.check_number(v[1], where + "/1", 1.0, kMaxEffectivenessBound);
+  if (!lo || !hi) return std::nullopt;
+  return EffectivenessBounds{*lo, *hi};
+}
 
 std::optional<SizeGrid> read_grid(Reader& r, const json& spec) {
   const std::string ptr = "/grid";
@@ -301,9 +314,24 @@ struct EffectivenessRead {
   std::shared_ptr<const EffectivenessFactor> F;
   std::string form;
   double kappa = 0.0, omega = 0.0, floor = kDefaultFloor;
+  std::optional<EffectivenessBounds> bounds{};
 };
 
+std::optional<EffectivenessRead> read_form(Reader& r, const json& spec, const SizeGrid* grid);
+
+// The form, wrapped in its bound when /effectiveness/bounds is given (both read, so both report their errors).
 std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec, const SizeGrid* grid) {
+  auto read = read_form(r, spec, grid);
+  const json* j = spec.contains("effectiveness") ? &spec.at("effectiveness") : nullptr;
+  if (!j || !j->is_object() || !j->contains("bounds") || (read && !read->F)) return read;  // "none" refused it
+  const auto bounds = read_bounds(r, j->at("bounds"), "/effectiveness/bounds");
+  if (!read || !bounds) return std::nullopt;
+  read->bounds = bounds;
+  read->F = std::make_shared<BoundedEffectiveness>(read->F, *bounds);
+  return read;
+}
+
+std::optional<EffectivenessRead> read_form(Reader& r, const json& spec, const SizeGrid* grid) {
   const std::string ptr = "/effectiveness";
   if (!spec.contains("effectiveness")) return EffectivenessRead{nullptr, "none"};
   const json& j = spec.at("effectiveness");
@@ -312,11 +340,12 @@ std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec,
                              std::string("power_law"));
   if (!form) return std::nullopt;
   if (*form == "none") {
-    r.only_keys(j, ptr, {"form"});
+    r.only_keys(j, ptr, {"form", "bounds"});
+    if (j.contains("bounds")) r.error(ptr + "/bounds", "has no effect with form none (F = 1 lies inside every bound)");
     return EffectivenessRead{nullptr, "none"};
   }
   if (*form == "table") {
-    r.only_keys(j, ptr, {"form", "interpolation", "power", "fines_class", "points"});
+    r.only_keys(j, ptr, {"form", "interpolation", "power", "fines_class", "points", "bounds"});
     const auto interpolation =
         r.choice(j, ptr, "interpolation", {"inverse_distance", "fines_fraction"}, std::string("inverse_distance"));
     const auto power = r.number(j, ptr, "power", 1.0, 10.0, false, true);
@@ -364,8 +393,8 @@ std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec,
     }
   }
   const bool split = *form == "split_power_law";
-  if (split) r.only_keys(j, ptr, {"form", "kappa", "omega_a", "omega_d", "floor"});
-  else r.only_keys(j, ptr, {"form", "kappa", "omega", "floor"});
+  if (split) r.only_keys(j, ptr, {"form", "kappa", "omega_a", "omega_d", "floor", "bounds"});
+  else r.only_keys(j, ptr, {"form", "kappa", "omega", "floor", "bounds"});
   const bool power_law = *form == "power_law" || split;
   const auto kappa = power_law ? r.number(j, ptr, "kappa", -4.0, 4.0, true) : r.number(j, ptr, "kappa", 0.0, 1e6, true);
   // The split form has one weight exponent per side (coarser neighbours omega_a, finer omega_d), same limits.
@@ -538,6 +567,12 @@ std::optional<FitSpec> read_fit(Reader& r, const json& spec, const SizeGrid* gri
 
 }  // namespace
 
+std::optional<EffectivenessBounds> parse_effectiveness_bounds(const json& value, const std::string& pointer,
+                                                              FieldErrors& errors) {
+  Reader r(errors);
+  return read_bounds(r, value, pointer);
+}
+
 PbmSpec parse_pbm_spec(const json& spec) {
   FieldErrors errors;
   Reader r(errors);
@@ -567,10 +602,10 @@ PbmSpec parse_pbm_spec(const json& spec) {
   errors.throw_if_any();
 
   PbmSpec out{make_problem(*grid, rates->S, distribution->b, effectiveness->F, *m0), *times, solver,
-              effectiveness->form, std::nullopt, std::move(fit)};
+              effectiveness->form, effectiveness->bounds, std::nullopt, std::move(fit)};
   if (austin) {
     AustinModel model{*grid, *rates->austin, *distribution->austin, effectiveness->kappa, effectiveness->omega,
-                      effectiveness->floor, out.problem.m0};
+                      effectiveness->floor, out.problem.m0, effectiveness->bounds};
     out.austin_model = std::move(model);
   }
   return out;

@@ -7,6 +7,7 @@
 // Austin A in [0, 1e15], alpha in [0, 5], mu > 0, Lambda in [0, 20]; phi in [0, 1], gamma in (0, 10],
 // beta in (0, 20], delta in [-5, 5]; power-law kappa in [-4, 4], omega in [0, 3] (and omega * ln(x_1/x_N)
 // <= 600 so the weights stay representable); saturating kappa in [0, 1e6]; floor in (0, 1];
+// bounds [lo, hi] on F with 0 < lo <= 1 <= hi <= kMaxEffectivenessBound (any form but none);
 // rtol in [1e-14, 1e-2], atol in [1e-20, 1e-2], max_steps in [1, 1e8]; 1..10000 output times in [0, 1e12].
 #include <optional>
 #include <string>
@@ -14,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/validation.hpp"
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/breakage_distribution.hpp"
 #include "pbm/breakage_rate.hpp"
 #include "pbm/fit_batch_milling.hpp"
@@ -25,6 +28,7 @@ namespace millkin::pbm {
 
 inline constexpr std::size_t kMaxClasses = 1000;
 inline constexpr std::size_t kMaxTimes = 10000;
+inline constexpr double kMaxEffectivenessBound = 1e6;  // the largest F a table may give, too
 
 struct FitSpec {
   enum class Kind { Effectiveness, BatchMilling };
@@ -42,6 +46,7 @@ struct PbmSpec {
   std::vector<double> times;
   SolverOptions solver;
   std::string effectiveness_form;  // "none", "power_law", "split_power_law", "saturating", "table"
+  std::optional<EffectivenessBounds> effectiveness_bounds;  // /effectiveness/bounds; problem.F is then bounded
   // Present when the spec uses the Austin forms and a power law or no F (what a batch-milling fit varies).
   std::optional<AustinModel> austin_model;
   std::optional<FitSpec> fit;
@@ -49,5 +54,10 @@ struct PbmSpec {
 
 // Throws ValidationError (every bad field by JSON pointer) or nothing.
 PbmSpec parse_pbm_spec(const nlohmann::json& spec);
+
+// A bounds value [lo, hi] at `pointer`, validated as /effectiveness/bounds is (for specs that embed one, the
+// study's). Empty, with the errors added, when invalid.
+std::optional<EffectivenessBounds> parse_effectiveness_bounds(const nlohmann::json& value, const std::string& pointer,
+                                                              FieldErrors& errors);
 
 }  // namespace millkin::pbm

@@ -30,6 +30,29 @@ TEST(PbmProcess, NonLinearExampleRunsOnCvodeAndPrintsATable) {
   }
 }
 
+TEST(PbmProcess, BoundedExampleReportsWhereTheBoundWasActive) {
+  auto spec = example("pbm-nonlinear.json");
+  spec["effectiveness"]["bounds"] = nlohmann::json::array({0.8, 1.2});
+  const ProcessResult r = run_process(spec, {});
+  const auto& b = r.summary["bounds"];
+  EXPECT_EQ(b["lo"], 0.8);
+  EXPECT_EQ(b["hi"], 1.2);
+  ASSERT_EQ(b["active_classes"].size(), r.summary["times"].size());
+  EXPECT_TRUE(b["active_classes"][0].empty() || b["active_classes"][0][0] != 0);  // t = 0: the feed's F is 1
+  const double share = b["active_share"].get<double>();
+  EXPECT_GT(share, 0.0);
+  EXPECT_LT(share, 1.0);
+  for (const auto& F : r.summary["final"]["F"]) {
+    EXPECT_GE(F.get<double>(), 0.8);
+    EXPECT_LE(F.get<double>(), 1.2);
+  }
+  EXPECT_NE(text_report(r).find("F bounded to [0.8, 1.2]"), std::string::npos);
+  bool has_mask = false;
+  for (const auto& a : r.arrays) has_mask = has_mask || a.name == "pbm/bound_active";
+  EXPECT_TRUE(has_mask);
+  EXPECT_FALSE(run_process(example("pbm-nonlinear.json"), {}).summary.contains("bounds"));
+}
+
 TEST(PbmProcess, LinearExampleTakesTheExactPath) {
   const ProcessResult r = run_process(example("pbm-linear.json"), {});
   EXPECT_EQ(r.summary["solver"]["method"], "exact-reid");

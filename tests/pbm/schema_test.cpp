@@ -84,5 +84,40 @@ TEST_F(PbmSchema, SplitPowerLawAgreesWithTheEngine) {
   }
 }
 
+// The bound on F in every form that takes one: valid values pass both, each broken limit fails both.
+TEST_F(PbmSchema, EffectivenessBoundsAgreeWithTheEngine) {
+  const json base = load("examples/pbm-nonlinear.json");
+  const std::vector<json> forms = {
+      {{"form", "power_law"}, {"kappa", 1.0}, {"omega", 1.0}},
+      {{"kappa", 1.0}, {"omega", 1.0}},  // power law by default
+      {{"form", "split_power_law"}, {"kappa", 1.0}, {"omega_a", 0.5}, {"omega_d", 1.5}},
+      {{"form", "saturating"}, {"kappa", 2.0}, {"omega", 1.0}},
+      {{"form", "table"}, {"points", json::array({{{"m", base["m0"]}, {"F", std::vector<double>(16, 2.0)}}})}}};
+  const std::vector<json> good = {json::array({0.04, 6.9}), json::array({1.0, 1.0}), json::array({1e-9, 1e6})};
+  const std::vector<json> bad = {json::array({0.0, 2.0}),  json::array({1.5, 2.0}), json::array({0.5, 0.9}),
+                                 json::array({0.5, 2e6}),  json::array({0.5}),      json::array({0.5, 2.0, 3.0}),
+                                 json::array({"0.5", 2.0}), json(0.5)};
+  for (const auto& form : forms) {
+    for (const auto& b : good) {
+      json spec = base;
+      spec["effectiveness"] = form;
+      spec["effectiveness"]["bounds"] = b;
+      EXPECT_TRUE(schema_accepts(spec)) << spec["effectiveness"].dump();
+      EXPECT_TRUE(cpp_accepts(spec)) << spec["effectiveness"].dump();
+    }
+    for (const auto& b : bad) {
+      json spec = base;
+      spec["effectiveness"] = form;
+      spec["effectiveness"]["bounds"] = b;
+      EXPECT_FALSE(schema_accepts(spec)) << spec["effectiveness"].dump();
+      EXPECT_FALSE(cpp_accepts(spec)) << spec["effectiveness"].dump();
+    }
+  }
+  json none = base;
+  none["effectiveness"] = {{"form", "none"}, {"bounds", json::array({0.5, 2.0})}};  // F = 1: a bound means nothing
+  EXPECT_FALSE(schema_accepts(none));
+  EXPECT_FALSE(cpp_accepts(none));
+}
+
 }  // namespace
 }  // namespace millkin::pbm

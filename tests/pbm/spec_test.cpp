@@ -1,7 +1,10 @@
 // The JSON spec: a valid spec parses; every invalid field is refused with its JSON pointer.
+#include <tuple>
+
 #include <gtest/gtest.h>
 
 #include "common/validation.hpp"
+#include "pbm/bounded_effectiveness.hpp"
 #include "pbm/spec.hpp"
 
 namespace millkin::pbm {
@@ -140,6 +143,46 @@ TEST(PbmSpec, SplitPowerLawParsesAndEveryBadFieldIsNamedWithItsLimit) {
       EXPECT_NE(reason.find("[-4, 4]"), std::string::npos) << reason;
     }
   }
+}
+
+TEST(PbmSpec, BoundsWrapTheFormAndEachBrokenLimitIsNamedByItsPointer) {
+  json spec = valid_spec();
+  spec["effectiveness"]["bounds"] = json::array({0.25, 4.0});
+  const PbmSpec s = parse_pbm_spec(spec);
+  const BoundedEffectiveness* bounded = as_bounded(s.problem.F.get());
+  ASSERT_NE(bounded, nullptr);
+  EXPECT_EQ(bounded->bounds().lo, 0.25);
+  EXPECT_EQ(bounded->bounds().hi, 4.0);
+  EXPECT_EQ(bounded->name(), "power_law");
+  ASSERT_TRUE(s.effectiveness_bounds.has_value());
+  ASSERT_TRUE(s.austin_model.has_value());  // a batch-milling fit keeps the bound
+  ASSERT_TRUE(s.austin_model->bounds.has_value());
+  EXPECT_NE(as_bounded(s.austin_model->problem().F.get()), nullptr);
+  EXPECT_EQ(as_bounded(parse_pbm_spec(valid_spec()).problem.F.get()), nullptr);  // no bound unless asked
+
+  const std::vector<std::tuple<json, std::string, std::string>> cases = {
+      {json::array({0.0, 4.0}), "/effectiveness/bounds/0", "(0, 1]"},
+      {json::array({1.2, 4.0}), "/effectiveness/bounds/0", "(0, 1]"},
+      {json::array({0.5, 0.8}), "/effectiveness/bounds/1", "[1, 1000000]"},
+      {json::array({0.5, 2e6}), "/effectiveness/bounds/1", "[1, 1000000]"},
+      {json::array({0.5}), "/effectiveness/bounds", "0 < lo <= 1 <= hi <= 1000000"},
+      {json("wide"), "/effectiveness/bounds", "0 < lo <= 1 <= hi <= 1000000"}};
+  for (const auto& [value, pointer, limit] : cases) {
+    json bad = valid_spec();
+    bad["effectiveness"]["bounds"] = value;
+    const std::string reason = reason_for(bad, pointer);
+    EXPECT_NE(reason.find(limit), std::string::npos) << value.dump() << " at " << pointer << ": " << reason;
+  }
+  // Reported together with another bad field of the same form, and refused for form none.
+  json two = valid_spec();
+  two["effectiveness"]["kappa"] = 9.0;
+  two["effectiveness"]["bounds"] = json::array({0.0, 4.0});
+  const auto p = error_pointers(two);
+  EXPECT_NE(std::find(p.begin(), p.end(), "/effectiveness/kappa"), p.end());
+  EXPECT_NE(std::find(p.begin(), p.end(), "/effectiveness/bounds/0"), p.end());
+  json none = valid_spec();
+  none["effectiveness"] = {{"form", "none"}, {"bounds", json::array({0.5, 2.0})}};
+  EXPECT_EQ(error_pointers(none), std::vector<std::string>{"/effectiveness/bounds"});
 }
 
 TEST(PbmSpec, BreakageMatrixColumnsAndDiagonalAreChecked) {
