@@ -63,7 +63,7 @@ json bounds_json(const Solution& sol) {
     classes.push_back(at_t);
   }
   return {{"lo", sol.bounds->lo}, {"hi", sol.bounds->hi}, {"active_share", sol.bound_active_share},
-          {"active_classes", classes}};
+          {"active_share_by_time", sol.bound_active_share_by_time}, {"active_classes", classes}};
 }
 
 json fit_json(const FitReport& f) {

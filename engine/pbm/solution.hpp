@@ -43,6 +43,7 @@ struct Solution {
   std::optional<EffectivenessBounds> bounds{};
   Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> bound_active;
   double bound_active_share = 0.0;
+  std::vector<double> bound_active_share_by_time;  // the same share at each output time (0 where none count)
 };
 
 // Cumulative passing P(u_i) = sum_{q >= i} m_q at every upper size u_i (P(u_1) = 1).

@@ -27,11 +27,15 @@ void record_bound_activity(const Problem& problem, Solution& sol) {
   long counted = 0, active_points = 0;
   for (Eigen::Index t = 0; t < nt; ++t) {
     sol.bound_active.col(t) = bounded->active(sol.m.col(t));
+    long counted_t = 0, active_t = 0;
     for (Eigen::Index i = 0; i < n; ++i)
       if (problem.S[i] > 0.0 && sol.m(i, t) > kHeldMass) {
-        ++counted;
-        active_points += sol.bound_active(i, t) ? 1 : 0;
+        ++counted_t;
+        active_t += sol.bound_active(i, t) ? 1 : 0;
       }
+    sol.bound_active_share_by_time.push_back(counted_t ? double(active_t) / double(counted_t) : 0.0);
+    counted += counted_t;
+    active_points += active_t;
   }
   sol.bound_active_share = counted ? double(active_points) / double(counted) : 0.0;
 }

@@ -1,6 +1,7 @@
 // The PBM solved with a bound on F against exact references: where the bound holds every breaking class's F at
 // lo (or hi) all along, the non-linear PBM is LTINV on a clock running at lo (hi): m(t) = m_LTINV(lo t), solved
 // exactly (Reid). The result says where the bound was active.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -116,6 +117,10 @@ TEST(BoundedSolve, StructuredAndDenseSolversAgreeWithTheBoundActiveOnSomeClasses
   EXPECT_LT(structured.bound_active_share, 0.95);
   EXPECT_FALSE(structured.bound_active(0, 0));  // t = 0: the feed is a mono bed, F = 1 ...
   EXPECT_TRUE(structured.bound_active(1, 0));   // ... while the empty class below it is held at hi (not counted)
+  ASSERT_EQ(structured.bound_active_share_by_time.size(), kTimes.size());
+  EXPECT_EQ(structured.bound_active_share_by_time[0], 0.0);
+  EXPECT_GT(*std::max_element(structured.bound_active_share_by_time.begin(), structured.bound_active_share_by_time.end()),
+            structured.bound_active_share);
   // Where the report says active, F sits on a bound; where it says inactive, F lies inside.
   for (Eigen::Index t = 0; t < structured.F.cols(); ++t)
     for (Eigen::Index i = 0; i < structured.F.rows(); ++i) {
