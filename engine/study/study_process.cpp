@@ -7,6 +7,7 @@
 
 #include "study/dem_runner.hpp"
 #include "study/local_executor.hpp"
+#include "study/pbm_comparison.hpp"
 #include "study/slurm_executor.hpp"
 #include "study/study_runner.hpp"
 #include "study/study_spec.hpp"
@@ -107,16 +108,7 @@ std::string text_report(const ProcessResult& result) {
         << " ± " << num(q["se_dem"], "%.3f") << ", model " << num(q["F_model"], "%.3f") << "\n";
   }
   if (j.contains("pbm") && j["pbm"].contains("times")) {
-    const auto& p = j["pbm"];
-    o << "\nPBM with the fitted F (" << p.value("form", "") << ") against LTINV (sizes in mm)\n      t    x50 LTINV  x50 non-lin   x90 LTINV  x90 non-lin\n";
-    for (std::size_t t = 0; t < p["times"].size(); ++t) {
-      auto mm = [](const nlohmann::json& v) { return v.is_number() ? nlohmann::json(v.get<double>() * 1e3) : v; };
-      char line[128];
-      std::snprintf(line, sizeof line, "%7.4g  %11s  %11s  %10s  %11s\n", p["times"][t].get<double>(),
-                    num(mm(p["ltinv"]["x50"][t])).c_str(), num(mm(p["nonlinear"]["x50"][t])).c_str(),
-                    num(mm(p["ltinv"]["x90"][t])).c_str(), num(mm(p["nonlinear"]["x90"][t])).c_str());
-      o << line;
-    }
+    o << pbm_comparison_report(j["pbm"]);
   } else if (j.contains("pbm")) {
     o << j["pbm"].value("note", "") << "\n";
   }

@@ -106,10 +106,11 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
   if (out.fit && spec.pbm) {
     // Every fitted form through the PBM (a few ms each); the chosen one's solution is kept whole.
     const auto& fits = out.fit->fits;
+    const auto bounds = comparison_bounds(spec.pbm_bounds, out.beds);  // F bounded in the PBM (issue 10 §5)
     for (std::size_t k = 0; k < fits.size(); ++k) {
       const double from = sweep_share + (1.0 - sweep_share) * k / fits.size();
       const double to = sweep_share + (1.0 - sweep_share) * (k + 1) / fits.size();
-      PbmComparison c = compare_with_ltinv(*spec.pbm, fits[k].model, ctx.sub(from, to));
+      PbmComparison c = compare_with_ltinv(*spec.pbm, fits[k].model, ctx.sub(from, to), bounds, spec.pbm_bounds.source);
       out.pbm_by_form.push_back(c.nonlinear_measures);
       out.F_range_by_form.push_back(F_range_along(fits[k].model, spec.pbm->problem.grid.representative_sizes(),
                                                   c.nonlinear.m));
@@ -231,6 +232,7 @@ ProcessResult study_result(const StudyOutcome& o) {
     const auto [F_min, F_max] = F_range_along(c.model, s.pbm->problem.grid.representative_sizes(), c.nonlinear.m);
     j["pbm"]["nonlinear"]["F_min"] = F_min;
     j["pbm"]["nonlinear"]["F_max"] = F_max;
+    j["pbm"]["bounded"] = bounded_json(c);
     const auto to_vec = [](const Eigen::MatrixXd& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
     // Eigen is column-major: m(i, t) stored with i fastest, i.e. row-major [time][class].
     const std::size_t n = static_cast<std::size_t>(c.ltinv.m.rows()), nt = c.ltinv.times.size();
@@ -239,6 +241,9 @@ ProcessResult study_result(const StudyOutcome& o) {
     res.arrays.push_back({"pbm/ltinv_mass_fraction", {nt, n}, to_vec(c.ltinv.m), "1", "m_i(t), LTINV, [time][class]"});
     res.arrays.push_back({"pbm/nonlinear_mass_fraction", {nt, n}, to_vec(c.nonlinear.m), "1",
                           "m_i(t), non-linear with the fitted F (chosen form), [time][class]"});
+    if (c.bounds)
+      res.arrays.push_back({"pbm/bounded_mass_fraction", {nt, n}, to_vec(c.bounded.m), "1",
+                            "m_i(t), non-linear with the fitted F clipped to pbm.bounded.bounds, [time][class]"});
   } else if (!o.pbm_note.empty()) {
     j["pbm"] = {{"note", o.pbm_note}};
   }

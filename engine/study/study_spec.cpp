@@ -200,20 +200,44 @@ std::vector<BedSpec> parse_beds(const SpecObject& o, std::size_t n_classes, Fiel
   return beds;
 }
 
-std::optional<pbm::PbmSpec> parse_pbm(const nlohmann::json& j, FieldErrors& errors) {
+// /pbm/effectiveness holds only the bound on F: {"bounds": "dem_range" | "none" | [lo, hi]} (the form is the fit's).
+PbmBounds parse_pbm_bounds(const nlohmann::json& e, FieldErrors& errors) {
+  PbmBounds b;
+  const std::string ptr = "/pbm/effectiveness";
+  if (!e.is_object()) {
+    errors.add(ptr, "must be an object {bounds}: the form is set by the study (fitted F, and LTINV)");
+    return b;
+  }
+  for (const auto& [key, value] : e.items())
+    if (key != "bounds") errors.add(ptr + "/" + key, "is set by the study (fitted F, and LTINV); only bounds may be given");
+  if (!e.contains("bounds")) return b;
+  const nlohmann::json& v = e.at("bounds");
+  if (v.is_string()) {
+    if (v == "dem_range" || v == "none") b.source = v == "none" ? PbmBounds::Source::None : PbmBounds::Source::DemRange;
+    else errors.add(ptr + "/bounds", "must be \"dem_range\", \"none\" or [lo, hi]");
+  } else if (const auto given = pbm::parse_effectiveness_bounds(v, ptr + "/bounds", errors)) {
+    b.source = PbmBounds::Source::Given;
+    b.given = *given;
+  }
+  return b;
+}
+
+std::optional<pbm::PbmSpec> parse_pbm(const nlohmann::json& j, FieldErrors& errors, PbmBounds& bounds) {
   if (!j.is_object()) {
-    errors.add("/pbm", "must be an object (a pbm spec without effectiveness and fit)");
+    errors.add("/pbm", "must be an object (a pbm spec without fit; effectiveness only with bounds)");
     return std::nullopt;
   }
-  bool ok = true;
-  for (const char* set_here : {"effectiveness", "fit"})
-    if (j.contains(set_here)) {
-      errors.add(std::string("/pbm/") + set_here, "is set by the study (fitted F, and LTINV), remove it");
-      ok = false;
-    }
-  if (!ok) return std::nullopt;
+  if (j.contains("fit")) {
+    errors.add("/pbm/fit", "is set by the study (fitted F, and LTINV), remove it");
+    return std::nullopt;
+  }
+  nlohmann::json without_effectiveness = j;
+  if (j.contains("effectiveness")) {
+    bounds = parse_pbm_bounds(j.at("effectiveness"), errors);
+    without_effectiveness.erase("effectiveness");
+  }
   try {
-    return pbm::parse_pbm_spec(j);
+    return pbm::parse_pbm_spec(without_effectiveness);
   } catch (const ValidationError& e) {
     for (const auto& f : e.errors()) errors.add("/pbm" + f.pointer, f.reason);
   }
@@ -273,7 +297,7 @@ StudySpec parse_study_spec(const nlohmann::json& j) {
     s.fit.omega0 = f->number("omega0", s.fit.omega0, Range::closed(0.0, pbm::kOmegaMax));
     s.fit.weighted = f->boolean("weighted", s.fit.weighted);
   }
-  if (j.contains("pbm")) s.pbm = parse_pbm(j.at("pbm"), errors);
+  if (j.contains("pbm")) s.pbm = parse_pbm(j.at("pbm"), errors, s.pbm_bounds);
   if (auto e = root.object("executor", false)) s.executor = parse_executor(*e);
   for (const auto& bed : s.beds)
     if (bed.from_pbm_time && !j.contains("pbm"))

@@ -66,6 +66,14 @@ struct FitSettings {
   bool weighted = true;  // weight each F point by 1/se
 };
 
+// The bound on the fitted F in the PBM comparison (/pbm/effectiveness/bounds): the range of F the DEM measured
+// (default), none, or the spec's [lo, hi].
+struct PbmBounds {
+  enum class Source { DemRange, None, Given };
+  Source source = Source::DemRange;
+  pbm::EffectivenessBounds given;
+};
+
 struct ExecutorSettings {
   bool slurm = false;
   std::size_t workers = 1;  // local
@@ -82,6 +90,7 @@ struct StudySpec {
   // A pbm-process spec (api/schemas/pbm.schema.json) without "effectiveness" and "fit": the study runs
   // it with the fitted F (each fitted form) and with F = 1 (LTINV).
   std::optional<pbm::PbmSpec> pbm;
+  PbmBounds pbm_bounds;
   ExecutorSettings executor;
 };
 

@@ -65,6 +65,16 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
       << text_report(trace);
   EXPECT_NE(report.find("binary-0-2-fines-0.5"), std::string::npos);
   EXPECT_NE(report.find("x50 LTINV"), std::string::npos);
+  // The PBM ran bounded by default, to the range of the F the sweep measured (every bed, every class).
+  const auto& bounded = res.summary["pbm"]["bounded"];
+  EXPECT_EQ(bounded["source"], "dem_range");
+  double lo = 1.0, hi = 1.0;
+  for (const auto& b : res.summary["beds"])
+    for (const auto& F : b["F"])
+      if (!F.is_null()) lo = std::min(lo, F["mean"].get<double>()), hi = std::max(hi, F["mean"].get<double>());
+  EXPECT_EQ(bounded["bounds"], nlohmann::json::array({lo, hi}));
+  EXPECT_EQ(bounded["x90"].size(), res.summary["pbm"]["times"].size());
+  EXPECT_NE(report.find("x90 bounded"), std::string::npos) << report;
 }
 
 // fit.form = auto: all three forms fitted and reported, the lower AIC chosen, the PBM run with each.
@@ -100,7 +110,7 @@ TEST(StudyProcess, ValidateRefusesPbmEffectivenessSetByTheUser) {
     FAIL() << "expected a ValidationError";
   } catch (const ValidationError& e) {
     bool named = false;
-    for (const auto& f : e.errors()) named = named || f.pointer == "/pbm/effectiveness";
+    for (const auto& f : e.errors()) named = named || f.pointer == "/pbm/effectiveness/form";
     EXPECT_TRUE(named);
   }
   j["pbm"].erase("effectiveness");

@@ -85,5 +85,37 @@ TEST_F(StudySchema, SchemaAndEngineRefuseTheSameBadFields) {
   }
 }
 
+// /pbm/effectiveness takes only the bound on F, in the same forms for the schema and the engine.
+TEST_F(StudySchema, PbmBoundsAgreeWithTheEngine) {
+  auto j = testing::small_study();
+  j["pbm"] = nlohmann::json::parse(R"({
+    "grid": {"top_size": 0.0056, "ratio": 1.4142135623730951, "classes": 10},
+    "breakage_rate": {"form": "austin", "A": 0.5, "alpha": 1.0},
+    "breakage_distribution": {"form": "austin", "phi": 0.6, "gamma": 1.0, "beta": 3.5},
+    "m0": [1, 0, 0, 0, 0, 0, 0, 0, 0, 0], "times": [0, 1]})");
+  for (const nlohmann::json& good : {nlohmann::json("dem_range"), nlohmann::json("none"), nlohmann::json({0.04, 6.9}),
+                                     nlohmann::json({1.0, 1.0})}) {
+    j["pbm"]["effectiveness"] = {{"bounds", good}};
+    EXPECT_TRUE(valid(j)) << good;
+    EXPECT_TRUE(engine_accepts(j)) << good;
+  }
+  j["pbm"]["effectiveness"] = nlohmann::json::object();
+  EXPECT_TRUE(valid(j));
+  EXPECT_TRUE(engine_accepts(j));
+  for (const nlohmann::json& bad : {nlohmann::json("measured"), nlohmann::json({0.0, 2.0}), nlohmann::json({0.5, 0.9}),
+                                    nlohmann::json({0.5, 2e6}), nlohmann::json::array({0.5}), nlohmann::json(2.0)}) {
+    j["pbm"]["effectiveness"] = {{"bounds", bad}};
+    EXPECT_FALSE(valid(j)) << bad;
+    EXPECT_FALSE(engine_accepts(j)) << bad;
+  }
+  j["pbm"]["effectiveness"] = {{"form", "power_law"}, {"kappa", 1.0}, {"omega", 1.0}};
+  EXPECT_FALSE(valid(j));
+  EXPECT_FALSE(engine_accepts(j));
+  j["pbm"].erase("effectiveness");
+  j["pbm"]["fit"] = {{"kind", "effectiveness"}};
+  EXPECT_FALSE(valid(j));
+  EXPECT_FALSE(engine_accepts(j));
+}
+
 }  // namespace
 }  // namespace millkin::study
