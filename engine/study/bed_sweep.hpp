@@ -23,6 +23,10 @@ namespace millkin::study {
 // holding only the bed's present classes, in order (dem_scene.hpp).
 using SceneBuilder = std::function<nlohmann::json(std::size_t bed, std::size_t replicate)>;
 
+// An F from fewer particles of its class in some packing than this is mostly chance: the report flags it,
+// and the PBM's default bound on F does not take its range from it.
+inline constexpr int kFewParticles = 10;
+
 struct BedResult {
   breakage::ClassRateStats k;  // grouped by packing: its SE treats the packing as the unit
   BedAnalysis analysis;

@@ -27,10 +27,11 @@ PsdMeasures psd_measures(const pbm::SizeGrid& grid, const pbm::Solution& s) {
 std::optional<pbm::EffectivenessBounds> observed_F_range(const std::vector<BedResult>& beds) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& bed : beds)
-    for (const auto& F : bed.F)
-      if (std::isfinite(F.mean)) {
-        lo = std::min(lo, F.mean);
-        hi = std::max(hi, F.mean);
+    for (std::size_t i = 0; i < bed.F.size(); ++i)
+      // Not from a class with a handful of particles (an F of 0 from 3 particles would lift the lower bound).
+      if (std::isfinite(bed.F[i].mean) && bed.fewest_particles[i] >= kFewParticles) {
+        lo = std::min(lo, bed.F[i].mean);
+        hi = std::max(hi, bed.F[i].mean);
       }
   if (!(lo <= hi)) return std::nullopt;
   // The bound must hold F = 1 (a mono bed, LTINV); with mono beds in the sweep it always does.

@@ -33,8 +33,9 @@ struct PbmComparison {
   PsdMeasures bounded_measures;
 };
 
-// Smallest and largest finite F over every bed and class of the sweep (mono beds hold 1), empty when there is
-// none. lo may be 0 (a class that never broke in some bed): no lower bound then.
+// Smallest and largest finite F over every bed and class of the sweep (mono beds hold 1), leaving out F from
+// classes with fewer than kFewParticles particles in some packing; empty when there is none. lo may be 0 (a
+// well-populated class that never broke in some bed): no lower bound then.
 std::optional<pbm::EffectivenessBounds> observed_F_range(const std::vector<BedResult>& beds);
 
 // The bound the comparison uses: the DEM's range, the spec's [lo, hi], or none.

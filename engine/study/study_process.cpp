@@ -117,7 +117,6 @@ std::string text_report(const ProcessResult& result) {
     o << line;
   }
   // An F from a handful of particles (a PSD's trace classes) is mostly chance; say so next to the table.
-  constexpr int kFewParticles = 10;
   std::string few;
   for (const auto& b : j.at("beds"))
     for (std::size_t i = 0; i < b["fewest_particles"].size(); ++i) {

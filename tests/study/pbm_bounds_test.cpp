@@ -17,10 +17,11 @@
 namespace millkin::study {
 namespace {
 
-BedResult bed_with_F(std::vector<double> F) {
+BedResult bed_with_F(std::vector<double> F, int particles = 100) {
   BedResult r(F.size());
   r.F.resize(F.size());
   for (std::size_t i = 0; i < F.size(); ++i) r.F[i].mean = F[i];
+  r.fewest_particles.assign(F.size(), particles);
   return r;
 }
 
@@ -37,6 +38,12 @@ TEST(PbmBounds, DefaultIsTheRangeOfTheMeasuredFOverEveryBedAndClass) {
   EXPECT_EQ(above->lo, 1.0);
   EXPECT_EQ(above->hi, 2.0);
   EXPECT_FALSE(observed_F_range({bed_with_F({nan, nan})}).has_value());
+  // An F from a handful of particles (3 coarse particles that never broke: F = 0) does not set the range.
+  auto few = bed_with_F({0.0, 9.0});
+  few.fewest_particles = {3, 9};
+  const auto ignored = observed_F_range({bed_with_F({0.5, 2.0}), few});
+  EXPECT_EQ(ignored->lo, 0.5);
+  EXPECT_EQ(ignored->hi, 2.0);
 
   EXPECT_EQ(comparison_bounds(PbmBounds{}, beds)->hi, 6.9);  // dem_range by default
   EXPECT_FALSE(comparison_bounds(PbmBounds{PbmBounds::Source::None, {}}, beds).has_value());

@@ -70,8 +70,11 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
   EXPECT_EQ(bounded["source"], "dem_range");
   double lo = 1.0, hi = 1.0;
   for (const auto& b : res.summary["beds"])
-    for (const auto& F : b["F"])
-      if (!F.is_null()) lo = std::min(lo, F["mean"].get<double>()), hi = std::max(hi, F["mean"].get<double>());
+    for (std::size_t i = 0; i < b["F"].size(); ++i) {
+      const auto& F = b["F"][i];
+      if (F.is_null() || b["fewest_particles"][i].get<int>() < kFewParticles) continue;  // too few to set the range
+      lo = std::min(lo, F["mean"].get<double>()), hi = std::max(hi, F["mean"].get<double>());
+    }
   EXPECT_EQ(bounded["bounds"], nlohmann::json::array({lo, hi}));
   EXPECT_EQ(bounded["x90"].size(), res.summary["pbm"]["times"].size());
   EXPECT_NE(report.find("x90 bounded"), std::string::npos) << report;
