@@ -1,23 +1,42 @@
 // millkin-run: runs one spec offline through the process registry, without the server.
-//   millkin-run PROCESS SPEC.json [--json OUT.json | --json -] [--quiet]
-// Prints the process's readable table; writes the full JSON summary where asked.
+//   millkin-run PROCESS SPEC.json [--json OUT.json | --json -] [--quiet] [--slurm-* ...]
+// Prints the process's readable table; writes the full JSON summary where asked. The --slurm-* flags are
+// this host's Slurm (common/host_config.hpp): a spec may choose "kind": "slurm" but never say what runs.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "common/host_config.hpp"
 #include "common/validation.hpp"
 #include "processes.hpp"
 
 namespace {
 
 int usage() {
-  std::cerr << "usage: millkin-run PROCESS SPEC.json [--json OUT.json|-] [--quiet]\n  processes:";
+  std::cerr << "usage: millkin-run PROCESS SPEC.json [--json OUT.json|-] [--quiet]\n"
+               "         [--slurm-sbatch PATH] [--slurm-squeue PATH] [--slurm-scancel PATH]\n"
+               "         [--slurm-millkin-run PATH] [--slurm-work-root DIR] [--slurm-partition NAME]\n"
+               "  the Slurm executor of a study (\"executor\": {\"kind\": \"slurm\"}) runs `PATH --parsable`, squeue and\n"
+               "  scancel (default: from PATH); array tasks run --slurm-millkin-run (default: this program) in a\n"
+               "  directory of their own inside --slurm-work-root (default: ./study-slurm)\n"
+               "  processes:";
   for (const auto& p : millkin::processes()) std::cerr << " " << p.id;
   std::cerr << "\n";
   return 2;
+}
+
+// The offline runner offers Slurm by default: it runs as its user, on a machine that user chose.
+millkin::SlurmHost default_slurm_host() {
+  millkin::SlurmHost h;
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);  // the same build on the nodes
+  if (!ec) h.millkin_run = self.string();
+  h.work_root = "study-slurm";
+  return h;
 }
 
 }  // namespace
@@ -28,12 +47,21 @@ int main(int argc, char** argv) {
   const std::string spec_path = argv[2];
   std::string json_out;
   bool quiet = false;
+  millkin::SlurmHost slurm = default_slurm_host();
   for (int a = 3; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--json" && a + 1 < argc) json_out = argv[++a];
+    const bool has_value = a + 1 < argc;
+    if (arg == "--json" && has_value) json_out = argv[++a];
     else if (arg == "--quiet") quiet = true;
+    else if (arg == "--slurm-sbatch" && has_value) slurm.submit = {argv[++a], "--parsable"};
+    else if (arg == "--slurm-squeue" && has_value) slurm.queue = {argv[++a]};
+    else if (arg == "--slurm-scancel" && has_value) slurm.cancel = {argv[++a]};
+    else if (arg == "--slurm-millkin-run" && has_value) slurm.millkin_run = argv[++a];
+    else if (arg == "--slurm-work-root" && has_value) slurm.work_root = argv[++a];
+    else if (arg == "--slurm-partition" && has_value) slurm.default_partition = argv[++a];
     else return usage();
   }
+  millkin::set_host_config({std::move(slurm)});
   const millkin::ProcessInfo* process = millkin::find_process(process_id);
   if (!process) {
     std::cerr << "millkin-run: unknown process '" << process_id << "'\n";

@@ -33,7 +33,7 @@ TMPDIR="$work" "$build/tests/study/test_study_real_slurm"
 
 echo "== tiny study: Slurm executor vs local executor"
 export OMP_NUM_THREADS=1  # the array tasks run with 1 thread (cpus_per_task 1): the local run must match
-export PATH="$build/engine:$PATH"  # the spec's "millkin_run" is the default, "millkin-run": the tasks find it here
+export PATH="$build/engine:$PATH"  # millkin-run hands its own path to the array tasks (--slurm-millkin-run)
 cd "$work"
 python3 - "$root/examples/study-slurm-tiny.json" <<'EOF'
 import json, sys
@@ -44,7 +44,9 @@ json.dump(spec, open("local.json", "w"), indent=1)
 EOF
 # Separate bed caches: the Slurm run must settle its own packings, not read the local run's.
 t0=$(date +%s.%N)
-MILLKIN_DATA_DIR="$work/data-slurm" millkin-run study slurm.json --json slurm-out.json --quiet >slurm-table.txt
+# The host's Slurm, given as millkin-run's flags (a spec names no program or directory).
+MILLKIN_DATA_DIR="$work/data-slurm" millkin-run study slurm.json --json slurm-out.json --quiet \
+  --slurm-sbatch sbatch --slurm-work-root "$work/slurm" >slurm-table.txt
 t1=$(date +%s.%N)
 MILLKIN_DATA_DIR="$work/data-local" millkin-run study local.json --json local-out.json --quiet >local-table.txt
 t2=$(date +%s.%N)

@@ -299,10 +299,34 @@ HttpApi::Reply HttpApi::describe_process(const httplib::Request& req) {
   return json_reply(200, body);
 }
 
+namespace {
+
+// Where the engine refuses a field the schema refused too, its reason says more ("is server configuration"
+// rather than "unknown field"); which fields are refused is still the schema's decision.
+void prefer_engine_reasons(const ProcessInfo& process, const nlohmann::json& spec, std::vector<FieldError>& errors) {
+  try {
+    process.validate(spec);
+  } catch (const ValidationError& e) {
+    for (auto& schema_error : errors)
+      for (const auto& engine_error : e.errors())
+        if (engine_error.pointer == schema_error.pointer) {
+          schema_error.reason = engine_error.reason;
+          break;
+        }
+  } catch (const std::exception&) {
+    // An ill-typed spec may trip the engine's reader: the schema's reasons stand.
+  }
+}
+
+}  // namespace
+
 void HttpApi::validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const {
   if (const auto it = schemas_.find(process.id); it != schemas_.end()) {
     auto errors = it->second.validate(spec);
-    if (!errors.empty()) throw ValidationError(std::move(errors));  // the engine only sees well-typed specs
+    if (!errors.empty()) {  // the engine only runs well-typed specs
+      prefer_engine_reasons(process, spec, errors);
+      throw ValidationError(std::move(errors));
+    }
   }
   FieldErrors limits;
   check_resource_limits(config_.limits, process.id, spec, limits);

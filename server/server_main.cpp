@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/host_config.hpp"
 #include "common/version.hpp"
 #include "server/server.hpp"
 
@@ -29,6 +30,23 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry)
   app.add_option("--io-timeout", io_timeout, "socket read/write timeout, s")->check(CLI::Range(1, 3600))->capture_default_str();
   app.add_option("--job-timeout", job_timeout, "stop a job running longer than this many s (0: never)")->check(CLI::Range(0L, 30L * 86400L))->capture_default_str();
   app.add_option("--max-attempts", c.max_attempts, "starts of one job across server crashes before it fails")->check(CLI::Range(1, 100))->capture_default_str();
+  // The host's Slurm (common/host_config.hpp): a study spec may only choose "kind": "slurm" when it is offered.
+  bool slurm = false;
+  SlurmHost slurm_host;
+  std::string sbatch = "sbatch", squeue = "squeue", scancel = "scancel", slurm_work_root;
+  auto* slurm_flag = app.add_flag("--slurm", slurm, "offer the Slurm executor to studies (\"executor\": {\"kind\": \"slurm\"})");
+  app.add_option("--slurm-sbatch", sbatch, "sbatch program; run as PATH --parsable SCRIPT")->needs(slurm_flag)->capture_default_str();
+  app.add_option("--slurm-squeue", squeue, "squeue program")->needs(slurm_flag)->capture_default_str();
+  app.add_option("--slurm-scancel", scancel, "scancel program")->needs(slurm_flag)->capture_default_str();
+  app.add_option("--slurm-millkin-run", slurm_host.millkin_run, "millkin-run as the compute nodes find it")->needs(slurm_flag)->capture_default_str();
+  app.add_option("--slurm-work-root", slurm_work_root, "directory shared with the nodes; a study's own directory is made in it (default: DATA/slurm)")->needs(slurm_flag);
+  app.add_option("--slurm-partition", slurm_host.default_partition, "partition of studies that name none (default: the cluster's)")
+      ->needs(slurm_flag)
+      ->check([](const std::string& p) {  // it goes into the sbatch script: the study spec's alphabet
+        const bool ok = !p.empty() && p.size() <= 64 &&
+                        p.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") == std::string::npos;
+        return ok ? std::string() : "a partition name is 1 to 64 of A-Z a-z 0-9 _ . -";
+      });
   std::vector<std::string> limits;
   app.add_option("--limit", limits, "resource limit PROCESS:/JSON/POINTER=MAX (repeatable), e.g. dem-impact:/bed/particles=20000");
   CLI11_PARSE(app, argc, argv);
@@ -36,6 +54,17 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry)
   // Engines that keep caches of their own (the DEM's settled beds) keep them under the server's data
   // directory, unless the operator chose another place.
   setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(c.data_dir).c_str(), /*overwrite=*/0);
+  // What runs where is the server's configuration alone, set here once, before the first job.
+  HostConfig host;
+  if (slurm) {
+    slurm_host.submit = {sbatch, "--parsable"};
+    slurm_host.queue = {squeue};
+    slurm_host.cancel = {scancel};
+    slurm_host.work_root = slurm_work_root.empty() ? std::filesystem::absolute(c.data_dir) / "slurm"
+                                                   : std::filesystem::absolute(slurm_work_root);
+    host.slurm = std::move(slurm_host);
+  }
+  set_host_config(std::move(host));
   c.api_dir = api_dir;
   c.schema_dir = schema_dir;
   c.io_timeout = std::chrono::seconds(io_timeout);

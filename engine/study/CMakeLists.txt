@@ -9,6 +9,7 @@ add_library(millkin_study STATIC
   local_executor.cpp
   pbm_comparison.cpp
   slurm_executor.cpp
+  slurm_job_settings.cpp
   spec_reader.cpp
   study_spec.cpp
   study_process.cpp

@@ -1,16 +1,14 @@
 #include "study/slurm_executor.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <iterator>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "common/run_program.hpp"
 #include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
@@ -18,22 +16,6 @@ namespace millkin::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct CommandResult {
-  int status = -1;  // exit status; 128 + N when killed by signal N
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult run_command(const std::string& command) {
-  CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot run '" + command + "'");
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.output.append(buffer, n);
-  const int w = ::pclose(pipe);
-  r.status = WIFEXITED(w) ? WEXITSTATUS(w) : WIFSIGNALED(w) ? 128 + WTERMSIG(w) : -1;
-  return r;
-}
 
 std::string trimmed(std::string s) {
   const auto end = s.find_last_not_of(" \t\r\n");
@@ -69,24 +51,27 @@ bool never_starts(const std::string& reason) {
 // or a runtime_error if the job waits for a reason that never resolves.
 void wait_for_job(const SlurmOptions& o, unsigned long job, std::size_t n_tasks, const JobContext& ctx) {
   const std::string id = std::to_string(job);
-  const std::string query = o.queue_command + " -h -j " + id + " -o '%i %T %r'";
+  std::vector<std::string> query = o.queue_command;
+  query.insert(query.end(), {"-h", "-j", id, "-o", "%i %T %r"});
+  std::vector<std::string> cancel = o.cancel_command;
+  cancel.push_back(id);
   int failures_in_a_row = 0;
   for (;;) {
     if (ctx.cancelled()) {
-      run_command(o.cancel_command + " " + id);
+      run_program(cancel);
       throw Cancelled();
     }
-    const CommandResult q = run_command(query);
+    const ProgramResult q = run_program(query);
     // A finished job is listed no more, and once slurmctld has purged it (MinJobAge) squeue calls its id invalid.
     if (q.status == 0 && trimmed(q.output).empty()) return;
     if (q.status != 0 && q.output.find("Invalid job id") != std::string::npos) return;
     if (q.status != 0 && ++failures_in_a_row >= 30)  // slurmctld briefly busy is fine, gone for a minute is not
-      throw std::runtime_error("'" + query + "' failed 30 times in a row, last: " + trimmed(q.output));
+      throw std::runtime_error(describe_command(query) + " failed 30 times in a row, last: " + trimmed(q.output));
     if (q.status == 0) failures_in_a_row = 0;
     std::istringstream listed(q.output);
     for (std::string task, state, reason; listed >> task >> state >> reason;)
       if (state == "PENDING" && never_starts(reason)) {
-        run_command(o.cancel_command + " " + id);
+        run_program(cancel);
         throw std::runtime_error("Slurm job " + id + " (" + (o.work_dir / "job.sbatch").string() +
                                  ") cannot start: pending with reason " + reason +
                                  " (more CPUs per task or a longer time limit than the partition allows?); cancelled it");
@@ -96,6 +81,10 @@ void wait_for_job(const SlurmOptions& o, unsigned long job, std::size_t n_tasks,
                "Slurm job " + id + ": " + std::to_string(done) + " of " + std::to_string(n_tasks) + " results");
     std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_seconds));
   }
+}
+
+bool is_job_name(const std::string& s) {
+  return is_slurm_partition(s);  // the same safe alphabet and length
 }
 
 }  // namespace
@@ -124,8 +113,29 @@ nlohmann::json array_task_scene(const nlohmann::json& scene) {
   return task;
 }
 
+SlurmOptions slurm_options(const SlurmHost& host, const SlurmJobSettings& job, const fs::path& work_dir) {
+  SlurmOptions o;
+  o.work_dir = work_dir;
+  o.millkin_run = host.millkin_run;
+  o.submit_command = host.submit;
+  o.queue_command = host.queue;
+  o.cancel_command = host.cancel;
+  o.partition = job.partition.empty() ? host.default_partition : job.partition;
+  o.time_limit = job.time_limit;
+  o.cpus_per_task = job.cpus_per_task;
+  o.max_concurrent = job.max_concurrent;
+  return o;
+}
+
 std::string sbatch_script(const SlurmOptions& o, std::size_t n_tasks) {
   if (n_tasks == 0) throw std::invalid_argument("sbatch_script: an array of zero tasks");
+  // The spec's reader checks these already; the script is where a stray newline would do harm, so again.
+  if (!is_slurm_time_limit(o.time_limit)) throw std::invalid_argument("sbatch_script: bad time limit '" + o.time_limit + "'");
+  if (!o.partition.empty() && !is_slurm_partition(o.partition))
+    throw std::invalid_argument("sbatch_script: bad partition name '" + o.partition + "'");
+  if (!is_job_name(o.job_name)) throw std::invalid_argument("sbatch_script: bad job name '" + o.job_name + "'");
+  for (const char c : o.work_dir.string() + o.millkin_run)
+    if (c == '\'' || c == '\n') throw std::invalid_argument("Slurm work_dir / millkin_run must not contain quotes or newlines");
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Generated by millkin's study: one array task per DEM impact.\n"
@@ -149,8 +159,7 @@ std::string sbatch_script(const SlurmOptions& o, std::size_t n_tasks) {
 }
 
 fs::path write_array_job(const SlurmOptions& o, const std::vector<ImpactTask>& tasks) {
-  for (const char c : o.work_dir.string() + o.millkin_run)
-    if (c == '\'' || c == '\n') throw std::invalid_argument("Slurm work_dir / millkin_run must not contain quotes or newlines");
+  const std::string script_text = sbatch_script(o, tasks.size());  // checks the options before any file is written
   fs::create_directories(o.work_dir);
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     fs::remove(o.work_dir / ("out_" + std::to_string(k) + ".json"));  // never collect a stale result
@@ -160,7 +169,7 @@ fs::path write_array_job(const SlurmOptions& o, const std::vector<ImpactTask>& t
   for (const auto& t : tasks) index.push_back(t.id);
   std::ofstream(o.work_dir / "tasks.json") << index.dump(1) << "\n";
   const fs::path script = o.work_dir / "job.sbatch";
-  std::ofstream(script) << sbatch_script(o, tasks.size());
+  std::ofstream(script) << script_text;
   return script;
 }
 
@@ -209,12 +218,13 @@ std::vector<dem::ImpactRecord> SlurmExecutor::run(const std::vector<ImpactTask>&
   if (tasks.empty()) return {};
   ctx.throw_if_cancelled();
   const fs::path script = write_array_job(options_, tasks);
-  const std::string command = options_.submit_command + " '" + script.string() + "'";
-  const CommandResult submitted = run_command(command);
+  std::vector<std::string> command = options_.submit_command;
+  command.push_back(script.string());
+  const ProgramResult submitted = run_program(command);
   const unsigned long job = parse_job_id(submitted.output);
   // With a job id, a non-zero status is `sbatch --wait` reporting a failed task: the collection names it.
   if (job == 0 && submitted.status != 0)
-    throw std::runtime_error("'" + command + "' failed with status " + std::to_string(submitted.status) + ": " +
+    throw std::runtime_error("'" + describe_command(command) + "' failed with status " + std::to_string(submitted.status) + ": " +
                              trimmed(submitted.output));
   if (job != 0) {
     ctx.report(0.0, "submitted Slurm job " + std::to_string(job) + " (" + std::to_string(tasks.size()) + " array tasks)");

@@ -2,35 +2,45 @@
 // Slurm job-array executor: one array task per impact. Task K runs
 //   millkin-run dem-impact task_K.json --json out_K.json
 // in a work directory; the study writes the task files and the sbatch script, submits it with
-// `sbatch --parsable`, polls `squeue -j ID` until no task of the array is left (cancelling the array with
+// `sbatch --parsable` (no shell: an argument vector), polls `squeue -j ID` until no task of the array is left (cancelling the array with
 // `scancel ID` if the job is cancelled), then collects out_K.json in task order.
 // Not `sbatch --wait`: on a real slurmctld it polls at 2, 8, then 32 s, so even a one-second array
 // takes ~42 s to be seen finished (measured, see docs/study.md).
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "common/host_config.hpp"
 #include "study/impact_executor.hpp"
+#include "study/slurm_job_settings.hpp"
 
 namespace millkin::study {
 
+// Everything the executor needs for one study: the host's programs and work directory
+// (common/host_config.hpp, never the spec's) and the spec's job settings (study/slurm_job_settings.hpp).
 struct SlurmOptions {
-  std::filesystem::path work_dir;       // shared between the submit host and the nodes
+  std::filesystem::path work_dir;           // shared between the submit host and the nodes
   std::string millkin_run = "millkin-run";  // path of the runner on the nodes
-  std::string partition;                // empty: the cluster's default
-  std::string time_limit = "00:30:00";  // per array task
-  int cpus_per_task = 1;                // also OMP_NUM_THREADS of each task
-  int max_concurrent = 0;               // the array's %limit; 0: no limit
+  std::string partition;                    // empty: the cluster's default
+  std::string time_limit = "00:30:00";      // per array task
+  int cpus_per_task = 1;                    // also OMP_NUM_THREADS of each task
+  int max_concurrent = 0;                   // the array's %limit; 0: no limit
   std::string job_name = "millkin-study";
-  // The script path is appended. Its output's last line must end in the job id ("Submitted batch job N"
-  // or --parsable's "N[;cluster]"); a command that prints none is taken to have waited for the job itself.
-  std::string submit_command = "sbatch --parsable";
-  // Run as `squeue -h -j ID -o '%i %T %r'`: no line left = array finished; a task pending for a reason that
-  // never resolves (PartitionConfig, …) = the job is cancelled and the batch fails.
-  std::string queue_command = "squeue";
-  std::string cancel_command = "scancel";  // run as `scancel ID` when the study is cancelled
-  double poll_seconds = 1.0;               // between two squeue calls
+  // Argument vectors, run without a shell (common/run_program.hpp). The script path is appended to the
+  // submit command. Its output's last line must end in the job id ("Submitted batch job N" or
+  // --parsable's "N[;cluster]"); a command that prints none is taken to have waited for the job itself.
+  std::vector<std::string> submit_command = {"sbatch", "--parsable"};
+  // Run with `-h -j ID -o '%i %T %r'` appended: no line left = array finished; a task pending for a reason
+  // that never resolves (PartitionConfig, …) = the job is cancelled and the batch fails.
+  std::vector<std::string> queue_command = {"squeue"};
+  std::vector<std::string> cancel_command = {"scancel"};  // the job id appended, when the study is cancelled
+  double poll_seconds = 1.0;                              // between two squeue calls
 };
+
+// The options of one study's array: the host's programs, the job's own work directory (made by the
+// caller inside the host's work root), the spec's settings; the spec's partition, else the host's default.
+SlurmOptions slurm_options(const SlurmHost& host, const SlurmJobSettings& job, const std::filesystem::path& work_dir);
 
 // The job id at the end of sbatch's output ("Submitted batch job 42", "42", "42;cluster"); 0 if none.
 unsigned long parse_job_id(const std::string& submit_output);
@@ -43,7 +53,9 @@ dem::ImpactRecord decode_impact_summary(const nlohmann::json& summary);
 // What task_K.json holds: the study's scene with record.impact_record set, so that the task's summary
 // carries the record back (what else is recorded is the study scene's choice: events only).
 nlohmann::json array_task_scene(const nlohmann::json& scene);
-// The sbatch script of an array of n tasks (pure: no files touched).
+// The sbatch script of an array of n tasks (pure: no files touched). Throws std::invalid_argument for a
+// partition, time limit or job name outside their formats, or a path with a quote or newline: none of
+// them may change the script's meaning.
 std::string sbatch_script(const SlurmOptions& options, std::size_t n_tasks);
 // Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.
 std::filesystem::path write_array_job(const SlurmOptions& options, const std::vector<ImpactTask>& tasks);

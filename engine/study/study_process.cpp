@@ -1,10 +1,18 @@
 #include "study/study_process.hpp"
 
+#include <stdlib.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
+#include "common/host_config.hpp"
+#include "common/validation.hpp"
 #include "study/dem_runner.hpp"
 #include "study/local_executor.hpp"
 #include "study/slurm_executor.hpp"
@@ -13,14 +21,45 @@
 
 namespace millkin::study {
 
-void validate_spec(const nlohmann::json& spec) { parse_study_spec(spec); }
+namespace fs = std::filesystem;
+
+namespace {
+
+// The spec chooses an executor by name; only one the host offers may be chosen.
+void check_host_offers(const StudySpec& spec, const HostConfig& host) {
+  if (spec.executor.slurm && !host.slurm)
+    throw ValidationError(std::vector<FieldError>{{"/executor/kind",
+                            "this host offers no Slurm executor (millkin-server runs studies with Slurm only when "
+                            "started with --slurm); use \"local\""}});
+}
+
+// A directory of this study's own inside the host's work root ("study-XXXXXX", made atomically, so that two
+// studies, even of the same spec, never share their task files).
+fs::path new_work_dir(const fs::path& root) {
+  fs::create_directories(root);
+  std::string pattern = (fs::absolute(root) / "study-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    throw std::runtime_error("cannot make a Slurm work directory in " + root.string() + ": " + std::strerror(errno));
+  return pattern;
+}
+
+}  // namespace
+
+void validate_spec(const nlohmann::json& spec) { check_host_offers(parse_study_spec(spec), *host_config()); }
 
 ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx) {
   StudySpec spec = parse_study_spec(spec_json);
-  std::unique_ptr<ImpactExecutor> executor;
-  if (spec.executor.slurm) executor = std::make_unique<SlurmExecutor>(spec.executor.slurm_options);
-  else executor = std::make_unique<LocalExecutor>(dem_impact_runner(), spec.executor.workers);
-  return study_result(run_study(std::move(spec), *executor, ctx));
+  const std::shared_ptr<const HostConfig> host = host_config();  // one configuration for the whole run
+  check_host_offers(spec, *host);
+  if (!spec.executor.slurm) {
+    LocalExecutor executor(dem_impact_runner(), spec.executor.workers);
+    return study_result(run_study(std::move(spec), executor, ctx));
+  }
+  const fs::path work_dir = new_work_dir(host->slurm->work_root);
+  SlurmExecutor executor(slurm_options(*host->slurm, spec.executor.slurm_job, work_dir));
+  ProcessResult result = study_result(run_study(std::move(spec), executor, ctx));
+  fs::remove_all(work_dir);  // kept when the study fails: the task logs there say why
+  return result;
 }
 
 namespace {

@@ -220,20 +220,29 @@ std::optional<pbm::PbmSpec> parse_pbm(const nlohmann::json& j, FieldErrors& erro
   return std::nullopt;
 }
 
+// Fields older specs had that name programs or paths on the host: refused with a reason, never read.
+constexpr const char* kHostOnlyExecutorFields[] = {"submit_command", "queue_command", "cancel_command", "millkin_run",
+                                                   "work_dir"};
+
 ExecutorSettings parse_executor(const SpecObject& o) {
-  o.refuse_unknown({"kind", "workers", "work_dir", "millkin_run", "partition", "time_limit", "cpus_per_task",
-                    "max_concurrent", "submit_command"});
+  o.refuse_unknown({"kind", "workers", "partition", "time_limit", "cpus_per_task", "max_concurrent", "submit_command",
+                    "queue_command", "cancel_command", "millkin_run", "work_dir"});
+  for (const char* field : kHostOnlyExecutorFields)
+    if (o.has(field))
+      o.error(field, "is server configuration, not part of a spec: which programs run and where their files go is "
+                     "set by the host (millkin-server --slurm-* flags, millkin-run --slurm-* flags); remove it");
   ExecutorSettings e;
   e.slurm = o.text("kind", "local", {"local", "slurm"}) == "slurm";
   e.workers = static_cast<std::size_t>(o.integer("workers", 1, 1, 256));
-  auto& s = e.slurm_options;
-  s.work_dir = o.text("work_dir", "study-slurm");
-  s.millkin_run = o.text("millkin_run", s.millkin_run);
+  auto& s = e.slurm_job;
   s.partition = o.text("partition", "");
+  if (o.has("partition") && o.get("partition")->is_string() && !is_slurm_partition(s.partition))
+    o.error("partition", "must be a Slurm partition name: 1 to 64 of A-Z a-z 0-9 _ . -");
   s.time_limit = o.text("time_limit", s.time_limit);
+  if (!is_slurm_time_limit(s.time_limit))  // a non-string kept the (valid) default and has its own error
+    o.error("time_limit", "must be a Slurm time limit: minutes (1 to 6 digits), HH:MM:SS or D-HH:MM:SS, not zero");
   s.cpus_per_task = static_cast<int>(o.integer("cpus_per_task", 1, 1, 1024));
   s.max_concurrent = static_cast<int>(o.integer("max_concurrent", 0, 0, 100000));
-  s.submit_command = o.text("submit_command", s.submit_command);
   return e;
 }
 

@@ -12,7 +12,7 @@
 #include "breakage/stopping_rule.hpp"
 #include "pbm/spec.hpp"
 #include "study/fidelity.hpp"
-#include "study/slurm_executor.hpp"
+#include "study/slurm_job_settings.hpp"
 
 namespace millkin::study {
 
@@ -66,10 +66,12 @@ struct FitSettings {
   bool weighted = true;  // weight each F point by 1/se
 };
 
+// Which of the host's executors runs the impacts, by name, and the spec's knobs for it; what the
+// executor runs and where is the host's (common/host_config.hpp).
 struct ExecutorSettings {
   bool slurm = false;
   std::size_t workers = 1;  // local
-  SlurmOptions slurm_options;
+  SlurmJobSettings slurm_job;
 };
 
 struct StudySpec {

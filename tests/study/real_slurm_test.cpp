@@ -158,7 +158,7 @@ TEST(RealSlurm, SbatchWaitExitsWithTheWorstTaskStatus) {
   const int w = std::system(("sbatch --wait '" + script.string() + "' >/dev/null").c_str());
   ASSERT_TRUE(WIFEXITED(w));
   EXPECT_EQ(WEXITSTATUS(w), 7);
-  o.submit_command = "sbatch --wait";
+  o.submit_command = {"sbatch", "--wait"};
   SlurmExecutor exec(o);
   const std::string e = failure_of(exec, tasks);
   EXPECT_NE(e.find("2 of 3 array tasks failed"), std::string::npos) << e;

@@ -24,7 +24,7 @@ TEST(SlurmExecutorWithRealDem, RecordsFromArrayTasksEqualInProcessRuns) {
   o.work_dir = fs::temp_directory_path() / ("millkin-slurm-dem-" + std::to_string(::getpid()));
   fs::remove_all(o.work_dir);
   o.millkin_run = MILLKIN_RUN;
-  o.submit_command = std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh --wait";
+  o.submit_command = {std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh", "--wait"};
   const fs::path layer = write_layer(o.work_dir);
   // Head-on onto the centre particle, and off-centre between four particles.
   const std::vector<ImpactTask> tasks = {{"tiny/centre", tiny_scene(layer, 7.5e-3, 7.5e-3)},

@@ -35,13 +35,23 @@ std::vector<ImpactTask> tasks(int n) {
   return t;
 }
 
+std::string fake(const std::string& script) { return std::string(MILLKIN_TEST_DIR) + "/" + script; }
+
 SlurmOptions options(const std::string& name) {
   SlurmOptions o;
   o.work_dir = fs::temp_directory_path() / ("millkin-slurm-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(o.work_dir);
-  o.millkin_run = std::string(MILLKIN_TEST_DIR) + "/fake_millkin_run.sh";
-  o.submit_command = std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh --wait";
+  o.millkin_run = fake("fake_millkin_run.sh");
+  o.submit_command = {fake("fake_sbatch.sh"), "--wait"};
   return o;
+}
+
+// The lines of a file, one per call of a fake command.
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 TEST(SlurmExecutor, ScriptDeclaresTheArrayAndRunsOneImpactPerTask) {
@@ -130,16 +140,17 @@ TEST(SlurmExecutor, EveryFailedTaskIsNamedWithItsLogsLastLine) {
 TEST(SlurmExecutor, PollsTheQueueUntilTheJobIsGone) {
   SlurmOptions o = options("poll");
   o.poll_seconds = 0.01;
-  // The fake sbatch runs the tasks, then says "Submitted batch job 7" ($0 is the appended script path).
-  o.submit_command = "sh -c '" + std::string(MILLKIN_TEST_DIR) + "/fake_sbatch.sh \"$0\" && echo Submitted batch job 7'";
-  // The queue lists job 7 for three polls, then nothing; the rest of the squeue arguments go to the comment.
+  // The fake sbatch runs the tasks, then says "Submitted batch job 7".
+  o.submit_command = {fake("fake_sbatch.sh"), "--print-id=7"};
+  // The queue lists job 7 for three polls, then nothing; each poll logs the arguments the executor added.
   const fs::path polls = o.work_dir / "polls";
-  o.queue_command = "echo x >> '" + polls.string() + "'; [ $(wc -l < '" + polls.string() + "') -gt 3 ] || echo 7_0 #";
+  o.queue_command = {fake("fake_squeue.sh"), polls.string(), "3", "7_0", "-"};
   fs::create_directories(o.work_dir);
   const auto records = SlurmExecutor(o).run(tasks(2), JobContext());
   EXPECT_EQ(records.size(), 2u);
-  std::ifstream in(polls);
-  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(in), {}, '\n'), 4);
+  const auto calls = lines_of(polls);
+  ASSERT_EQ(calls.size(), 4u);
+  for (const auto& c : calls) EXPECT_EQ(c, "-h -j 7 -o %i %T %r");  // one argument per word, the format as one
   fs::remove_all(o.work_dir);
 }
 
@@ -147,17 +158,14 @@ TEST(SlurmExecutor, PollsTheQueueUntilTheJobIsGone) {
 TEST(SlurmExecutor, CancelRunsTheCancelCommandWithTheJobId) {
   SlurmOptions o = options("cancel");
   o.poll_seconds = 0.01;
-  o.submit_command = "echo 99 #";
-  o.queue_command = "echo 99_0 #";  // never finishes
-  o.cancel_command = "echo > '" + (o.work_dir / "cancelled").string() + "'";
+  o.submit_command = {fake("fake_sbatch.sh"), "--no-run", "--print-id=99"};
+  o.queue_command = {fake("fake_squeue.sh"), (o.work_dir / "polls").string(), "1000000", "99_0", "-"};  // never finishes
+  o.cancel_command = {fake("fake_scancel.sh"), (o.work_dir / "cancelled").string()};
   std::atomic<bool> cancel{false};
   std::size_t reports = 0;
   const JobContext ctx([&](double, std::string_view) { if (++reports == 3) cancel = true; }, &cancel);
   EXPECT_THROW(SlurmExecutor(o).run(tasks(1), ctx), Cancelled);
-  std::ifstream mark(o.work_dir / "cancelled");  // `echo > FILE 99`: the job id appended by the executor
-  std::string job;
-  mark >> job;
-  EXPECT_EQ(job, "99");
+  EXPECT_EQ(lines_of(o.work_dir / "cancelled"), std::vector<std::string>{"99"});  // the job id appended by the executor
   fs::remove_all(o.work_dir);
 }
 
@@ -166,32 +174,77 @@ TEST(SlurmExecutor, CancelRunsTheCancelCommandWithTheJobId) {
 TEST(SlurmExecutor, JobPendingForAReasonThatNeverResolvesIsCancelled) {
   SlurmOptions o = options("hopeless");
   o.poll_seconds = 0.01;
-  o.submit_command = "echo 12 #";
-  o.queue_command = "echo '12_[0-1] PENDING PartitionConfig' #";
-  o.cancel_command = "echo > '" + (o.work_dir / "cancelled").string() + "'";
+  o.submit_command = {fake("fake_sbatch.sh"), "--no-run", "--print-id=12"};
+  o.queue_command = {fake("fake_squeue.sh"), (o.work_dir / "polls").string(), "1000000",
+                     "12_[0-1] PENDING PartitionConfig", "-"};
+  o.cancel_command = {fake("fake_scancel.sh"), (o.work_dir / "cancelled").string()};
   try {
     SlurmExecutor(o).run(tasks(2), JobContext());
     FAIL() << "a job that can never start must be reported";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("reason PartitionConfig"), std::string::npos) << e.what();
   }
-  std::ifstream mark(o.work_dir / "cancelled");
-  std::string job;
-  mark >> job;
-  EXPECT_EQ(job, "12");
+  EXPECT_EQ(lines_of(o.work_dir / "cancelled"), std::vector<std::string>{"12"});
   // Pending for a reason that passes (Resources, Priority, JobArrayTaskLimit) is waited out: listed twice,
   // then the "job" runs the tasks (the fake sbatch) and leaves the queue.
-  const fs::path polls = o.work_dir / "polls";
-  o.queue_command = "echo x >> '" + polls.string() + "'; if [ $(wc -l < '" + polls.string() + "') -le 2 ]; then " +
-                    "echo '12_[0] PENDING JobArrayTaskLimit'; else " + MILLKIN_TEST_DIR + "/fake_sbatch.sh '" +
-                    (o.work_dir / "job.sbatch").string() + "'; fi #";
+  o.queue_command = {fake("fake_squeue.sh"), (o.work_dir / "polls-2").string(), "2",
+                     "12_[0] PENDING JobArrayTaskLimit", (o.work_dir / "job.sbatch").string()};
   EXPECT_EQ(SlurmExecutor(o).run(tasks(1), JobContext()).size(), 1u);
+  EXPECT_EQ(lines_of(o.work_dir / "polls-2").size(), 3u);
   fs::remove_all(o.work_dir);
+}
+
+// The spec's partition and time limit go into #SBATCH lines: one that could end the line or open a quote
+// is refused before any file is written (the spec's reader refuses them first, study_spec_test.cpp).
+TEST(SlurmExecutor, ScriptRefusesOptionsThatCouldChangeItsMeaning) {
+  const auto t = tasks(1);
+  for (const std::string& bad : std::vector<std::string>{"batch\n#SBATCH --uid=0", "a'b", "a b", std::string(65, 'p')}) {
+    SlurmOptions o = options("bad-partition");
+    o.partition = bad;
+    EXPECT_THROW(sbatch_script(o, 1), std::invalid_argument) << bad;
+    EXPECT_THROW(write_array_job(o, t), std::invalid_argument) << bad;
+    EXPECT_FALSE(fs::exists(o.work_dir)) << bad;
+  }
+  for (const std::string bad : {"00:30:00\n#SBATCH --uid=0", "1:00:00'", "0", "00:00:00", "-1", "1:60:00", ""}) {
+    SlurmOptions o = options("bad-time");
+    o.time_limit = bad;
+    EXPECT_THROW(sbatch_script(o, 1), std::invalid_argument) << bad;
+  }
+  SlurmOptions o = options("bad-name");
+  o.job_name = "x\n#SBATCH --uid=0";
+  EXPECT_THROW(sbatch_script(o, 1), std::invalid_argument);
+}
+
+// What the host configures and what the spec says meet in the options; the spec's partition wins over
+// the host's default, and no spec field reaches a command.
+TEST(SlurmExecutor, OptionsComeFromTheHostAndTheSpecsJobSettings) {
+  SlurmHost host;
+  host.submit = {"/opt/slurm/bin/sbatch", "--parsable"};
+  host.queue = {"/opt/slurm/bin/squeue"};
+  host.cancel = {"/opt/slurm/bin/scancel"};
+  host.millkin_run = "/opt/millkin/bin/millkin-run";
+  host.default_partition = "batch";
+  SlurmJobSettings job;
+  job.time_limit = "1-00:00:00";
+  job.cpus_per_task = 4;
+  job.max_concurrent = 8;
+  SlurmOptions o = slurm_options(host, job, "/shared/slurm/study-abc123");
+  EXPECT_EQ(o.submit_command, host.submit);
+  EXPECT_EQ(o.queue_command, host.queue);
+  EXPECT_EQ(o.cancel_command, host.cancel);
+  EXPECT_EQ(o.millkin_run, host.millkin_run);
+  EXPECT_EQ(o.work_dir, "/shared/slurm/study-abc123");
+  EXPECT_EQ(o.partition, "batch");
+  EXPECT_EQ(o.time_limit, "1-00:00:00");
+  EXPECT_EQ(o.cpus_per_task, 4);
+  EXPECT_EQ(o.max_concurrent, 8);
+  job.partition = "gpu";
+  EXPECT_EQ(slurm_options(host, job, "/w").partition, "gpu");
 }
 
 TEST(SlurmExecutor, FailingSubmissionIsReported) {
   SlurmOptions o = options("fail");
-  o.submit_command = "false";
+  o.submit_command = {"false"};
   SlurmExecutor exec(o);
   EXPECT_THROW(exec.run(tasks(1), JobContext()), std::runtime_error);
   fs::remove_all(o.work_dir);

@@ -79,6 +79,23 @@ TEST_F(StudySchema, SchemaAndEngineRefuseTheSameBadFields) {
   j = testing::small_study();
   j["fit"] = {{"form", "saturating"}, {"kappa0", -1.0}};  // the saturating form needs kappa >= 0
   bad.push_back(j);
+  // What runs where is the host's: no program or path in a spec (issue 11), nothing that could break a
+  // #SBATCH line.
+  for (const char* host_only : {"submit_command", "queue_command", "cancel_command", "millkin_run", "work_dir"}) {
+    j = testing::small_study();
+    j["executor"] = {{"kind", "slurm"}, {host_only, "id > /tmp/x; exit 3 #"}};
+    bad.push_back(j);
+  }
+  for (const char* time_limit : {"00:30:00\n#SBATCH --uid=0", "1:00:00'", "1:60:00", "soon"}) {
+    j = testing::small_study();
+    j["executor"] = {{"kind", "slurm"}, {"time_limit", time_limit}};
+    bad.push_back(j);
+  }
+  for (const char* partition : {"batch\n#SBATCH --uid=0", "a'b", "a b", ""}) {
+    j = testing::small_study();
+    j["executor"] = {{"kind", "slurm"}, {"partition", partition}};
+    bad.push_back(j);
+  }
   for (std::size_t k = 0; k < bad.size(); ++k) {
     EXPECT_FALSE(valid(bad[k])) << "case " << k;
     EXPECT_FALSE(engine_accepts(bad[k])) << "case " << k;
