@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     else if (arg == "--slurm-partition" && has_value) slurm.default_partition = argv[++a];
     else return usage();
   }
-  millkin::set_host_config({std::move(slurm)});
+  millkin::set_host_config({std::move(slurm), /*spec_paths=*/true});
   const millkin::ProcessInfo* process = millkin::find_process(process_id);
   if (!process) {
     std::cerr << "millkin-run: unknown process '" << process_id << "'\n";

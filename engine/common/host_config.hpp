@@ -27,6 +27,10 @@ struct SlurmHost {
 
 struct HostConfig {
   std::optional<SlurmHost> slurm;  // none: the host offers the local executor only
+  // Whether a spec may name files and directories of this host (bed.from_file, bed.cache_dir,
+  // dem.bed_cache_dir). Only the offline runner allows it: its user writes the spec and owns the machine.
+  // The server never does: its beds are generated, its caches live in its data directory.
+  bool spec_paths = false;
 };
 
 // Replaces the host configuration (thread-safe; jobs already running keep the one they read).

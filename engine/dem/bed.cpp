@@ -330,10 +330,14 @@ std::string bed_hash(const Scene& s, double dt) {
   return buf;
 }
 
+std::string data_dir() {
+  if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return env;
+  return "data";
+}
+
 std::string bed_cache_dir(const Scene& s) {
   if (!s.bed.cache_dir.empty()) return s.bed.cache_dir;
-  if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return std::string(env) + "/beds";
-  return "data/beds";
+  return data_dir() + "/beds";
 }
 
 namespace {

@@ -53,6 +53,8 @@ PackingStatistics packing_statistics(const Scene& scene, const BedParticles& bed
 std::string bed_definition(const Scene& scene, double dt);
 std::string bed_hash(const Scene& scene, double dt);
 std::string bed_cache_dir(const Scene& scene);
+// Where the engine keeps its files: $MILLKIN_DATA_DIR (millkin-server sets it to its --data-dir), else ./data.
+std::string data_dir();
 
 // HDF5 (C API): datasets x, y, z, radius, class; attributes definition and hash. Written to a temporary
 // name, then renamed, so a reader never sees half a file.

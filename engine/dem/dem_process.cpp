@@ -1,10 +1,13 @@
 #include "dem/dem_process.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "common/host_config.hpp"
 #include "common/validation.hpp"
+#include "dem/bed.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
 #include "dem/impact_record_json.hpp"
@@ -42,9 +45,35 @@ ResultArray class_spectra(const std::string& name, const Aggregates& ag, bool en
   return a;
 }
 
+// Where the host allows no paths in specs (the server), naming one is refused before anything is read:
+// not even whether the file exists is told.
+void refuse_host_paths(const nlohmann::json& spec) {
+  if (host_config()->spec_paths || !spec.is_object() || !spec.contains("bed") || !spec.at("bed").is_object()) return;
+  const nlohmann::json& bed = spec.at("bed");
+  FieldErrors e;
+  if (bed.contains("from_file"))
+    e.add("/bed/from_file", "names a file on the server, which a spec may not: give the size and mass or height of "
+                            "the bed to generate (from_file is for millkin-run only)");
+  if (bed.contains("cache_dir"))
+    e.add("/bed/cache_dir", "names a directory on the server, which a spec may not: the server keeps settled beds in "
+                            "its data directory (cache_dir is for millkin-run only)");
+  e.throw_if_any();
+}
+
+// The bed file as a summary names it: relative to the data directory ("beds/bed-HASH.h5"), so that no
+// response says where the server keeps its files; a path elsewhere only where specs may name paths.
+std::string reported_bed_path(const std::string& path) {
+  if (path.empty()) return path;
+  namespace fs = std::filesystem;
+  const fs::path inside = fs::absolute(path).lexically_normal().lexically_relative(fs::absolute(data_dir()).lexically_normal());
+  if (!inside.empty() && *inside.begin() != "..") return inside.generic_string();
+  return host_config()->spec_paths ? path : std::string();
+}
+
 }  // namespace
 
 void validate_spec(const nlohmann::json& spec) {
+  refuse_host_paths(spec);
   const Scene scene = parse_scene(spec);
   if (!scene.bed.from_file.empty() && !std::ifstream(scene.bed.from_file)) {
     FieldErrors e;
@@ -55,6 +84,7 @@ void validate_spec(const nlohmann::json& spec) {
 }
 
 ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
+  refuse_host_paths(spec);
   const Scene scene = parse_scene(spec);
   const ImpactResult r = run_impact(scene, ctx);
   ProcessResult out;
@@ -67,7 +97,7 @@ ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
                           {"speed", r.limit.speed},
                           {"limit", r.limit.limit},
                           {"governed_by", r.limit.governed_by}};
-  s["bed"] = {{"source", r.bed_source}, {"hash", r.bed_hash}, {"path", r.bed_path}, {"at_rest", r.bed_at_rest}};
+  s["bed"] = {{"source", r.bed_source}, {"hash", r.bed_hash}, {"path", reported_bed_path(r.bed_path)}, {"at_rest", r.bed_at_rest}};
   s["end_reason"] = r.end_reason;
   s["simulated_time"] = r.record.simulated_time;
   s["steps"] = r.performance.steps;

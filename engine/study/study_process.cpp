@@ -26,11 +26,17 @@ namespace fs = std::filesystem;
 namespace {
 
 // The spec chooses an executor by name; only one the host offers may be chosen.
+// And it names no directory of the host unless the host allows it (the offline runner).
 void check_host_offers(const StudySpec& spec, const HostConfig& host) {
+  FieldErrors e;
   if (spec.executor.slurm && !host.slurm)
-    throw ValidationError(std::vector<FieldError>{{"/executor/kind",
-                            "this host offers no Slurm executor (millkin-server runs studies with Slurm only when "
-                            "started with --slurm); use \"local\""}});
+    e.add("/executor/kind",
+          "this host offers no Slurm executor (millkin-server runs studies with Slurm only when started with --slurm); "
+          "use \"local\"");
+  if (!spec.dem.bed_cache_dir.empty() && !host.spec_paths)
+    e.add("/dem/bed_cache_dir", "names a directory on the server, which a spec may not: the server keeps settled beds "
+                                "in its data directory (bed_cache_dir is for millkin-run only)");
+  e.throw_if_any();
 }
 
 // A directory of this study's own inside the host's work root ("study-XXXXXX", made atomically, so that two

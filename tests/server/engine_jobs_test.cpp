@@ -42,6 +42,8 @@ void expect_service_matches_engine(const std::string& process, const std::string
   TempDir dir;
   auto cfg = test_config(dir.path());
   cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+  // As millkin-server's main sets it: the engines' caches under the data directory, an absolute path.
+  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
   InProcessServer server(cfg, millkin::processes());
   auto c = server.client();
   const json spec = read_example(example);
@@ -57,6 +59,16 @@ void expect_service_matches_engine(const std::string& process, const std::string
                                                "/performance/particle_steps_per_s", "/bed/source"};
   const json diff = json::diff(results.at("summary"), json::parse(direct.summary.dump()));
   for (const auto& d : diff) EXPECT_TRUE(run_dependent.count(d.at("path"))) << "differs: " << d.dump();
+  // No response says where the server keeps its files (issue 11, finding 3): no absolute path anywhere.
+  const json leaves = results.at("summary").flatten();
+  for (const auto& leaf : leaves.items()) {
+    if (leaf.value().is_string()) {
+      EXPECT_NE(leaf.value().get<std::string>().rfind('/', 0), 0u) << leaf.key() << ": " << leaf.value();
+    }
+  }
+  if (process == "dem-impact") {
+    EXPECT_EQ(results.at("summary").at("bed").at("path").get<std::string>().rfind("beds/bed-", 0), 0u);
+  }
   ASSERT_EQ(results.at("arrays").size(), direct.arrays.size());
 
   auto h5 = c.Get(("/jobs/" + id + "/results.h5").c_str());
@@ -64,6 +76,7 @@ void expect_service_matches_engine(const std::string& process, const std::string
   const auto file = dir.path() / "download.h5";
   std::ofstream(file, std::ios::binary) << h5->body;
   for (const auto& a : direct.arrays) EXPECT_EQ(read_dataset(file, a.name), a.values) << a.name;
+  ::unsetenv("MILLKIN_DATA_DIR");
 }
 
 TEST(EngineJobs, SmallPbmThroughTheServiceMatchesTheEngine) { expect_service_matches_engine("pbm", "pbm-linear.json"); }

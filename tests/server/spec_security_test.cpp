@@ -1,6 +1,6 @@
-// What a spec can reach on the server (issue 11, finding 1): the real engine processes behind the real
-// server. A study spec chooses an executor the server offers, by name; a program, shell fragment or path in
-// it is refused with 400 naming the field, and nothing runs.
+// What a spec can reach on the server (issue 11, findings 1 and 3): the real engine processes behind the
+// real server. A study spec chooses an executor the server offers, by name; a program, shell fragment or
+// path in a spec is refused with 400 naming the field, and nothing runs or is read.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -31,10 +31,10 @@ class SpecSecurity : public ::testing::Test {
     cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
     server = std::make_unique<InProcessServer>(cfg, millkin::processes());
   }
-  // POSTs a study and returns the problem's reason for `pointer`; fails the test unless the answer is 400.
-  std::string refusal(const json& spec, const std::string& pointer) {
+  // POSTs a spec and returns the problem's reason for `pointer`; fails the test unless the answer is 400.
+  std::string refusal(const json& spec, const std::string& pointer, const std::string& process = "study") {
     auto c = server->client();
-    auto r = c.Post("/processes/study/execution", spec.dump(), "application/json");
+    auto r = c.Post(("/processes/" + process + "/execution").c_str(), spec.dump(), "application/json");
     if (!r) {
       ADD_FAILURE() << "no response";
       return "";
@@ -92,6 +92,36 @@ TEST_F(SpecSecurity, SlurmStudyOnAServerWithoutSlurmIsRefused) {
   start();
   const std::string reason = refusal(tiny_study({{"kind", "slurm"}}), "/executor/kind");
   EXPECT_NE(reason.find("no Slurm executor"), std::string::npos) << reason;
+  EXPECT_TRUE(jobs().empty());
+}
+
+json small_dem_impact() {
+  std::ifstream in(std::string(MILLKIN_EXAMPLES_DIR) + "/dem-impact-small.json");
+  return json::parse(in);
+}
+
+// Finding 3: a bed file or a cache directory named by a spec is refused, the same words whether the file
+// exists or not, and nothing is created.
+TEST_F(SpecSecurity, BedFilesAndCacheDirectoriesAreRefused) {
+  start();
+  std::string reasons[2];
+  int k = 0;
+  for (const char* file : {"/etc/passwd", "/nonexistent/bed.txt"}) {
+    json spec = small_dem_impact();
+    spec["bed"].erase("height");
+    spec["bed"]["from_file"] = file;
+    reasons[k++] = refusal(spec, "/bed/from_file", "dem-impact");
+  }
+  EXPECT_NE(reasons[0].find("names a file on the server"), std::string::npos) << reasons[0];
+  EXPECT_EQ(reasons[0], reasons[1]);
+  json spec = small_dem_impact();
+  const auto cache = dir.path() / "elsewhere";
+  spec["bed"]["cache_dir"] = cache.string();
+  EXPECT_NE(refusal(spec, "/bed/cache_dir", "dem-impact").find("data directory"), std::string::npos);
+  json study = tiny_study({{"kind", "local"}});
+  study["dem"]["bed_cache_dir"] = cache.string();
+  EXPECT_NE(refusal(study, "/dem/bed_cache_dir").find("data directory"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(cache));
   EXPECT_TRUE(jobs().empty());
 }
 
