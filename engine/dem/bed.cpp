@@ -458,6 +458,17 @@ PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
     out.path = scene.bed.from_file;
     return out;
   }
+  if (!scene.bed.particles.empty()) {  // checked by parse_scene: finite, radius > 0, class in range
+    for (const auto& p : scene.bed.particles) {
+      out.bed.x.push_back(p[0]);
+      out.bed.y.push_back(p[1]);
+      out.bed.z.push_back(p[2]);
+      out.bed.radius.push_back(p[3]);
+      out.bed.klass.push_back(static_cast<std::int32_t>(p[4]));
+    }
+    out.source = "inline";
+    return out;
+  }
   const std::string definition = bed_definition(scene, dt);
   out.hash = bed_hash(scene, dt);
   out.path = bed_cache_dir(scene) + "/bed-" + out.hash + ".h5";

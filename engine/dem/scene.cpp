@@ -22,6 +22,35 @@ std::string fmt(double v) {
 
 // Reads one JSON object: each accessor records the key as known and checks its type and range; finish()
 // refuses keys nobody asked for.
+// An inline settled bed: rows [x, y, z, radius, class] (SI, class 0-based), each checked by its pointer.
+std::vector<std::array<double, 5>> inline_particles(const json& rows, std::size_t n_classes, FieldErrors& errors) {
+  std::vector<std::array<double, 5>> out;
+  if (!rows.is_array() || rows.empty()) {
+    errors.add("/bed/particles", "must be a non-empty array of [x, y, z, radius, class] rows (SI, class 0-based)");
+    return out;
+  }
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const json& row = rows[k];
+    const std::string p = "/bed/particles/" + std::to_string(k);
+    const bool numbers = row.is_array() && row.size() == 5 &&
+                         std::all_of(row.begin(), row.end(), [](const json& v) { return v.is_number(); });
+    if (!numbers) {
+      errors.add(p, "must be [x, y, z, radius, class]: five numbers");
+      continue;
+    }
+    std::array<double, 5> r{};
+    for (std::size_t c = 0; c < 5; ++c) r[c] = row[c].get<double>();
+    bool ok = true;
+    for (std::size_t c = 0; c < 3; ++c)
+      if (!std::isfinite(r[c]) || std::fabs(r[c]) > 100.0) errors.add(p + "/" + std::to_string(c), "must be a position in [-100, 100] m"), ok = false;
+    if (!(r[3] > 0.0 && r[3] <= 1.0)) errors.add(p + "/3", "radius must be in (0, 1] m"), ok = false;
+    if (!row[4].is_number_integer() || r[4] < 0.0 || r[4] >= static_cast<double>(n_classes))
+      errors.add(p + "/4", "class must be an integer in [0, " + std::to_string(n_classes) + ")"), ok = false;
+    if (ok) out.push_back(r);
+  }
+  return out;
+}
+
 class ObjectReader {
  public:
   ObjectReader(const json* j, std::string pointer, FieldErrors& errors)
@@ -257,9 +286,13 @@ Scene parse_scene(const json& spec) {
     else if (!bed.has("size")) errors.add("/bed/size", "is required: [Lx, Ly] in m");
     s.bed.periodic = bed.string("boundaries", "periodic", {"periodic", "walls"}) == "periodic";
     s.bed.from_file = bed.string("from_file", "");
+    if (const json* rows = bed.get("particles")) s.bed.particles = inline_particles(*rows, s.classes.size(), errors);
+    if (!s.bed.from_file.empty() && !s.bed.particles.empty())
+      errors.add("/bed/particles", "give either particles or from_file, not both");
     const bool has_mass = bed.has("mass"), has_height = bed.has("height");
     const bool counts = !s.classes.empty() && s.classes[0].count >= 0;
-    if (s.bed.from_file.empty() && !counts && has_mass == has_height)
+    const bool given = !s.bed.from_file.empty() || !s.bed.particles.empty();
+    if (!given && !counts && has_mass == has_height)
       errors.add("/bed", "needs exactly one of mass or height (classes given by mass fraction)");
     s.bed.mass = bed.number("mass", 0.0, 0.0, 1e4, true);
     s.bed.height = bed.number("height", 0.0, 0.0, 10.0, true);
@@ -422,6 +455,7 @@ Scene scene_for_bed(const Scene& base, const std::vector<double>& diameters, con
     s.classes.push_back(c);
   }
   s.bed.from_file.clear();
+  s.bed.particles.clear();
   return s;
 }
 

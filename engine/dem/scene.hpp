@@ -44,6 +44,8 @@ struct BedSpec {
   int plate_material = 0;
   int wall_material = 0;
   std::string from_file;          // settled bed "x y z radius class" per line, instead of preparing one
+  // The same, inline in the spec ([x, y, z, radius, class] rows): how a spec sent to the server gives a bed.
+  std::vector<std::array<double, 5>> particles;
   SettleSpec settle;
   std::string cache_dir;          // where settled beds are stored ("" = $MILLKIN_DATA_DIR/beds or ./data/beds)
   bool cache = true;

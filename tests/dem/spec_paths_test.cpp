@@ -2,13 +2,17 @@
 // wrote anywhere. Where the host allows no paths in specs (the server) both are refused before anything
 // is read; the offline runner (millkin-run) allows them.
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "../common/scoped_host_config.hpp"
 #include "common/validation.hpp"
+#include "dem/bed.hpp"
 #include "dem/dem_process.hpp"
+#include "dem/scene.hpp"
 
 namespace millkin::dem {
 namespace {
@@ -79,6 +83,61 @@ TEST(SpecPaths, TheOfflineRunnerMayNameThem) {
   auto j = scene();
   j["bed"]["cache_dir"] = "my-beds";
   EXPECT_TRUE(errors_of(j).empty());
+}
+
+// The rows of a bed file as a spec's inline bed.
+nlohmann::json rows_of(const std::string& file) {
+  std::ifstream in(file);
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double x, y, z, r;
+    int c;
+    s >> x >> y >> z >> r >> c;
+    rows.push_back({x, y, z, r, c});
+  }
+  return rows;
+}
+
+// Through the service a bed comes inline: the same particles as the file, accepted by the server's rules.
+TEST(SpecPaths, AnInlineBedIsTheSameBedAsItsFile) {
+  const std::string file = std::string(MILLKIN_SOURCE_DIR) + "/examples/dem-bed-small.txt";
+  auto inline_bed = scene();
+  inline_bed["bed"].erase("height");
+  inline_bed["bed"]["particles"] = rows_of(file);
+  ASSERT_GT(inline_bed["bed"]["particles"].size(), 10u);
+  PreparedBed given, loaded;
+  {
+    testing::ScopedHostConfig server{HostConfig{}};
+    EXPECT_TRUE(errors_of(inline_bed).empty());
+    given = prepare_bed(parse_scene(inline_bed), 1e-6, JobContext());
+  }
+  testing::ScopedHostConfig offline{HostConfig{std::nullopt, true}};
+  loaded = prepare_bed(parse_scene(from_file(file)), 1e-6, JobContext());
+  EXPECT_EQ(given.source, "inline");
+  EXPECT_TRUE(given.path.empty());
+  EXPECT_EQ(given.bed.x, loaded.bed.x);
+  EXPECT_EQ(given.bed.y, loaded.bed.y);
+  EXPECT_EQ(given.bed.z, loaded.bed.z);
+  EXPECT_EQ(given.bed.radius, loaded.bed.radius);
+  EXPECT_EQ(given.bed.klass, loaded.bed.klass);
+}
+
+TEST(SpecPaths, EveryBadInlineRowIsNamed) {
+  auto j = scene();
+  j["bed"].erase("height");
+  j["bed"]["particles"] = nlohmann::json::parse(R"([[0.001, 0.001, 0.001, 0.001],
+      [0.001, 0.001, 0.001, 0.0, 0], [0.001, 0.001, 0.001, 0.001, 1], [0.001, 0.001, 0.001, 0.001, 0.5],
+      [0.001, "y", 0.001, 0.001, 0], [0.001, 0.001, 0.001, 0.001, 0]])");
+  std::vector<std::string> pointers;
+  for (const auto& e : errors_of(j)) pointers.push_back(e.pointer);
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/bed/particles/0", "/bed/particles/1/3", "/bed/particles/2/4",
+                                                "/bed/particles/3/4", "/bed/particles/4"}));
+  j["bed"]["particles"] = nlohmann::json::array();  // refused; and with no bed given, mass or height is asked for
+  const auto empty = errors_of(j);
+  ASSERT_FALSE(empty.empty());
+  EXPECT_EQ(empty[0].pointer, "/bed/particles");
 }
 
 }  // namespace

@@ -125,5 +125,21 @@ TEST_F(SpecSecurity, BedFilesAndCacheDirectoriesAreRefused) {
   EXPECT_TRUE(jobs().empty());
 }
 
+// What the service offers instead of a bed file: the particles inline, through the schema and the engine.
+TEST_F(SpecSecurity, AnInlineBedRunsThroughTheService) {
+  start();
+  json spec = small_dem_impact();
+  spec["bed"].erase("height");
+  spec["bed"]["particles"] = {{0.005, 0.005, 0.001, 0.001, 0}, {0.015, 0.015, 0.001, 0.001, 0}};
+  spec["end"] = {{"max_time", 0.001}};
+  auto c = server->client();
+  const json job = post_job(c, "dem-impact", spec);
+  const json end = wait_job(c, job.at("jobID"), is_finished, std::chrono::minutes(2));
+  ASSERT_EQ(end.at("status"), "successful") << end.dump();
+  const json results = body_of(c.Get(("/jobs/" + end.at("jobID").get<std::string>() + "/results").c_str()));
+  EXPECT_EQ(results.at("summary").at("bed").at("source"), "inline");
+  EXPECT_EQ(results.at("summary").at("particles"), 2);
+}
+
 }  // namespace
 }  // namespace millkin::server::testing
