@@ -351,10 +351,14 @@ std::string bed_hash(const Scene& s, double dt) {
   return buf;
 }
 
+std::string data_dir() {
+  if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return env;
+  return "data";
+}
+
 std::string bed_cache_dir(const Scene& s) {
   if (!s.bed.cache_dir.empty()) return s.bed.cache_dir;
-  if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return std::string(env) + "/beds";
-  return "data/beds";
+  return data_dir() + "/beds";
 }
 
 namespace {
@@ -473,6 +477,17 @@ PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
     out.bed = load_bed_text(scene.bed.from_file, scene.classes.size());
     out.source = "file";
     out.path = scene.bed.from_file;
+    return out;
+  }
+  if (!scene.bed.particles.empty()) {  // checked by parse_scene: finite, radius > 0, class in range
+    for (const auto& p : scene.bed.particles) {
+      out.bed.x.push_back(p[0]);
+      out.bed.y.push_back(p[1]);
+      out.bed.z.push_back(p[2]);
+      out.bed.radius.push_back(p[3]);
+      out.bed.klass.push_back(static_cast<std::int32_t>(p[4]));
+    }
+    out.source = "inline";
     return out;
   }
   const std::string definition = bed_definition(scene, dt);

@@ -1,11 +1,19 @@
 #include "study/study_process.hpp"
 
+#include <stdlib.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
+#include "common/host_config.hpp"
+#include "common/validation.hpp"
 #include "dem/bed.hpp"
 #include "dem/scene.hpp"
 #include "study/dem_runner.hpp"
@@ -18,10 +26,37 @@
 
 namespace millkin::study {
 
-void validate_spec(const nlohmann::json& spec) {
-  const StudySpec s = parse_study_spec(spec);
-  // The largest bed of a study is the mono bed of its finest class (same mass or height, smallest particles):
-  // refuse the study before any impact if that bed would not fit.
+namespace fs = std::filesystem;
+
+namespace {
+
+// The spec chooses an executor by name; only one the host offers may be chosen.
+// And it names no directory of the host unless the host allows it (the offline runner).
+void check_host_offers(const StudySpec& spec, const HostConfig& host) {
+  FieldErrors e;
+  if (spec.executor.slurm && !host.slurm)
+    e.add("/executor/kind",
+          "this host offers no Slurm executor (millkin-server runs studies with Slurm only when started with --slurm); "
+          "use \"local\"");
+  if (!spec.dem.bed_cache_dir.empty() && !host.spec_paths)
+    e.add("/dem/bed_cache_dir", "names a directory on the server, which a spec may not: the server keeps settled beds "
+                                "in its data directory (bed_cache_dir is for millkin-run only)");
+  e.throw_if_any();
+}
+
+// A directory of this study's own inside the host's work root ("study-XXXXXX", made atomically, so that two
+// studies, even of the same spec, never share their task files).
+fs::path new_work_dir(const fs::path& root) {
+  fs::create_directories(root);
+  std::string pattern = (fs::absolute(root) / "study-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    throw std::runtime_error("cannot make a Slurm work directory in " + root.string() + ": " + std::strerror(errno));
+  return pattern;
+}
+
+// The largest bed of a study is the mono bed of its finest class (same mass or height, smallest particles):
+// refuse the study before any impact if that bed would not fit.
+void check_largest_bed(const StudySpec& s) {
   for (std::size_t b = s.beds.size(); b-- > 0;) {
     if (s.beds[b].family != BedFamily::Mono) continue;
     FieldErrors too_large, remapped;
@@ -43,12 +78,27 @@ void validate_spec(const nlohmann::json& spec) {
   }
 }
 
+}  // namespace
+
+void validate_spec(const nlohmann::json& spec) {
+  const StudySpec s = parse_study_spec(spec);
+  check_host_offers(s, *host_config());
+  check_largest_bed(s);
+}
+
 ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx) {
   StudySpec spec = parse_study_spec(spec_json);
-  std::unique_ptr<ImpactExecutor> executor;
-  if (spec.executor.slurm) executor = std::make_unique<SlurmExecutor>(spec.executor.slurm_options);
-  else executor = std::make_unique<LocalExecutor>(dem_impact_runner(), spec.executor.workers);
-  return study_result(run_study(std::move(spec), *executor, ctx));
+  const std::shared_ptr<const HostConfig> host = host_config();  // one configuration for the whole run
+  check_host_offers(spec, *host);
+  if (!spec.executor.slurm) {
+    LocalExecutor executor(dem_impact_runner(), spec.executor.workers);
+    return study_result(run_study(std::move(spec), executor, ctx));
+  }
+  const fs::path work_dir = new_work_dir(host->slurm->work_root);
+  SlurmExecutor executor(slurm_options(*host->slurm, spec.executor.slurm_job, work_dir));
+  ProcessResult result = study_result(run_study(std::move(spec), executor, ctx));
+  fs::remove_all(work_dir);  // kept when the study fails: the task logs there say why
+  return result;
 }
 
 namespace {
