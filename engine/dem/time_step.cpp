@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "common/validation.hpp"
 #include "dem/contact/effective_properties.hpp"
@@ -22,6 +23,8 @@ TimeStepLimit time_step_limit(const Scene& scene, double r_min) {
   const double v = std::max(scene.ball.speed, 1.0);  // settling and slow scenes: at least 1 m/s
   L.speed = v;
   double tR = 1e300, tc = 1e300;
+  double tc_scaled = 1e300;  // min over pairs of restitution_step_factor(e) t_c
+  bool low_e = false;
   auto mass = [](double r, const MaterialProps& m) { return m.rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
   const auto& mats = scene.materials;
   const MaterialProps& ball = mats[static_cast<std::size_t>(scene.ball.material)].props;
@@ -35,22 +38,32 @@ TimeStepLimit time_step_limit(const Scene& scene, double r_min) {
     struct Partner {
       double R, m;
       const MaterialProps* props;
+      int material;
     };
-    const Partner partners[] = {{rb, mb, &ball}, {r, mp, &m}, {kInfinite, kInfinite, &plate}};
+    // The ball, the plate and the smallest particle of every class (this one included): the pairs that can
+    // meet. (Walls are as hard as the plate or softer for the same material: not listed, as before.)
+    std::vector<Partner> partners = {{rb, mb, &ball, scene.ball.material},
+                                     {kInfinite, kInfinite, &plate, scene.bed.plate_material}};
+    for (const auto& o : scene.classes) {
+      const MaterialProps& om = mats[static_cast<std::size_t>(o.material)].props;
+      const double ro = r_min > 0.0 ? std::min(r_min, 0.5 * o.diameter * (1.0 - o.spread)) : 0.5 * o.diameter * (1.0 - o.spread);
+      partners.push_back({ro, mass(ro, om), &om, o.material});
+    }
     for (const auto& o : partners) {
       const double m_star = reduced(mp, o.m);
-      if (scene.contact.model == NormalModel::Hertz) {
-        const double E_star = effective_modulus(m.E, m.nu, o.props->E, o.props->nu);
-        tc = std::min(tc, hertz_contact_time(E_star, reduced(r, o.R), m_star, v));
-      } else {
-        tc = std::min(tc, linear_contact_time(scene.contact.linear.k_n, 0.0, m_star));
-      }
+      const double t = scene.contact.model == NormalModel::Hertz
+                           ? hertz_contact_time(effective_modulus(m.E, m.nu, o.props->E, o.props->nu), reduced(r, o.R), m_star, v)
+                           : linear_contact_time(scene.contact.linear.k_n, 0.0, m_star);
+      tc = std::min(tc, t);
+      const double f = restitution_step_factor(scene.pair(c.material, o.material).restitution);
+      if (f * t < tc_scaled) tc_scaled = f * t, low_e = f < 1.0;
     }
   }
   L.rayleigh_time = scene.contact.model == NormalModel::Hertz ? tR : 0.0;
   L.contact_time = tc;
   const double a = scene.contact.model == NormalModel::Hertz ? scene.time_step.rayleigh_fraction * tR : 1e300;
-  const double b = scene.time_step.contact_fraction * tc;
+  const double b = scene.time_step.contact_fraction * tc_scaled;
+  L.low_restitution = low_e;
   L.limit = std::min(a, b);
   L.governed_by = a <= b ? "rayleigh" : "contact";
   return L;
@@ -61,7 +74,8 @@ double choose_time_step(const Scene& scene, const TimeStepLimit& L) {
   if (scene.time_step.check && scene.time_step.dt > L.limit) {
     std::ostringstream s;
     s << "must be <= " << L.limit << " s = min(" << scene.time_step.rayleigh_fraction << " t_R, "
-      << scene.time_step.contact_fraction << " t_c) with Rayleigh time t_R = " << L.rayleigh_time
+      << scene.time_step.contact_fraction << (L.low_restitution ? " t_c / 2 for a pair with e < 0.3" : " t_c")
+      << ") with Rayleigh time t_R = " << L.rayleigh_time
       << " s and contact time t_c = " << L.contact_time << " s at " << L.speed << " m/s; got " << scene.time_step.dt
       << " (set time_step.check false to force it)";
     FieldErrors e;

@@ -32,10 +32,10 @@ inline SimulationConfig config_for(const TwoBody& tb, bool plate, double dt) {
 
 // Sphere 0 at x = 0.5 - gap/2 - r moving +v/2, sphere 1 mirrored moving -v/2 (relative speed v); with
 // tangential velocity vt split likewise along y.
-inline Simulation head_on(const TwoBody& tb, double v, double vt, double dt) {
+inline Simulation head_on(const TwoBody& tb, double v, double vt, double dt, double gap = 1e-6) {
   Particles p;
   p.resize(2);
-  const double r = tb.radius, gap = 1e-6;
+  const double r = tb.radius;
   for (int i = 0; i < 2; ++i) {
     const double s = i == 0 ? -1.0 : 1.0;
     p.set_body(static_cast<std::size_t>(i), r, tb.material.rho);
@@ -49,12 +49,12 @@ inline Simulation head_on(const TwoBody& tb, double v, double vt, double dt) {
 }
 
 // One sphere just above the plate moving down at v_n with tangential speed v_t along x.
-inline Simulation onto_plate(const TwoBody& tb, double v_n, double v_t, double dt) {
+inline Simulation onto_plate(const TwoBody& tb, double v_n, double v_t, double dt, double gap = 1e-6) {
   Particles p;
   p.resize(1);
   p.set_body(0, tb.radius, tb.material.rho);
   p.x[0] = p.y[0] = 0.5;
-  p.z[0] = tb.radius + 1e-6;
+  p.z[0] = tb.radius + gap;
   p.vz[0] = -v_n;
   p.vx[0] = v_t;
   return Simulation(config_for(tb, true, dt), p, Ball{});
