@@ -4,6 +4,6 @@ add_executable(test_dem_unit contact_laws_test.cpp scene_test.cpp bed_test.cpp e
 target_link_libraries(test_dem_unit PRIVATE millkin_dem GTest::gtest_main)
 gtest_discover_tests(test_dem_unit PROPERTIES LABELS unit)
 
-add_executable(test_dem_integration integration_test.cpp)
+add_executable(test_dem_integration integration_test.cpp threads_test.cpp)
 target_link_libraries(test_dem_integration PRIVATE millkin_dem GTest::gtest_main)
 gtest_discover_tests(test_dem_integration PROPERTIES LABELS integration)

@@ -1,0 +1,122 @@
+// One thread against two on a ball impact with many contacts (issue 10 §6): final positions and every
+// field of every recorded contact event.
+//
+// What holds (measured): NOT the same bits. Each thread sums its rows' pair forces into its own buffer and
+// the buffers are added in thread order, so a particle's force is summed in another order with 2 threads
+// than with 1; the round-off (1e-16) is amplified by the contacts over the run. After 1,500 steps: 9,299 of
+// 9,600 coordinates differ, by at most 3.0e-12 relative; of the event fields, kind, bodies, classes,
+// t_first, duration and m_eff are identical, v_n, f_n_max, overlap_max, elastic_work_max and
+// energy_dissipated differ by at most 5.1e-8 relative (1.2e-9, 5.4e-9, 2.0e-8, 5.1e-8, 1.2e-8).
+// Bit-identical results hold per thread count (Determinism.TwoThreadsGiveTheSameBitsEveryRun).
+// Checked here: the discrete fields exactly, positions within 1e-10 and the continuous event fields within
+// 1e-6 relative (30x above the measured), so a race or a lost contribution (orders of magnitude more) fails.
+//
+// A lattice bed of 3,200 spheres (radii spread 3 %, so the
+// contacts are not symmetric) overlapping their neighbours by up to 1 % of a diameter, a steel ball at
+// 2 m/s, friction and rolling resistance on, events recorded; 1,500 steps. The thread count is set
+// explicitly (the engine's default would give one thread below 4,000 particles).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/impact.hpp"
+#include "dem/scene.hpp"
+#include "dem/setup.hpp"
+#include "dem/time_step.hpp"
+
+namespace millkin::dem {
+namespace {
+
+struct ImpactRun {
+  Particles p;
+  std::vector<ContactEvent> events;
+};
+
+ImpactRun impact_on_lattice(int threads, int steps) {
+  const Scene s = parse_scene(nlohmann::json::parse(R"({
+    "materials": {"glass": {"youngs_modulus": 1e6, "poisson_ratio": 0.2, "density": 2500},
+                  "steel": {"youngs_modulus": 1e7, "poisson_ratio": 0.3, "density": 7800}},
+    "interaction_default": {"restitution": 0.5, "friction": 0.5, "rolling_friction": 0.02},
+    "classes": [{"diameter": 0.002, "material": "glass", "count": 3200}],
+    "bed": {"size": [0.0396, 0.0396], "seed": 5, "plate_material": "steel", "cache": false},
+    "ball": {"diameter": 0.01, "material": "steel", "speed": 2.0, "point": [0.0198, 0.0198]}
+  })"));
+  BedParticles b;
+  const int nx = 20, ny = 20, nz = 8;
+  const double spacing = 0.00198;
+  unsigned state = 12345u;  // a fixed LCG: the same radii in every run
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        state = state * 1664525u + 1013904223u;
+        const double r = 0.001 * (0.97 + 0.03 * static_cast<double>(state >> 8) / 16777216.0);
+        b.x.push_back((i + 0.5) * spacing);
+        b.y.push_back((j + 0.5) * spacing);
+        b.z.push_back(0.001 + k * spacing);
+        b.radius.push_back(r);
+        b.klass.push_back(0);
+      }
+  const double dt = choose_time_step(s, time_step_limit(s));
+  SimulationConfig c = make_simulation_config(s, dt, true);
+  c.threads = threads;
+  Simulation sim(c, make_particles(s, b), place_ball(s, b));
+  EXPECT_EQ(sim.threads(), threads);
+  sim.run(steps);
+  return {sim.particles(), sim.events(true)};
+}
+
+TEST(Threads, OneAndTwoThreadsAgreeOnPositionsAndEveryEventField) {
+  const int steps = 1500;
+  const ImpactRun one = impact_on_lattice(1, steps), two = impact_on_lattice(2, steps);
+  ASSERT_EQ(one.p.size(), two.p.size());
+  double worst_x = 0.0;
+  std::size_t differ_x = 0;
+  for (std::size_t i = 0; i < one.p.size(); ++i)
+    for (const auto v : {&Particles::x, &Particles::y, &Particles::z}) {
+      const double a = (one.p.*v)[i], b = (two.p.*v)[i];
+      worst_x = std::max(worst_x, std::fabs(a - b) / std::max(std::fabs(a), 1e-3));
+      differ_x += a != b;
+    }
+  ASSERT_EQ(one.events.size(), two.events.size());
+  std::size_t ball_events = 0, differ_e = 0;
+  double worst_e = 0.0, worst_field[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  auto rel = [](double a, double b) { return a == b ? 0.0 : std::fabs(a - b) / std::max(std::fabs(a), std::fabs(b)); };
+  for (std::size_t k = 0; k < one.events.size(); ++k) {
+    const ContactEvent &a = one.events[k], &b = two.events[k];
+    ball_events += a.kind == ContactKind::BallParticle;
+    EXPECT_EQ(a.kind, b.kind) << k;
+    EXPECT_EQ(a.a, b.a) << k;
+    EXPECT_EQ(a.b, b.b) << k;
+    EXPECT_EQ(a.class_a, b.class_a) << k;
+    EXPECT_EQ(a.class_b, b.class_b) << k;
+    EXPECT_EQ(a.t_first, b.t_first) << k;
+    EXPECT_EQ(a.duration, b.duration) << k;
+    EXPECT_EQ(a.m_eff, b.m_eff) << k;
+    int q = 0;
+    for (const auto f : {&ContactEvent::t_first, &ContactEvent::duration, &ContactEvent::v_n, &ContactEvent::m_eff,
+                         &ContactEvent::f_n_max, &ContactEvent::overlap_max, &ContactEvent::elastic_work_max,
+                         &ContactEvent::energy_dissipated}) {
+      worst_field[q] = std::max(worst_field[q], rel(a.*f, b.*f));
+      worst_e = std::max(worst_e, rel(a.*f, b.*f));
+      differ_e += a.*f != b.*f;
+      ++q;
+    }
+  }
+  std::printf("%zu events (%zu ball-particle); positions: %zu of %zu differ, worst %.3g relative; "
+              "event fields: %zu differ, worst %.3g relative\n",
+              one.events.size(), ball_events, differ_x, 3 * one.p.size(), worst_x, differ_e, worst_e);
+  std::printf("worst relative difference by field: t_first %.2g, duration %.2g, v_n %.2g, m_eff %.2g, f_n_max %.2g, "
+              "overlap_max %.2g, elastic_work_max %.2g, energy_dissipated %.2g\n",
+              worst_field[0], worst_field[1], worst_field[2], worst_field[3], worst_field[4], worst_field[5],
+              worst_field[6], worst_field[7]);
+  EXPECT_GT(ball_events, 20u) << "the ball must hit the bed for the test to mean anything";
+  EXPECT_LE(worst_x, 1e-10);
+  EXPECT_LE(worst_e, 1e-6);
+}
+
+}  // namespace
+}  // namespace millkin::dem
