@@ -74,7 +74,7 @@ double choose_time_step(const Scene& scene, const TimeStepLimit& L) {
   if (scene.time_step.check && scene.time_step.dt > L.limit) {
     std::ostringstream s;
     s << "must be <= " << L.limit << " s = min(" << scene.time_step.rayleigh_fraction << " t_R, "
-      << scene.time_step.contact_fraction << (L.low_restitution ? " t_c / 2 for a pair with e < 0.3" : " t_c")
+      << scene.time_step.contact_fraction << (L.low_restitution ? " t_c x restitution_step_factor(e) for a pair with e < 0.45" : " t_c")
       << ") with Rayleigh time t_R = " << L.rayleigh_time
       << " s and contact time t_c = " << L.contact_time << " s at " << L.speed << " m/s; got " << scene.time_step.dt
       << " (set time_step.check false to force it)";

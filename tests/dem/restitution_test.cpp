@@ -1,6 +1,6 @@
 // Restitution at the time step a scene actually gets (issue 10 §4): method.md §3.3 asks for the input e
 // within 1 % for e in 0.1-0.99. The dt is the automatic one of a 1 mm glass scene at 1 m/s
-// (time_step_limit: t_c/50 of the particle-particle contact, t_c/100 for e < 0.3), not a fine step.
+// (time_step_limit: t_c/50 of the particle-particle contact, down to t_c/350 at e < 0.15), not a fine step.
 // Each contact is run from 8 onset phases (where within a step the bodies first touch), because the
 // achieved e of one contact depends on it (±0.9 % at most for Hertz, measured; docs/dem.md).
 #include <gtest/gtest.h>
@@ -94,9 +94,11 @@ TEST_P(RestitutionAtAutomaticStep, LinearSpringDashpotMeanOverOnsetPhasesWithin1
 INSTANTIATE_TEST_SUITE_P(InputE, RestitutionAtAutomaticStep, ::testing::Values(0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 0.99));
 
 TEST(RestitutionAtAutomaticStep, LowRestitutionHalvesTheContactLimit) {
-  // The rule that keeps every Hertz contact within 1 % at e < 0.3 (time_step.hpp); e = 0.5 keeps t_c/50.
-  EXPECT_DOUBLE_EQ(automatic_dt(0.29, false), 0.5 * automatic_dt(0.5, false));
-  EXPECT_DOUBLE_EQ(automatic_dt(0.3, false), automatic_dt(0.5, false));
+  // The rule that keeps every Hertz contact within 1 % (time_step.hpp); e = 0.5 keeps t_c/50.
+  EXPECT_DOUBLE_EQ(automatic_dt(0.1, false), automatic_dt(0.5, false) / 7.0);
+  EXPECT_DOUBLE_EQ(automatic_dt(0.2, false), 0.25 * automatic_dt(0.5, false));
+  EXPECT_DOUBLE_EQ(automatic_dt(0.3, false), 0.5 * automatic_dt(0.5, false));
+  EXPECT_DOUBLE_EQ(automatic_dt(0.45, false), automatic_dt(0.5, false));
 }
 
 }  // namespace

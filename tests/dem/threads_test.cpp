@@ -3,13 +3,15 @@
 //
 // What holds (measured): NOT the same bits. Each thread sums its rows' pair forces into its own buffer and
 // the buffers are added in thread order, so a particle's force is summed in another order with 2 threads
-// than with 1; the round-off (1e-16) is amplified by the contacts over the run. After 1,500 steps: 9,299 of
-// 9,600 coordinates differ, by at most 3.0e-12 relative; of the event fields, kind, bodies, classes,
+// than with 1; the round-off (1e-16) is amplified by the contacts over the run. After 1,500 steps: 9,314 of
+// 9,600 coordinates differ, by at most 2.1e-12 relative; of the event fields, kind, bodies, classes,
 // t_first, duration and m_eff are identical, v_n, f_n_max, overlap_max, elastic_work_max and
-// energy_dissipated differ by at most 5.1e-8 relative (1.2e-9, 5.4e-9, 2.0e-8, 5.1e-8, 1.2e-8).
+// energy_dissipated differ by at most 7.8e-7 relative (2.4e-10, 7.8e-8, 3.1e-7, 7.8e-7, 7.8e-8; the largest
+// for grazing contacts, whose small values round-off moves most).
 // Bit-identical results hold per thread count (Determinism.TwoThreadsGiveTheSameBitsEveryRun).
 // Checked here: the discrete fields exactly, positions within 1e-10 and the continuous event fields within
-// 1e-6 relative (30x above the measured), so a race or a lost contribution (orders of magnitude more) fails.
+// 1e-5 relative (> 10x the measured), so a race or a lost contribution fails (a lost thread buffer changes
+// the number of events: checked).
 //
 // A lattice bed of 3,200 spheres (radii spread 3 %, so the
 // contacts are not symmetric) overlapping their neighbours by up to 1 % of a diameter, a steel ball at
@@ -115,7 +117,7 @@ TEST(Threads, OneAndTwoThreadsAgreeOnPositionsAndEveryEventField) {
               worst_field[6], worst_field[7]);
   EXPECT_GT(ball_events, 20u) << "the ball must hit the bed for the test to mean anything";
   EXPECT_LE(worst_x, 1e-10);
-  EXPECT_LE(worst_e, 1e-6);
+  EXPECT_LE(worst_e, 1e-5);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include "dem/contact/hertz_normal.hpp"
 #include "dem/contact/mindlin_tangential.hpp"
 #include "dem/contact/rolling_resistance.hpp"
-#include "dem/contact/viscous_damping.hpp"
 
 namespace millkin::dem {
 
@@ -51,7 +50,6 @@ template <NormalModel kModel, bool kFriction, bool kRolling, bool kEnergy = true
       S_t = 8.0 * c.G_star * root;                       // S_t = 8 G* sqrt(R* delta)
       c_t = c_n * c.sqrt_St_over_Sn;                     // -2 sqrt(5/6) beta sqrt(S_t m*), one sqrt less
     }
-    c_n = verlet_damping_coefficient(c_n, in.m_star, dt);  // the normal restitution holds at the step used
   } else {
     f_el = c.k_n * in.delta;
     c_n = 2.0 * c.zeta * std::sqrt(c.k_n * in.m_star);   // c = 2 zeta sqrt(k m*)
@@ -60,7 +58,6 @@ template <NormalModel kModel, bool kFriction, bool kRolling, bool kEnergy = true
       S_t = c.k_t;
       c_t = 2.0 * c.zeta * std::sqrt(c.k_t * in.m_star);
     }
-    c_n = verlet_damping_coefficient(c_n, in.m_star, dt);
   }
   double f_n = f_el + c_n * approach;
   if (clip && f_n < 0.0) f_n = 0.0;
