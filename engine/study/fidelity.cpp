@@ -8,9 +8,13 @@ std::optional<Fidelity> fidelity_preset(std::string_view name) {
   // not at all (at E x 1e-5 the packing came out 1.5 % denser; docs/study.md).
   // The SE is taken over packings and needs at least 4 of them (StoppingRule::kMinPackings): two impacts
   // per packing, so the minimum is 8 impacts on 4 packings.
+  // Softening (docs/study.md, "Softening convergence of F"): F of the 50 % binary bed is still moving at
+  // E x 1e-1 (ln F_fine −0.26, −0.14, −0.23 per decade from 1e-4; ln F_coarse +0.17, +0.22 from 1e-3) at
+  // x2.2-2.4 the CPU per decade. Standard is E x 1e-2, which halves draft's and the old standard's bias against
+  // the stiffest level measured; reference is E x 1e-1, a cluster job. Draft overstates both effects.
   if (name == "draft") return Fidelity{"draft", 1e-4, 1.0, 1.0, 2, {0.10, 0.0, 8, 16}, 1.0};
-  if (name == "standard") return Fidelity{"standard", 1e-3, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1};
-  if (name == "reference") return Fidelity{"reference", 1e-2, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
+  if (name == "standard") return Fidelity{"standard", 1e-2, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1};
+  if (name == "reference") return Fidelity{"reference", 1e-1, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
   return std::nullopt;
 }
 
