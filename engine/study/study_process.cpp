@@ -127,12 +127,14 @@ std::string text_report(const ProcessResult& result) {
   o << "Mechanistic effectiveness factors F_i = k_i(bed) / k_i(mono bed of class i), mean ± standard error\n";
   o << "fidelity " << j["settings"]["fidelity"].get<std::string>() << ", E × "
     << num(j["settings"]["youngs_modulus_scale"]) << ", dt × " << num(j["settings"]["dt_fraction"])
-    << ", reference " << j["settings"]["reference"].get<std::string>() << ", energy "
-    << j["settings"]["energy"]["definition"].get<std::string>() << " shared by "
-    << j["settings"]["energy"]["partition"].get<std::string>() << ", " << j["settings"]["rate_form"].get<std::string>()
-    << " form\n";
+    << ", reference " << j["settings"]["reference"].get<std::string>() << ", energy ";
+  // Results stored by an engine before issue 10 have the energy as a plain string and no packings.
+  const auto& energy = j["settings"].contains("energy") ? j["settings"]["energy"] : nlohmann::json();
+  if (energy.is_object()) o << energy.value("definition", "") << " shared by " << energy.value("partition", "");
+  else o << energy.dump() << " (whole pair)";
+  o << ", " << j["settings"]["rate_form"].get<std::string>() << " form\n";
   o << "standard errors from per-packing means (the packing is the unit; "
-    << j["settings"]["impacts_per_packing"].get<int>() << " impacts per packing); mono beds are their own reference "
+    << j["settings"].value("impacts_per_packing", 0) << " impacts per packing); mono beds are their own reference "
        "(F = 1 by construction)\n\n";
   // F and ln F side by side: ln F is how F multiplies the rate, and on it the two effects compare fairly.
   for (const char* key : {"F", "ln_F"}) {
@@ -146,9 +148,10 @@ std::string text_report(const ProcessResult& result) {
     for (const auto& b : j.at("beds")) {
       char line[96];
       std::snprintf(line, sizeof line, "%-32.32s %3d/%-2d  %-15s ", b["name"].get<std::string>().c_str(),
-                    b["impacts"].get<int>(), b["packings"].get<int>(), b["stop"].get<std::string>().c_str());
+                    b.value("impacts", b.value("replicates", 0)), b.value("packings", 0), b["stop"].get<std::string>().c_str());
       o << line;
-      for (const auto& f : b[key]) o << "  " << pm(f) << " ";
+      if (b.contains(key))
+        for (const auto& f : b[key]) o << "  " << pm(f) << " ";
       o << "\n";
     }
     o << "\n";
@@ -156,6 +159,7 @@ std::string text_report(const ProcessResult& result) {
   o << "energy balance per impact (mean): collision energy Σ E_c, the shares given to particles / ball / plate, "
        "attributed ÷ Σ E_c, and the share of elastic work in contacts that existed before the ball arrived\n";
   for (const auto& b : j.at("beds")) {
+    if (!b.contains("energy_balance")) continue;
     const auto& e = b["energy_balance"];
     const double total = e["collision_energy_J"].get<double>();
     const auto share = [&](const char* body) { return num(total > 0 ? nlohmann::json(e["attributed_energy_J"][body].get<double>() / total) : nlohmann::json(nullptr), "%.3f"); };

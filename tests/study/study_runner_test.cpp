@@ -126,5 +126,20 @@ TEST(StudyProcess, ValidateRefusesPbmEffectivenessSetByTheUser) {
   }
 }
 
+// A result stored by the server before issue 10 (energy a plain string; no packings, impacts, ln F or energy
+// balance per bed) must still print: GET /jobs/{id}/results?f=text serves old jobs too.
+TEST(StudyRunner, ReportsAResultStoredBeforeTheEnergyAccountingChanged) {
+  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  auto summary = study_result(run_study(parse_study_spec(testing::small_study()), exec, JobContext())).summary;
+  summary["settings"]["energy"] = "normal_kinetic";
+  summary["settings"].erase("impacts_per_packing");
+  for (auto& b : summary["beds"])
+    for (const char* gone : {"impacts", "packings", "ln_F", "energy_balance"}) b.erase(gone);
+  std::string report;
+  ASSERT_NO_THROW(report = text_report(ProcessResult{summary, {}}));
+  EXPECT_NE(report.find("normal_kinetic"), std::string::npos) << report;
+  EXPECT_NE(report.find("binary-0-2-fines-0.5"), std::string::npos) << report;
+}
+
 }  // namespace
 }  // namespace millkin::study
