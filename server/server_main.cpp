@@ -93,6 +93,9 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
     std::cout << "millkin-server " << kEngineVersion << " listening on http://" << c.host << ":" << port
               << " (data " << server.config().data_dir.string() << ", " << server.config().workers
               << " workers; recovery: " << server.recovery_summary() << ")" << std::endl;
+    if (c.token.empty())
+      std::cerr << "millkin-server: warning: no --token (or MILLKIN_TOKEN) set: anyone who reaches " << c.host << ":"
+                << port << " can submit and cancel jobs" << std::endl;
     int sig = 0;
     sigwait(&stop_signals, &sig);
     std::cout << "millkin-server: stopping (signal " << sig << ")" << std::endl;
