@@ -160,16 +160,17 @@ ProcessResult study_result(const StudyOutcome& o) {
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& bed = s.beds[b];
     const auto& r = o.beds[b];
+    const auto k_stats = r.k.per_class();  // computed from the packing means: a value, held for the loop
     nlohmann::json F = nlohmann::json::array(), ln_F = nlohmann::json::array();
     for (std::size_t i = 0; i < nc; ++i) {
       F.push_back(estimate_json(r.F[i]));
       ln_F.push_back(log_estimate_json(r.F[i]));
       F_mean[b * nc + i] = r.F[i].mean, F_se[b * nc + i] = r.F[i].se;
-      const auto& ks = r.k.per_class()[i];
+      const auto& ks = k_stats[i];
       const bool has = bed.mass_fractions[i] > 0.0;
       k_mean[b * nc + i] = has ? ks.mean() : NAN, k_se[b * nc + i] = has ? ks.standard_error() : NAN;
     }
-    nlohmann::json k = stats_json(r.k.per_class());
+    nlohmann::json k = stats_json(k_stats);
     for (std::size_t i = 0; i < nc; ++i)
       if (!(bed.mass_fractions[i] > 0.0) || r.fewest_particles[i] == 0) k[i] = nullptr;  // no particle: no rate
     const auto h = r.analysis.force_histogram_per_impact();
