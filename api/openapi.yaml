@@ -153,6 +153,8 @@ paths:
           $ref: '#/components/responses/Unprocessable'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '507':
+          $ref: '#/components/responses/StorageFull'
   /jobs:
     get:
       tags: [jobs]
@@ -236,8 +238,6 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
-        '410':
-          $ref: '#/components/responses/Gone'
   /jobs/{jobID}/results.h5:
     parameters:
       - $ref: '#/components/parameters/jobID'
@@ -257,8 +257,6 @@ paths:
               schema: {type: string, format: binary}
         '404':
           $ref: '#/components/responses/NotFound'
-        '410':
-          $ref: '#/components/responses/Gone'
         '500':
           $ref: '#/components/responses/ServerError'
 components:
@@ -303,8 +301,8 @@ components:
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
-    Gone:
-      description: The job was dismissed; it has no results
+    StorageFull:
+      description: The stored results have reached the server's quota (--result-quota-bytes); dismiss finished jobs
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

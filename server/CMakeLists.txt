@@ -5,6 +5,7 @@ add_library(millkin_server STATIC
   sqlite_db.cpp
   job_store.cpp
   result_file.cpp
+  result_storage.cpp
   schema_validator.cpp
   resource_limits.cpp
   job_runner.cpp

@@ -167,10 +167,10 @@ long long integer_param(const httplib::Request& req, const char* name, long long
 }  // namespace
 
 HttpApi::HttpApi(const ServerConfig& config, const std::vector<ProcessInfo>& registry,
-                 std::map<std::string, SchemaValidator>& schemas, JobStore& store, Executor& executor,
-                 Metrics& metrics)
-    : config_(config), registry_(registry), schemas_(schemas), store_(store), executor_(executor),
-      metrics_(metrics) {}
+                 std::map<std::string, SchemaValidator>& schemas, JobStore& store, ResultStorage& storage,
+                 Executor& executor, Metrics& metrics)
+    : config_(config), registry_(registry), schemas_(schemas), store_(store), storage_(storage),
+      executor_(executor), metrics_(metrics) {}
 
 void HttpApi::check_token(const httplib::Request& req) const {
   if (config_.token.empty()) return;
@@ -380,7 +380,9 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
       j.started = j.finished = j.created;
       j.summary = prior->summary;
       j.arrays = prior->arrays;
-      j.result_path = prior->result_path;
+      // The job gets its own name for the same file (a hard link): dismissing either leaves the other's.
+      const std::string own = ResultStorage::relative_path(j.id);
+      j.result_path = storage_.link(*prior->result_path, own) ? own : *prior->result_path;
       j.result_checksum = prior->result_checksum;
       j.reused_from = prior->id;
       store_.insert(j, idempotency_key);
@@ -388,6 +390,11 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
       return j;
     }
   }
+  if (storage_.full())
+    throw HttpError(507, problem::kStorageFull, "Result storage full",
+                    "the stored results hold " + std::to_string(storage_.used_bytes()) + " bytes, the server's quota of " +
+                        std::to_string(storage_.limits().quota_bytes) +
+                        " bytes (--result-quota-bytes); dismiss finished jobs (DELETE /jobs/{id}) to free space");
   if (!executor_.try_reserve()) {
     metrics_.queue_rejected();
     throw HttpError(503, problem::kQueueFull, "Queue full",
@@ -502,7 +509,7 @@ JobRecord HttpApi::finished_job_or_problem(const std::string& id) {
   if (j.status == status::kFailed)
     throw HttpError(404, problem::kJobFailed, "Job failed", "job " + id + " failed: " + j.message);
   if (j.status == status::kDismissed)
-    throw HttpError(410, problem::kJobDismissed, "Job dismissed", "job " + id + " was dismissed: " + j.message);
+    throw HttpError(404, problem::kNoSuchJob, "Job dismissed", "job " + id + " was dismissed: " + j.message);
   return j;
 }
 
@@ -553,7 +560,12 @@ HttpApi::Reply HttpApi::dismiss_job(const httplib::Request& req) {
   const auto was = store_.dismiss(id);
   if (!was) throw HttpError(404, problem::kNoSuchJob, "No such job", "there is no job '" + id + "'");
   if (*was == status::kAccepted || *was == status::kRunning) executor_.cancel(id);
-  return json_reply(200, job_json(job_or_404(id)));
+  const JobRecord j = job_or_404(id);
+  // A finished job's file goes with it, unless an older reused job still serves it under the same name.
+  if ((*was == status::kSuccessful || *was == status::kFailed) && j.result_path &&
+      !store_.result_path_in_use(*j.result_path, id))
+    storage_.remove(*j.result_path);
+  return json_reply(200, job_json(j));
 }
 
 }  // namespace millkin::server

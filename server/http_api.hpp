@@ -13,6 +13,7 @@
 #include "server/executor.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
+#include "server/result_storage.hpp"
 #include "server/schema_validator.hpp"
 #include "server/server_config.hpp"
 
@@ -21,7 +22,8 @@ namespace millkin::server {
 class HttpApi {
  public:
   HttpApi(const ServerConfig& config, const std::vector<ProcessInfo>& registry,
-          std::map<std::string, SchemaValidator>& schemas, JobStore& store, Executor& executor, Metrics& metrics);
+          std::map<std::string, SchemaValidator>& schemas, JobStore& store, ResultStorage& storage,
+          Executor& executor, Metrics& metrics);
   void install(httplib::Server& http);
 
   struct Reply {
@@ -62,6 +64,7 @@ class HttpApi {
   const std::vector<ProcessInfo>& registry_;
   std::map<std::string, SchemaValidator>& schemas_;
   JobStore& store_;
+  ResultStorage& storage_;
   Executor& executor_;
   Metrics& metrics_;
 };

@@ -41,12 +41,9 @@ class ProgressThrottle {
 
 }  // namespace
 
-JobRunner::JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, std::filesystem::path data_dir,
+JobRunner::JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, ResultStorage& storage,
                      Metrics& metrics, std::chrono::seconds job_timeout)
-    : store_(store), registry_(registry), data_dir_(std::move(data_dir)), metrics_(metrics),
-      job_timeout_(job_timeout) {}
-
-std::string JobRunner::result_relative_path(const std::string& job_id) { return "results/" + job_id + ".h5"; }
+    : store_(store), registry_(registry), storage_(storage), metrics_(metrics), job_timeout_(job_timeout) {}
 
 const ProcessInfo* JobRunner::find(const std::string& id) const {
   for (const auto& p : registry_)
@@ -71,15 +68,22 @@ void JobRunner::run(const std::string& job_id, RunControl& control) {
   try {
     const nlohmann::json spec = nlohmann::json::parse(job->spec);
     ProcessResult result = process->run(spec, ctx);
-    const std::string relative = result_relative_path(job_id);
-    write_result_file(data_dir_ / relative, result,
-                      {job_id, job->process, job->engine_version, job->input_hash, job->spec});
-    const std::string checksum = file_checksum(data_dir_ / relative);
+    const std::string relative = ResultStorage::relative_path(job_id);
+    try {
+      write_result_file(storage_.absolute(relative), result,
+                        {job_id, job->process, job->engine_version, job->input_hash, job->spec});
+    } catch (const std::exception& e) {  // a full disk, most likely: no half-written file stays behind
+      std::error_code ec;
+      std::filesystem::remove(storage_.absolute(relative), ec);
+      throw StorageRefused(std::string("the result could not be stored: ") + e.what());
+    }
+    storage_.admit(relative);  // over the per-file limit or the quota: removed, StorageRefused
+    const std::string checksum = file_checksum(storage_.absolute(relative));
     if (store_.finish_successful(job_id, to_json_text(result.summary), to_json_text(describe_arrays(result)), relative, checksum))
       end = "successful";
     else {  // cancelled after the engine's last safe point: the user asked for no result
       store_.finish_cancelled(job_id);
-      std::filesystem::remove(data_dir_ / relative);
+      storage_.remove(relative);
       end = "dismissed";
     }
   } catch (const Cancelled&) {
@@ -97,6 +101,8 @@ void JobRunner::run(const std::string& job_id, RunControl& control) {
         end = "dismissed";
     }
   } catch (const ValidationError& e) {
+    store_.finish_failed(job_id, e.what());
+  } catch (const StorageRefused& e) {
     store_.finish_failed(job_id, e.what());
   } catch (const std::exception& e) {
     store_.finish_failed(job_id, std::string("engine error: ") + e.what());

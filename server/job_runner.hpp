@@ -9,25 +9,23 @@
 #include "processes.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
+#include "server/result_storage.hpp"
 #include "server/run_control.hpp"
 
 namespace millkin::server {
 
 class JobRunner {
  public:
-  JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, std::filesystem::path data_dir,
-            Metrics& metrics, std::chrono::seconds job_timeout);
+  JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, ResultStorage& storage, Metrics& metrics,
+            std::chrono::seconds job_timeout);
   void run(const std::string& job_id, RunControl& control);
   std::chrono::seconds job_timeout() const { return job_timeout_; }
-
-  // Where a job's result file lives, relative to the data directory.
-  static std::string result_relative_path(const std::string& job_id);
 
  private:
   const ProcessInfo* find(const std::string& id) const;
   JobStore& store_;
   const std::vector<ProcessInfo>& registry_;
-  std::filesystem::path data_dir_;
+  ResultStorage& storage_;
   Metrics& metrics_;
   std::chrono::seconds job_timeout_;
 };

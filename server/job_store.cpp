@@ -205,6 +205,32 @@ std::optional<std::string> JobStore::dismiss(const std::string& id) {
   return was;
 }
 
+bool JobStore::result_path_in_use(const std::string& result_path, const std::string& except_id) {
+  std::lock_guard lock(db_.mutex());
+  auto s = db_.prepare("SELECT 1 FROM jobs WHERE result_path = ?1 AND id != ?2 AND status = 'successful' LIMIT 1");
+  s.bind(1, result_path).bind(2, except_id);
+  return s.step();
+}
+
+std::vector<std::pair<std::string, std::string>> JobStore::expire_finished_before(const std::string& cutoff,
+                                                                                    const std::string& message) {
+  std::lock_guard lock(db_.mutex());
+  WriteTransaction tx(db_);
+  std::vector<std::pair<std::string, std::string>> expired;
+  {
+    auto q = db_.prepare(
+        "SELECT id, COALESCE(result_path, '') FROM jobs WHERE status IN ('successful', 'failed') AND finished < ?1 "
+        "ORDER BY seq");
+    q.bind(1, cutoff);
+    while (q.step()) expired.emplace_back(q.text(0), q.text(1));
+  }
+  const std::string now = now_rfc3339();
+  for (const auto& [id, path] : expired)
+    transition_locked(id, now, "status = 'dismissed', message = ?3", "status IN ('successful', 'failed')", {message});
+  tx.commit();
+  return expired;
+}
+
 std::optional<JobRecord> JobStore::find_reusable(const std::string& input_hash, const std::string& spec,
                                                  const std::string& engine_version) {
   std::lock_guard lock(db_.mutex());

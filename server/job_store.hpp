@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -57,6 +58,14 @@ class JobStore {
   // Cancels (accepted/running) or dismisses (finished) a job; returns the status it had, or nullopt if
   // there is no such job.
   std::optional<std::string> dismiss(const std::string& id);
+
+  // Whether a successful job other than except_id still serves the result file at `result_path` (jobs
+  // stored before reuse made hard links share the first job's file name).
+  bool result_path_in_use(const std::string& result_path, const std::string& except_id);
+  // The retention sweep: finished (successful or failed) jobs that finished before `cutoff` (RFC 3339)
+  // become dismissed with `message`; returns each one's id and result path (empty when it had none).
+  std::vector<std::pair<std::string, std::string>> expire_finished_before(const std::string& cutoff,
+                                                                          const std::string& message);
 
   std::optional<JobRecord> find_reusable(const std::string& input_hash, const std::string& spec,
                                          const std::string& engine_version);

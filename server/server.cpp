@@ -16,7 +16,9 @@
 #include "server/job_runner.hpp"
 #include "server/job_store.hpp"
 #include "server/local_executor.hpp"
+#include "server/clock.hpp"
 #include "server/metrics.hpp"
+#include "server/result_storage.hpp"
 #include "server/schema_validator.hpp"
 
 #ifndef MILLKIN_DEFAULT_API_DIR
@@ -69,7 +71,9 @@ Server::Server(ServerConfig config, const std::vector<ProcessInfo>& registry)
         std::cerr << "millkin-server: warning: no input schema " << file << " for process '" << p.id
                   << "'; its specs are checked by the engine only\n";
     }
-    runner_ = std::make_unique<JobRunner>(*store_, registry_, config_.data_dir, *metrics_, config_.job_timeout);
+    storage_ = std::make_unique<ResultStorage>(
+        config_.data_dir, StorageLimits{config_.max_result_bytes, config_.result_quota_bytes});
+    runner_ = std::make_unique<JobRunner>(*store_, registry_, *storage_, *metrics_, config_.job_timeout);
   } catch (...) {
     ::close(lock_fd_);
     throw;
@@ -84,7 +88,7 @@ Server::~Server() {
 int Server::start() {
   executor_ = std::make_unique<LocalExecutor>(*runner_, config_.workers, config_.queue_limit);
   for (const auto& id : recovered_queue_) executor_->resume(id);
-  api_ = std::make_unique<HttpApi>(config_, registry_, *schemas_, *store_, *executor_, *metrics_);
+  api_ = std::make_unique<HttpApi>(config_, registry_, *schemas_, *store_, *storage_, *executor_, *metrics_);
   http_ = std::make_unique<httplib::Server>();
   const std::size_t threads = config_.http_threads;
   http_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
@@ -118,12 +122,43 @@ int Server::start() {
   // The socket already accepts connections (they wait in the backlog); wait until the accept loop runs
   // so that stop() can always end it.
   while (!http_->is_running()) std::this_thread::yield();
+  if (config_.retention.count() > 0)
+    sweeper_ = std::thread([this] {
+      std::unique_lock lock(sweeper_mutex_);
+      do {
+        lock.unlock();
+        sweep_expired();
+        lock.lock();
+      } while (!sweeper_wake_.wait_for(lock, config_.gc_interval, [this] { return sweeper_stop_; }));
+    });
   return port_;
+}
+
+void Server::sweep_expired() {
+  try {
+    const auto cutoff = to_rfc3339(std::chrono::system_clock::now() - config_.retention);
+    const long s = static_cast<long>(config_.retention.count());
+    const std::string period = s % 86400 == 0 ? std::to_string(s / 86400) + " days" : std::to_string(s) + " s";
+    const auto expired = store_->expire_finished_before(
+        cutoff, "expired: finished more than " + period +
+                    " ago (the server's retention period, --retention-days); its results were removed");
+    for (const auto& [id, path] : expired)
+      if (!path.empty() && !store_->result_path_in_use(path, id)) storage_->remove(path);
+    if (!expired.empty()) storage_->recount();
+  } catch (const std::exception& e) {  // a sweep that fails is tried again at the next interval
+    std::cerr << "millkin-server: retention sweep failed: " << e.what() << "\n";
+  }
 }
 
 void Server::stop() {
   if (stopped_) return;
   stopped_ = true;
+  {
+    std::lock_guard lock(sweeper_mutex_);
+    sweeper_stop_ = true;
+  }
+  sweeper_wake_.notify_all();
+  if (sweeper_.joinable()) sweeper_.join();
   if (http_) http_->stop();
   if (listener_.joinable()) listener_.join();
   if (executor_) executor_->stop();

@@ -1,8 +1,10 @@
 #pragma once
 // The whole service as an object: store, recovery, executor, HTTP. Tests start the real thing on an
 // ephemeral loopback port and stop it by scope; millkin-server's main is server_main() below.
+#include <condition_variable>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,6 +23,7 @@ class JobRunner;
 class LocalExecutor;
 class HttpApi;
 class Metrics;
+class ResultStorage;
 class SchemaValidator;
 
 class Server {
@@ -48,6 +51,7 @@ class Server {
   int lock_fd_ = -1;
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<JobStore> store_;
+  std::unique_ptr<ResultStorage> storage_;
   std::unique_ptr<std::map<std::string, SchemaValidator>> schemas_;
   std::unique_ptr<JobRunner> runner_;
   std::unique_ptr<LocalExecutor> executor_;
@@ -56,6 +60,12 @@ class Server {
   std::vector<std::string> recovered_queue_;
   std::string recovery_summary_;
   std::thread listener_;
+  // The retention sweep (server/retention below), every config.gc_interval until stop().
+  void sweep_expired();
+  std::thread sweeper_;
+  std::mutex sweeper_mutex_;
+  std::condition_variable sweeper_wake_;
+  bool sweeper_stop_ = false;
   int port_ = 0;
   int listen_socket_ = -1;
   bool stopped_ = false;

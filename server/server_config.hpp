@@ -1,6 +1,7 @@
 #pragma once
 // Everything the server is started with; filled from the command line by server_main().
 #include <cstddef>
+#include <cstdint>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -23,7 +24,14 @@ struct ServerConfig {
   std::size_t max_body_bytes = 1 << 20;
   std::size_t http_threads = 16;
   std::chrono::seconds io_timeout{10};
-  std::chrono::seconds job_timeout{0};  // 0: no limit
+  std::chrono::seconds job_timeout{12 * 3600};  // 0: no limit; a paper-scale study takes ~3 h on 2 cores
+  // Result files: per job and in all (0: no limit). A 2-core server's jobs write MBs; these stop a runaway.
+  std::uint64_t max_result_bytes = std::uint64_t{1} << 30;
+  std::uint64_t result_quota_bytes = std::uint64_t{20} << 30;
+  // Finished jobs older than this are dismissed and their files removed (0: kept for ever); the sweep
+  // runs at start and every gc_interval.
+  std::chrono::seconds retention{30 * 24 * 3600};
+  std::chrono::milliseconds gc_interval{10 * 60 * 1000};
   int max_attempts = 2;                 // starts of one job across server crashes
   int retry_after_s = 5;                // advice on a 503
   std::vector<ResourceLimit> limits;

@@ -27,9 +27,13 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   app.add_option("--token", c.token, "bearer token that POST and DELETE need (or env MILLKIN_TOKEN)")->envname("MILLKIN_TOKEN");
   app.add_option("--max-body-bytes", c.max_body_bytes, "largest request body; larger gets 413")->check(CLI::Range(64, 1 << 30))->capture_default_str();
   app.add_option("--http-threads", c.http_threads, "HTTP connection threads")->check(CLI::Range(1, 4096))->capture_default_str();
-  long io_timeout = c.io_timeout.count(), job_timeout = 0;
+  long io_timeout = c.io_timeout.count(), job_timeout = c.job_timeout.count();
   app.add_option("--io-timeout", io_timeout, "socket read/write timeout, s")->check(CLI::Range(1, 3600))->capture_default_str();
   app.add_option("--job-timeout", job_timeout, "stop a job running longer than this many s (0: never)")->check(CLI::Range(0L, 30L * 86400L))->capture_default_str();
+  long retention_days = c.retention.count() / 86400;
+  app.add_option("--max-result-bytes", c.max_result_bytes, "largest result file one job may store (0: no limit)")->capture_default_str();
+  app.add_option("--result-quota-bytes", c.result_quota_bytes, "all result files together; at the quota new jobs get 507 (0: no limit)")->capture_default_str();
+  app.add_option("--retention-days", retention_days, "finished jobs older than this are dismissed and their files removed (0: kept)")->check(CLI::Range(0L, 36500L))->capture_default_str();
   app.add_option("--max-attempts", c.max_attempts, "starts of one job across server crashes before it fails")->check(CLI::Range(1, 100))->capture_default_str();
   // The host's Slurm (common/host_config.hpp): a study spec may only choose "kind": "slurm" when it is offered.
   bool slurm = false;
@@ -70,6 +74,7 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   c.schema_dir = schema_dir;
   c.io_timeout = std::chrono::seconds(io_timeout);
   c.job_timeout = std::chrono::seconds(job_timeout);
+  c.retention = std::chrono::seconds(retention_days * 86400);
   try {
     for (const auto& l : limits) c.limits.push_back(parse_resource_limit(l));
   } catch (const std::exception& e) {

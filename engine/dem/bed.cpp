@@ -99,7 +99,7 @@ void check_bed_size(const Scene& s, FieldErrors& errors) {
   errors.add("/bed", b);
 }
 
-BedParticles insert_random(const Scene& s) {
+BedParticles insert_random(const Scene& s, const JobContext& ctx) {
   FieldErrors too_large;
   check_bed_size(s, too_large);  // before the particle list is allocated, whoever calls
   too_large.throw_if_any();
@@ -133,7 +133,10 @@ BedParticles insert_random(const Scene& s) {
   BedParticles b;
   auto cell_index = [&](int ix, int iy, int iz) { return (static_cast<std::size_t>(iz) * ny + iy) * nx + ix; };
   const bool periodic = s.bed.periodic;
+  std::size_t n_placed = 0;
   for (const auto& it : items) {
+    // Millions of placements take seconds: a cancel is honoured here too (a relaxed load each 1024).
+    if ((++n_placed & 1023u) == 0) ctx.throw_if_cancelled();
     bool placed = false;
     for (int attempt = 0; !placed; ++attempt) {
       if (attempt > 0 && attempt % 500 == 0) {
@@ -213,7 +216,11 @@ bool run_to_rest(Simulation& sim, double min_time, double time_limit, double res
   const double mass = std::max(total_mass(sim.particles()), 1e-300);
   constexpr std::int64_t kCheckEvery = 200;
   while (true) {
-    sim.run(kCheckEvery);
+    // Cancel is checked every step (one relaxed load): a block of a big bed takes seconds.
+    for (std::int64_t k = 0; k < kCheckEvery; ++k) {
+      sim.step();
+      ctx.throw_if_cancelled();
+    }
     rms_speed = std::sqrt(2.0 * sim.particle_kinetic_energy() / mass);
     if (sim.time() > min_time && rms_speed < rest_speed) return true;
     if (sim.time() >= time_limit) return false;
@@ -503,7 +510,7 @@ PreparedBed prepare_bed(const Scene& scene, double dt, const JobContext& ctx) {
     out.source = "cache";
     return out;
   }
-  SettleResult settled = settle_bed(scene, insert_random(scene), dt, ctx);
+  SettleResult settled = settle_bed(scene, insert_random(scene, ctx), dt, ctx);
   out.bed = std::move(settled.bed);
   out.source = "prepared";
   out.at_rest = settled.at_rest;

@@ -33,7 +33,7 @@ BedEstimate estimate_bed(const Scene& scene);
 void check_bed_size(const Scene& scene, FieldErrors& errors);
 
 // Random sequential insertion without overlaps in a loose box above the plate.
-BedParticles insert_random(const Scene& scene);
+BedParticles insert_random(const Scene& scene, const JobContext& ctx = {});
 
 struct SettleResult {
   BedParticles bed;

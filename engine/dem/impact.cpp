@@ -121,7 +121,7 @@ ImpactResult run_impact(const Scene& scene, const BedParticles& given_bed, doubl
         if (n % 1000 == 0) ctx.report(std::min(1.0, sim.time() / scene.end.max_time), "impact");
       }
     }
-    if (n % 1000 == 0) ctx.throw_if_cancelled();
+    ctx.throw_if_cancelled();  // every step: one relaxed load, and a step of a big bed is tens of ms
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (r.history.t.back() != sim.time()) sample();

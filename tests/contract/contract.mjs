@@ -171,8 +171,8 @@ try {
   expectStatus(await call('DELETE', `/jobs/${longId}`), 401, 'delete without token');
   expectStatus(await call('DELETE', `/jobs/${longId}`, { token: true }), 200, 'cancel');
   await waitFor(longId, (j) => j.status === 'dismissed' && j.finished, 'cancel to land');
-  expectStatus(await call('GET', `/jobs/${longId}/results`), 410, 'dismissed results');
-  expectStatus(await call('GET', `/jobs/${longId}/results.h5`), 410, 'dismissed file');
+  expectStatus(await call('GET', `/jobs/${longId}/results`), 404, 'dismissed results');
+  expectStatus(await call('GET', `/jobs/${longId}/results.h5`), 404, 'dismissed file');
   expectStatus(await call('GET', '/jobs/ffffffffffffffff'), 404, 'unknown job');
   expectStatus(await call('DELETE', '/jobs/ffffffffffffffff', { token: true }), 404, 'delete unknown job');
 } catch (e) {

@@ -306,3 +306,23 @@ TEST(Determinism, TwoThreadsGiveTheSameBitsEveryRun) {
 
 }  // namespace
 }  // namespace millkin::dem
+
+namespace millkin::dem {
+namespace {
+
+// Issue 11, finding 4: a cancel is honoured while a bed is being made, not only between impacts.
+TEST(BedCancel, InsertionAndSettlingStopAtACancel) {
+  const Scene s = soft_settling_scene();
+  std::atomic<bool> cancel{true};
+  const JobContext cancelled({}, &cancel);
+  Scene many = s;
+  many.classes[0].diameter *= 0.25;  // ~64x the particles: thousands of placements
+  EXPECT_THROW(insert_random(many, cancelled), Cancelled);
+  const double dt = choose_time_step(s, time_step_limit(s));
+  EXPECT_THROW(settle_bed(s, insert_random(s), dt, cancelled), Cancelled);
+  // Without a cancel the same calls finish (the check is not what makes them throw).
+  EXPECT_NO_THROW(insert_random(many));
+}
+
+}  // namespace
+}  // namespace millkin::dem

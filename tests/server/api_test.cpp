@@ -147,7 +147,7 @@ TEST_F(Api, RunningJobReportsProgressAndStopsOnCancel) {
   EXPECT_EQ(end.at("status"), "dismissed");
   EXPECT_LT(end.at("progress"), 100);  // stopped by the engine's cancel check, long before its end
   EXPECT_EQ(end.at("message"), "cancelled while running");
-  problem_of(c.Get(("/jobs/" + id + "/results").c_str()), 410);
+  problem_of(c.Get(("/jobs/" + id + "/results").c_str()), 404);
 }
 
 TEST_F(Api, QueuedJobIsCancelledBeforeItStartsAndFinishedJobIsDismissed) {

@@ -87,3 +87,36 @@ TEST(EngineJobs, TinyDemImpactThroughTheServiceMatchesTheEngine) {
 
 }  // namespace
 }  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// Issue 11, finding 4: DELETE stops a DEM job in its set-up phase too. A 0.25 mm bed of ~170,000
+// particles takes seconds per 200 settling steps (the block between two rest checks, where the engine
+// used to look for a cancel); the cancel must end the job within 1 s of the request.
+TEST(EngineJobs, CancelDuringSettlingEndsTheJobWithinOneSecond) {
+  TempDir dir;
+  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
+  auto cfg = test_config(dir.path());
+  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+  InProcessServer server(cfg, millkin::processes());
+  auto c = server.client();
+  json spec = read_example("dem-impact-small.json");
+  spec["classes"][0]["diameter"] = 0.00025;
+  spec["bed"]["seed"] = 1234567;  // not in any cache
+  const std::string id = post_job(c, "dem-impact", spec).at("jobID");
+  wait_job(
+      c, id, [](const json& j) { return j.at("message").get<std::string>().find("settling") != std::string::npos; },
+      std::chrono::seconds(60));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(c.Delete(("/jobs/" + id).c_str())->status, 200);
+  const json end = wait_job(c, id, is_finished, std::chrono::seconds(10));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(end.at("status"), "dismissed");
+  EXPECT_EQ(end.at("message"), "cancelled while running");
+  EXPECT_LT(seconds, 1.0);
+  ::unsetenv("MILLKIN_DATA_DIR");
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
