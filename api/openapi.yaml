@@ -6,7 +6,9 @@ info:
     Dry-milling breakage kinetics as jobs, after OGC API - Processes Part 1: Core. Submit a spec to a
     process (`pbm`, `dem-impact`, `study`), follow the job, fetch its JSON results or its HDF5 arrays.
     Errors are RFC 9457 problem details (`application/problem+json`); validation errors list each bad
-    field by its JSON pointer. With a token configured, POST and DELETE need `Authorization: Bearer`.
+    field by its JSON pointer. With a token configured, POST and DELETE need `Authorization: Bearer`;
+    with a read token configured, reads need it (or the write token), except /, /health and
+    /openapi.yaml. A known path asked with another method answers 405 with `Allow`.
 servers:
   - url: http://127.0.0.1:8080
 tags:
@@ -38,6 +40,25 @@ paths:
               schema: {$ref: '#/components/schemas/Health'}
         '503':
           $ref: '#/components/responses/Unavailable'
+  /conformance:
+    get:
+      tags: [service]
+      operationId: conformance
+      summary: The OGC API - Processes conformance classes implemented
+      responses:
+        '200':
+          description: Conformance declaration
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [conformsTo]
+                properties:
+                  conformsTo:
+                    type: array
+                    items: {type: string}
+        '401':
+          $ref: '#/components/responses/Unauthorized'
   /metrics:
     get:
       tags: [service]
@@ -113,7 +134,9 @@ paths:
           schema: {type: string, enum: ['true', 'false']}
       requestBody:
         required: true
-        description: The process's input; its schema is `inputs` of GET /processes/{processID}.
+        description: >-
+          The process's input; its schema is `inputs` of GET /processes/{processID}. The OGC
+          execute form {"inputs": SPEC, "response": "document"} is accepted too and runs SPEC.
         content:
           application/json:
             schema:
@@ -121,6 +144,13 @@ paths:
                 - $ref: 'schemas/pbm.schema.json'
                 - $ref: 'schemas/dem-impact.schema.json'
                 - $ref: 'schemas/study.schema.json'
+                - type: object
+                  required: [inputs]
+                  properties:
+                    inputs: {type: object}
+                    outputs: {type: object}
+                    response: {type: string, enum: [document]}
+                  additionalProperties: false
       responses:
         '201':
           description: Job created (or, with a replayed Idempotency-Key, the first job)
@@ -166,6 +196,10 @@ paths:
           schema: {$ref: '#/components/schemas/StatusCode'}
         - name: process
           in: query
+          schema: {type: string}
+        - name: processID
+          in: query
+          description: The OGC name of the `process` filter (used when `process` is absent)
           schema: {type: string}
         - name: limit
           in: query

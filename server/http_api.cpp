@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
+#include <regex>
 
 #include "common/version.hpp"
 #include "server/checksum.hpp"
@@ -172,6 +173,18 @@ HttpApi::HttpApi(const ServerConfig& config, const std::vector<ProcessInfo>& reg
     : config_(config), registry_(registry), schemas_(schemas), store_(store), storage_(storage),
       executor_(executor), metrics_(metrics) {}
 
+// With --read-token, reads need it (or the write token); /, /health and /openapi.yaml stay public.
+void HttpApi::check_read_token(const httplib::Request& req) const {
+  if (config_.read_token.empty()) return;
+  const std::string got = req.get_header_value("Authorization");
+  if (constant_time_equal(got, "Bearer " + config_.read_token)) return;
+  if (!config_.token.empty() && constant_time_equal(got, "Bearer " + config_.token)) return;
+  throw HttpError(401, problem::kUnauthorized, "Unauthorized",
+                  got.empty() ? "this server needs 'Authorization: Bearer <token>' to read jobs and processes"
+                              : "the bearer token is neither this server's read token nor its write token",
+                  {}, {{"WWW-Authenticate", "Bearer realm=\"millkin\""}});
+}
+
 void HttpApi::check_token(const httplib::Request& req) const {
   if (config_.token.empty()) return;
   const std::string expected = "Bearer " + config_.token;
@@ -188,6 +201,7 @@ httplib::Server::Handler HttpApi::route(Access access, Handler handler) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       if (access == Access::kWrite) check_token(req);
+      if (access == Access::kRead) check_read_token(req);
       Reply r = (this->*handler)(req);
       res.status = r.status;
       for (const auto& [k, v] : r.headers) res.set_header(k, v);
@@ -214,24 +228,58 @@ httplib::Server::Handler HttpApi::route(Access access, Handler handler) {
   };
 }
 
+// Every route: method, path pattern, access, handler. The same table registers the handlers and answers
+// a known path asked with another method (405 with Allow).
+const std::vector<HttpApi::Route>& HttpApi::routes() {
+  static const std::vector<Route> table = {
+      {"GET", "/", Access::kPublic, &HttpApi::landing},
+      {"GET", "/health", Access::kPublic, &HttpApi::health},
+      {"GET", "/conformance", Access::kRead, &HttpApi::conformance},
+      {"GET", "/metrics", Access::kRead, &HttpApi::metrics},
+      {"GET", "/openapi.yaml", Access::kPublic, &HttpApi::openapi},
+      {"GET", "/processes", Access::kRead, &HttpApi::list_processes},
+      {"GET", R"(/processes/([^/]+))", Access::kRead, &HttpApi::describe_process},
+      {"POST", R"(/processes/([^/]+)/execution)", Access::kWrite, &HttpApi::execute},
+      {"GET", "/jobs", Access::kRead, &HttpApi::list_jobs},
+      {"GET", R"(/jobs/([^/]+))", Access::kRead, &HttpApi::job_status},
+      {"DELETE", R"(/jobs/([^/]+))", Access::kWrite, &HttpApi::dismiss_job},
+      {"GET", R"(/jobs/([^/]+)/results)", Access::kRead, &HttpApi::job_results},
+      {"GET", R"(/jobs/([^/]+)/results\.h5)", Access::kRead, &HttpApi::job_result_file},
+  };
+  return table;
+}
+
+std::string HttpApi::allowed_methods(const std::string& path) {
+  static const std::vector<std::pair<std::regex, std::string>> patterns = [] {
+    std::vector<std::pair<std::regex, std::string>> out;
+    for (const auto& r : routes()) out.emplace_back(std::regex(r.pattern), r.method);
+    return out;
+  }();
+  std::string allow;
+  for (const auto& [re, method] : patterns)
+    if (std::regex_match(path, re)) allow += (allow.empty() ? "" : ", ") + method + (method == "GET" ? ", HEAD" : "");
+  return allow;
+}
+
 void HttpApi::install(httplib::Server& http) {
-  http.Get("/", route(Access::kRead, &HttpApi::landing));
-  http.Get("/health", route(Access::kRead, &HttpApi::health));
-  http.Get("/metrics", route(Access::kRead, &HttpApi::metrics));
-  http.Get("/openapi.yaml", route(Access::kRead, &HttpApi::openapi));
-  http.Get("/processes", route(Access::kRead, &HttpApi::list_processes));
-  http.Get(R"(/processes/([^/]+))", route(Access::kRead, &HttpApi::describe_process));
-  http.Post(R"(/processes/([^/]+)/execution)", route(Access::kWrite, &HttpApi::execute));
-  http.Get("/jobs", route(Access::kRead, &HttpApi::list_jobs));
-  http.Get(R"(/jobs/([^/]+))", route(Access::kRead, &HttpApi::job_status));
-  http.Get(R"(/jobs/([^/]+)/results)", route(Access::kRead, &HttpApi::job_results));
-  http.Get(R"(/jobs/([^/]+)/results\.h5)", route(Access::kRead, &HttpApi::job_result_file));
-  http.Delete(R"(/jobs/([^/]+))", route(Access::kWrite, &HttpApi::dismiss_job));
+  for (const auto& r : routes()) {
+    auto h = route(r.access, r.handler);
+    if (std::string(r.method) == "GET") http.Get(r.pattern, h);
+    else if (std::string(r.method) == "POST") http.Post(r.pattern, h);
+    else http.Delete(r.pattern, h);
+  }
 
   // Runs once the headers are read and before httplib reads any body: a write without the token, or a
   // chunked body (which httplib reads whole, past set_payload_max_length), is refused unread.
   http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     try {
+      if (req.method != "GET" && req.method != "HEAD") {
+        // A known path with another method: 405 on the headers alone (httplib would first want a body).
+        const std::string allow = allowed_methods(req.path);
+        if (!allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos)
+          throw HttpError(405, problem::kMethodNotAllowed, "Method not allowed",
+                          req.method + " is not allowed on " + req.path + "; allowed: " + allow, {}, {{"Allow", allow}});
+      }
       if (req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS") check_token(req);
       if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos)
         throw HttpError(411, problem::kLengthRequired, "Length required",
@@ -253,6 +301,10 @@ void HttpApi::install(httplib::Server& http) {
                       ? HttpError(413, problem::kPayloadTooLarge, "Payload too large",
                                   "the request body exceeds this server's limit of " +
                                       std::to_string(config_.max_body_bytes) + " bytes")
+                  : res.status == 404 && !allowed_methods(req.path).empty()
+                      ? HttpError(405, problem::kMethodNotAllowed, "Method not allowed",
+                                  req.method + " is not allowed on " + req.path + "; allowed: " + allowed_methods(req.path),
+                                  {}, {{"Allow", allowed_methods(req.path)}})
                   : res.status == 404 ? HttpError(404, problem::kNotFound, "Not found", "no resource at " + req.path)
                                       : HttpError(res.status, problem::kInternal, "HTTP " + std::to_string(res.status),
                                                   "the request could not be handled");
@@ -268,8 +320,17 @@ HttpApi::Reply HttpApi::landing(const httplib::Request&) {
   return json_reply(200, {{"title", "millkin: dry-milling breakage kinetics"},
                           {"description", "PBM, DEM-impact and effectiveness-factor studies as jobs"},
                           {"links", {link("/openapi.yaml", "service-desc", "application/yaml"),
+                                     link("/conformance", "http://www.opengis.net/def/rel/ogc/1.0/conformance", "application/json"),
                                      link("/processes", "http://www.opengis.net/def/rel/ogc/1.0/processes", "application/json"),
                                      link("/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "application/json")}}});
+}
+
+// The OGC API - Processes Part 1 classes this server implements (asynchronous execution only).
+HttpApi::Reply HttpApi::conformance(const httplib::Request&) {
+  const std::string base = "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/";
+  return json_reply(200, {{"conformsTo",
+                           {base + "core", base + "ogc-process-description", base + "json", base + "oas30",
+                            base + "job-list", base + "dismiss"}}});
 }
 
 HttpApi::Reply HttpApi::health(const httplib::Request&) {
@@ -428,7 +489,21 @@ HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
   if (json_depth(req.body) > kMaxJsonDepth)
     throw HttpError(400, problem::kMalformedJson, "Malformed JSON",
                     "the body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-  const nlohmann::json spec = nlohmann::json::parse(req.body);
+  nlohmann::json spec = nlohmann::json::parse(req.body);
+  // The OGC execute request wraps the inputs: {"inputs": {...spec...}} is taken as the spec itself (no
+  // process's spec has a top-level "inputs"). "outputs" and "response" may come with it; the answer is
+  // always an asynchronous job.
+  if (spec.is_object() && spec.contains("inputs")) {
+    for (const auto& [k, v] : spec.items())
+      if (k != "inputs" && k != "outputs" && k != "response")
+        throw HttpError(400, problem::kInvalidInput, "Invalid input",
+                        "an execute request with \"inputs\" may also have only \"outputs\" and \"response\"; got \"" + k + "\"",
+                        {{"/" + k, "not allowed beside /inputs"}});
+    if (spec.contains("response") && spec["response"] != "document")
+      throw HttpError(400, problem::kInvalidInput, "Invalid input", "only \"response\": \"document\" is offered",
+                      {{"/response", "must be \"document\""}});
+    spec = nlohmann::json(spec["inputs"]);
+  }
   const bool allow_reuse = query(req, "reuse").value_or("true") != "false";
 
   const std::string key = req.get_header_value("Idempotency-Key");
@@ -468,6 +543,7 @@ HttpApi::Reply HttpApi::list_jobs(const httplib::Request& req) {
   JobFilter f;
   f.status = query(req, "status");
   f.process = query(req, "process");
+  if (!f.process) f.process = query(req, "processID");  // the OGC name of the same filter
   if (f.status && !status::is_known(*f.status))
     throw HttpError(400, problem::kInvalidParameter, "Invalid query parameter",
                     "status must be one of accepted, running, successful, failed, dismissed; got '" + *f.status + "'",

@@ -35,13 +35,25 @@ class HttpApi {
   };
 
  private:
-  enum class Access { kRead, kWrite };
+  // kPublic: never a token; kRead: the read token when one is set; kWrite: the token.
+  enum class Access { kPublic, kRead, kWrite };
   using Handler = Reply (HttpApi::*)(const httplib::Request&);
+  struct Route {
+    const char* method;
+    const char* pattern;
+    Access access;
+    Handler handler;
+  };
+  static const std::vector<Route>& routes();
+  // "GET, HEAD, DELETE" for a path some route matches, "" for none.
+  static std::string allowed_methods(const std::string& path);
+  void check_read_token(const httplib::Request& req) const;
   httplib::Server::Handler route(Access access, Handler handler);
   void check_token(const httplib::Request& req) const;
 
   Reply landing(const httplib::Request&);
   Reply health(const httplib::Request&);
+  Reply conformance(const httplib::Request&);
   Reply metrics(const httplib::Request&);
   Reply openapi(const httplib::Request&);
   Reply list_processes(const httplib::Request&);

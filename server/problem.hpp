@@ -31,6 +31,7 @@ inline constexpr const char* kJobFailed = "urn:millkin:problem:job-failed";
 inline constexpr const char* kStorageFull = "urn:millkin:problem:storage-full";
 inline constexpr const char* kResultMissing = "urn:millkin:problem:result-file-missing";
 inline constexpr const char* kNotFound = "urn:millkin:problem:not-found";
+inline constexpr const char* kMethodNotAllowed = "urn:millkin:problem:method-not-allowed";
 inline constexpr const char* kInternal = "urn:millkin:problem:internal-error";
 }  // namespace problem
 

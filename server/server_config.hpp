@@ -21,6 +21,7 @@ struct ServerConfig {
   std::size_t workers = 0;           // 0: one per core
   std::size_t queue_limit = 1000;    // jobs waiting for a worker; beyond it 503
   std::string token;                 // non-empty: POST and DELETE need "Authorization: Bearer <token>"
+  std::string read_token;            // non-empty: reads need it or the token (/, /health, /openapi.yaml stay public)
   std::size_t max_body_bytes = 1 << 20;
   std::size_t http_threads = 16;
   std::chrono::seconds io_timeout{10};

@@ -25,6 +25,7 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   app.add_option("--workers", c.workers, "jobs run at once (default: one per core)")->check(CLI::Range(0, 1024));
   app.add_option("--queue-limit", c.queue_limit, "jobs that may wait; more get 503")->check(CLI::Range(1, 10000000))->capture_default_str();
   app.add_option("--token", c.token, "bearer token that POST and DELETE need (or env MILLKIN_TOKEN)")->envname("MILLKIN_TOKEN");
+  app.add_option("--read-token", c.read_token, "bearer token that reads need (or env MILLKIN_READ_TOKEN); the write token also reads")->envname("MILLKIN_READ_TOKEN");
   app.add_option("--max-body-bytes", c.max_body_bytes, "largest request body; larger gets 413")->check(CLI::Range(64, 1 << 30))->capture_default_str();
   app.add_option("--http-threads", c.http_threads, "HTTP connection threads")->check(CLI::Range(1, 4096))->capture_default_str();
   long io_timeout = c.io_timeout.count(), job_timeout = c.job_timeout.count();

@@ -120,7 +120,7 @@ const dataDir = mkdtempSync(path.join(tmpdir(), 'millkin-contract-'));
 const { child, port } = await startServer(dataDir);
 base = `http://127.0.0.1:${port}`;
 try {
-  for (const p of ['/', '/health', '/metrics', '/openapi.yaml', '/processes', '/processes/echo']) expectStatus(await call('GET', p), 200, p);
+  for (const p of ['/', '/health', '/metrics', '/openapi.yaml', '/conformance', '/processes', '/processes/echo']) expectStatus(await call('GET', p), 200, p);
   expectStatus(await call('GET', '/processes/nope'), 404, 'unknown process');
 
   const spec = JSON.stringify({ values: [1, 2, 3], scale: 2 });
