@@ -185,6 +185,46 @@ paths:
           $ref: '#/components/responses/Unavailable'
         '507':
           $ref: '#/components/responses/StorageFull'
+  /processes/{processID}/estimate:
+    parameters:
+      - name: processID
+        in: path
+        required: true
+        schema: {type: string}
+    post:
+      tags: [processes]
+      operationId: estimate
+      summary: Validate a spec and estimate its cost (particles, time step, steps, memory, CPU s); no job is made
+      security: [{bearer: []}, {}]
+      requestBody:
+        required: true
+        description: The same body as an execution.
+        content:
+          application/json:
+            schema: {type: object}
+      responses:
+        '200':
+          description: The spec is valid; `estimate` is the process's cost model (null for a process without one)
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [processID, valid, estimate]
+                properties:
+                  processID: {type: string}
+                  valid: {type: boolean}
+                  estimate: {type: object, nullable: true}
+                  note: {type: string}
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Unprocessable'
   /jobs:
     get:
       tags: [jobs]

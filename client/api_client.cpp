@@ -70,6 +70,12 @@ nlohmann::json ApiClient::submit(const std::string& process, const std::string& 
   return nlohmann::json::parse(r->body);
 }
 
+nlohmann::json ApiClient::estimate(const std::string& process, const std::string& body) {
+  auto r = http_.Post(("/processes/" + process + "/estimate").c_str(), auth(), body, "application/json");
+  if (!r || r->status != 200) fail(r, "estimate for " + process);
+  return nlohmann::json::parse(r->body);
+}
+
 nlohmann::json ApiClient::cancel(const std::string& job_id) {
   auto r = http_.Delete(("/jobs/" + job_id).c_str(), auth());
   if (!r || r->status != 200) fail(r, "cancel " + job_id);

@@ -28,6 +28,8 @@ class ApiClient {
   std::string get_text(const std::string& path);
   nlohmann::json submit(const std::string& process, const std::string& body, const std::string& idempotency_key,
                         bool allow_reuse);
+  // Validate-only: the server's checks and cost estimate of a spec; no job is made.
+  nlohmann::json estimate(const std::string& process, const std::string& body);
   nlohmann::json cancel(const std::string& job_id);
   // Streams the result file to `out_path`; returns the server's checksum header.
   std::string download(const std::string& job_id, const std::string& out_path);

@@ -122,6 +122,8 @@ int run(int argc, char** argv) {
   submit->add_flag("--wait", wait_after, "wait for the job and print its results");
   submit->add_option("--format", format, "with --wait: json, csv or text")->check(CLI::IsMember({"json", "csv", "text"}));
   submit->add_flag("--quiet", quiet, "no progress output");
+  bool estimate_only = false;
+  submit->add_flag("--estimate", estimate_only, "validate only: print what the job would cost (particles, steps, memory, CPU s); submit nothing");
 
   std::string status_filter, process_filter;
   int limit = 50;
@@ -173,6 +175,9 @@ int run(int argc, char** argv) {
     } else if (*processes) {
       for (const auto& p : api.get_json("/processes").at("processes"))
         std::cout << p.value("id", "") << "\t" << p.value("title", "") << "\n";
+    } else if (*submit && estimate_only) {
+      std::cout << api.estimate(process, read_spec(spec_file)).dump(2) << "\n";
+      return kOk;
     } else if (*submit) {
       const nlohmann::json j = api.submit(process, read_spec(spec_file), key, !no_reuse);
       const std::string id = j.at("jobID");

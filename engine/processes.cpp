@@ -14,7 +14,7 @@ const std::vector<ProcessInfo>& processes() {
        "pbm.schema.json", pbm::validate_spec, pbm::run_process, pbm::text_report},
       {"dem-impact", "DEM impact of a grinding ball on an unconfined particle bed",
        "Settles a bed (or reuses a stored one), drops a ball on it and records every contact event.",
-       "dem-impact.schema.json", dem::validate_spec, dem::run_process, dem::text_report},
+       "dem-impact.schema.json", dem::validate_spec, dem::run_process, dem::text_report, dem::estimate_cost},
       {"study", "Mechanistic effectiveness-factor study",
        "DEM sweep of mono/binary/ternary/polydispersed beds, mechanistic F, phenomenological fit, and the "
        "non-linear PBM against LTINV.",

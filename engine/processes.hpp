@@ -24,6 +24,9 @@ struct ProcessInfo {
   std::function<ProcessResult(const nlohmann::json& spec, const JobContext& ctx)> run;
   // A human-readable table of a result, for terminals.
   std::function<std::string(const ProcessResult& result)> text_report;
+  // What a valid spec will cost (particles, steps, memory, CPU seconds), without running it; empty for
+  // a process without a cost model. Called after validate.
+  std::function<nlohmann::json(const nlohmann::json& spec)> estimate = {};
 };
 
 const std::vector<ProcessInfo>& processes();

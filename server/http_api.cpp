@@ -240,6 +240,7 @@ const std::vector<HttpApi::Route>& HttpApi::routes() {
       {"GET", "/processes", Access::kRead, &HttpApi::list_processes},
       {"GET", R"(/processes/([^/]+))", Access::kRead, &HttpApi::describe_process},
       {"POST", R"(/processes/([^/]+)/execution)", Access::kWrite, &HttpApi::execute},
+      {"POST", R"(/processes/([^/]+)/estimate)", Access::kWrite, &HttpApi::estimate},
       {"GET", "/jobs", Access::kRead, &HttpApi::list_jobs},
       {"GET", R"(/jobs/([^/]+))", Access::kRead, &HttpApi::job_status},
       {"DELETE", R"(/jobs/([^/]+))", Access::kWrite, &HttpApi::dismiss_job},
@@ -476,8 +477,8 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
   return j;
 }
 
-HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
-  const ProcessInfo& process = process_or_404(req.matches[1]);
+// The spec a POST carries: media type, nesting depth, JSON, and the OGC {"inputs": ...} wrapper taken off.
+nlohmann::json HttpApi::read_spec_body(const httplib::Request& req) {
   if (req.has_header("Content-Type")) {
     const std::string type = req.get_header_value("Content-Type");
     // The media type exactly, parameters allowed ("application/json; charset=utf-8"), nothing else.
@@ -504,6 +505,23 @@ HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
                       {{"/response", "must be \"document\""}});
     spec = nlohmann::json(spec["inputs"]);
   }
+  return spec;
+}
+
+// Validate-only: the same checks as an execution, then the process's cost model; nothing is stored.
+HttpApi::Reply HttpApi::estimate(const httplib::Request& req) {
+  const ProcessInfo& process = process_or_404(req.matches[1]);
+  const nlohmann::json spec = read_spec_body(req);
+  validate_spec(process, spec);
+  nlohmann::json out = {{"processID", process.id}, {"valid", true}};
+  out["estimate"] = process.estimate ? process.estimate(spec) : nlohmann::json(nullptr);
+  if (!process.estimate) out["note"] = "the spec is valid; this process has no cost model";
+  return json_reply(200, out);
+}
+
+HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
+  const ProcessInfo& process = process_or_404(req.matches[1]);
+  const nlohmann::json spec = read_spec_body(req);
   const bool allow_reuse = query(req, "reuse").value_or("true") != "false";
 
   const std::string key = req.get_header_value("Idempotency-Key");

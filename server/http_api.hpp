@@ -59,6 +59,7 @@ class HttpApi {
   Reply list_processes(const httplib::Request&);
   Reply describe_process(const httplib::Request&);
   Reply execute(const httplib::Request&);
+  Reply estimate(const httplib::Request&);
   Reply list_jobs(const httplib::Request&);
   Reply job_status(const httplib::Request&);
   Reply job_results(const httplib::Request&);
@@ -69,6 +70,7 @@ class HttpApi {
   JobRecord job_or_404(const std::string& id);
   JobRecord finished_job_or_problem(const std::string& id);
   void validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const;
+  static nlohmann::json read_spec_body(const httplib::Request& req);
   JobRecord enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse,
                     const std::string& idempotency_key);
 

@@ -8,6 +8,7 @@ add_library(millkin_dem STATIC
   simulation.cpp
   setup.cpp
   bed.cpp
+  cost_estimate.cpp
   events.cpp
   aggregates.cpp
   impact.cpp

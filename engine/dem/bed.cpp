@@ -186,16 +186,14 @@ BedParticles insert_random(const Scene& s, const JobContext& ctx) {
   return b;
 }
 
-namespace {
-
-// A copy of the scene with every material's E (and a linear model's k_n) scaled: a softer bed settles
-// with a longer time step; the packing is then relaxed at the scene's own stiffness.
-Scene softened(const Scene& s, double scale) {
+Scene softened_scene(const Scene& s, double scale) {
   Scene soft = s;
   for (auto& m : soft.materials) m.props.E *= scale;
   soft.contact.linear.k_n *= scale;
   return soft;
 }
+
+namespace {
 
 double total_mass(const Particles& p) {
   double m = 0.0;
@@ -252,7 +250,7 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
   const bool soften = st.stiffness_scale < 1.0;
   // Phase 1: fall and come to rest, softened if asked, at the same fraction of the softened stability
   // limit as dt is of the scene's.
-  const Scene first = soften ? softened(scene, st.stiffness_scale) : scene;
+  const Scene first = soften ? softened_scene(scene, st.stiffness_scale) : scene;
   const double dt_first = soften ? dt * time_step_limit(first).limit / time_step_limit(scene).limit : dt;
   Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
   out.at_rest = run_to_rest(sim, fall_time, st.max_time, st.rest_speed, out.rms_speed, ctx);

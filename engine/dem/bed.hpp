@@ -32,6 +32,10 @@ BedEstimate estimate_bed(const Scene& scene);
 // Adds an error at /bed (with the estimate and the limit) when the bed would hold more than kMaxParticles.
 void check_bed_size(const Scene& scene, FieldErrors& errors);
 
+// A copy of the scene with every material's E (and a linear model's k_n) scaled: a softer bed settles
+// with a longer time step; the packing is then relaxed at the scene's own stiffness.
+Scene softened_scene(const Scene& scene, double scale);
+
 // Random sequential insertion without overlaps in a loose box above the plate.
 BedParticles insert_random(const Scene& scene, const JobContext& ctx = {});
 

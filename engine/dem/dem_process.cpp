@@ -10,6 +10,7 @@
 #include "common/host_config.hpp"
 #include "common/validation.hpp"
 #include "dem/bed.hpp"
+#include "dem/cost_estimate.hpp"
 #include "dem/events.hpp"
 #include "dem/impact.hpp"
 #include "dem/impact_record_json.hpp"
@@ -87,6 +88,8 @@ void validate_spec(const nlohmann::json& spec) {
   size.throw_if_any();
   choose_time_step(scene, time_step_limit(scene));
 }
+
+nlohmann::json estimate_cost(const nlohmann::json& spec) { return to_json(estimate_impact_cost(parse_scene(spec))); }
 
 ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx) {
   refuse_host_paths(spec);

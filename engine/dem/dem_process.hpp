@@ -13,5 +13,7 @@ namespace millkin::dem {
 void validate_spec(const nlohmann::json& spec);
 ProcessResult run_process(const nlohmann::json& spec, const JobContext& ctx);
 std::string text_report(const ProcessResult& result);
+// dem/cost_estimate.hpp's estimate of a valid spec, as JSON.
+nlohmann::json estimate_cost(const nlohmann::json& spec);
 
 }  // namespace millkin::dem

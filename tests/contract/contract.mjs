@@ -125,6 +125,8 @@ try {
 
   const spec = JSON.stringify({ values: [1, 2, 3], scale: 2 });
   expectStatus(await call('POST', '/processes/echo/execution', { body: spec }), 401, 'no token');
+  expectStatus(await call('POST', '/processes/echo/estimate', { body: spec, token: true }), 200, 'estimate');
+  expectStatus(await call('POST', '/processes/echo/estimate', { body: JSON.stringify({ values: [2, 1] }), token: true }), 400, 'invalid estimate');
   const created = expectStatus(await call('POST', '/processes/echo/execution', { body: spec, token: true }), 201, 'submit');
   const id = created.json.jobID;
   await waitFor(id, (j) => j.status === 'successful', 'echo job');

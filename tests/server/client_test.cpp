@@ -92,3 +92,25 @@ TEST_F(Client, ExitCodesAndPlainErrors) {
 
 }  // namespace
 }  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+TEST_F(Client, SubmitEstimateValidatesAndSubmitsNothing) {
+  const auto spec = write("echo.json", R"({"values": [1, 2], "scale": 3})");
+  const ClientRun est = run_client(server.port(), "submit echo " + spec + " --estimate");
+  ASSERT_EQ(est.code, 0) << est.out;
+  const auto j = nlohmann::json::parse(est.out);
+  EXPECT_EQ(j.at("valid"), true);
+  EXPECT_TRUE(j.at("estimate").is_null());  // the test process has no cost model, and says so
+  EXPECT_TRUE(j.contains("note"));
+  const auto bad = write("bad.json", R"({"values": [2, 1]})");
+  const ClientRun refused = run_client(server.port(), "submit echo " + bad + " --estimate");
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.out.find("/values/1"), std::string::npos) << refused.out;
+  const ClientRun list = run_client(server.port(), "list --all");
+  EXPECT_EQ(list.out.find("echo"), std::string::npos) << "an estimate made a job: " << list.out;
+}
+
+}  // namespace
+}  // namespace millkin::server::testing

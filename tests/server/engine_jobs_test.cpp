@@ -120,3 +120,40 @@ TEST(EngineJobs, CancelDuringSettlingEndsTheJobWithinOneSecond) {
 
 }  // namespace
 }  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// The validate-only estimate of a real dem-impact, then the job itself: the particles and the time step
+// it estimated are the run's, and the run's impact steps lie in the estimated range.
+TEST(EngineJobs, DemImpactEstimateMatchesTheRunItEstimates) {
+  TempDir dir;
+  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
+  auto cfg = test_config(dir.path());
+  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+  InProcessServer server(cfg, millkin::processes());
+  auto c = server.client();
+  const json spec = read_example("dem-impact-small.json");
+  auto r = c.Post("/processes/dem-impact/estimate", spec.dump(), "application/json");
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json est = json::parse(r->body).at("estimate");
+  EXPECT_TRUE(body_of(c.Get("/jobs")).at("jobs").empty());  // nothing stored
+  json bad = spec;
+  bad["bed"]["size"] = {0.02, -1.0};
+  auto refused = c.Post("/processes/dem-impact/estimate", bad.dump(), "application/json");
+  EXPECT_EQ(refused->status, 400) << refused->body;
+
+  const json job = post_job(c, "dem-impact", spec);
+  const json end = wait_job(c, job.at("jobID"), is_finished, std::chrono::minutes(5));
+  ASSERT_EQ(end.at("status"), "successful") << end.dump();
+  const json summary = body_of(c.Get(("/jobs/" + end.at("jobID").get<std::string>() + "/results").c_str())).at("summary");
+  EXPECT_EQ(est.at("particles"), summary.at("performance").at("particles"));
+  EXPECT_EQ(est.at("dt_s"), summary.at("dt"));
+  const auto steps = summary.at("performance").at("steps").get<std::int64_t>();
+  EXPECT_GE(steps, est.at("impact_steps").at("at_least").get<std::int64_t>());
+  EXPECT_LE(steps, est.at("impact_steps").at("at_most").get<std::int64_t>());
+  ::unsetenv("MILLKIN_DATA_DIR");
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
