@@ -12,6 +12,7 @@ add_library(millkin_server STATIC
   local_executor.cpp
   metrics.cpp
   problem.cpp
+  elastic_thread_pool.cpp
   http_api.cpp
   server.cpp
   server_main.cpp)

@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 #include "server/job_store.hpp"
 #include "server/local_executor.hpp"
 #include "server/clock.hpp"
+#include "server/elastic_thread_pool.hpp"
 #include "server/metrics.hpp"
 #include "server/result_storage.hpp"
 #include "server/schema_validator.hpp"
@@ -90,8 +92,8 @@ int Server::start() {
   for (const auto& id : recovered_queue_) executor_->resume(id);
   api_ = std::make_unique<HttpApi>(config_, registry_, *schemas_, *store_, *storage_, *executor_, *metrics_);
   http_ = std::make_unique<httplib::Server>();
-  const std::size_t threads = config_.http_threads;
-  http_->new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  const std::size_t threads = config_.http_threads, cap = std::max(config_.max_connections, threads);
+  http_->new_task_queue = [threads, cap] { return new ElasticThreadPool(threads, cap); };
   http_->set_read_timeout(config_.io_timeout.count(), 0);
   http_->set_write_timeout(config_.io_timeout.count(), 0);
   http_->set_keep_alive_timeout(5);

@@ -23,7 +23,8 @@ struct ServerConfig {
   std::string token;                 // non-empty: POST and DELETE need "Authorization: Bearer <token>"
   std::string read_token;            // non-empty: reads need it or the token (/, /health, /openapi.yaml stay public)
   std::size_t max_body_bytes = 1 << 20;
-  std::size_t http_threads = 16;
+  std::size_t http_threads = 16;       // threads kept for connections
+  std::size_t max_connections = 256;   // connections served at once (more threads when busy); more wait
   std::chrono::seconds io_timeout{10};
   std::chrono::seconds job_timeout{12 * 3600};  // 0: no limit; a paper-scale study takes ~3 h on 2 cores
   // Result files: per job and in all (0: no limit). A 2-core server's jobs write MBs; these stop a runaway.

@@ -27,7 +27,8 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   app.add_option("--token", c.token, "bearer token that POST and DELETE need (or env MILLKIN_TOKEN)")->envname("MILLKIN_TOKEN");
   app.add_option("--read-token", c.read_token, "bearer token that reads need (or env MILLKIN_READ_TOKEN); the write token also reads")->envname("MILLKIN_READ_TOKEN");
   app.add_option("--max-body-bytes", c.max_body_bytes, "largest request body; larger gets 413")->check(CLI::Range(64, 1 << 30))->capture_default_str();
-  app.add_option("--http-threads", c.http_threads, "HTTP connection threads")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_option("--http-threads", c.http_threads, "HTTP connection threads kept")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_option("--max-connections", c.max_connections, "connections served at once (threads are added when all are busy); more wait")->check(CLI::Range(1, 65536))->capture_default_str();
   long io_timeout = c.io_timeout.count(), job_timeout = c.job_timeout.count();
   app.add_option("--io-timeout", io_timeout, "socket read/write timeout, s")->check(CLI::Range(1, 3600))->capture_default_str();
   app.add_option("--job-timeout", job_timeout, "stop a job running longer than this many s (0: never)")->check(CLI::Range(0L, 30L * 86400L))->capture_default_str();

@@ -20,7 +20,7 @@ gtest_discover_tests(test_server_unit PROPERTIES LABELS unit)
 
 add_executable(test_server_api api_test.cpp crash_recovery_test.cpp client_test.cpp engine_jobs_test.cpp
                hostile_request_test.cpp spec_security_test.cpp
-               result_storage_test.cpp protocol_test.cpp)
+               result_storage_test.cpp protocol_test.cpp slow_client_test.cpp)
 target_link_libraries(test_server_api PRIVATE millkin_server_testing millkin_engine GTest::gtest_main)
 target_compile_definitions(test_server_api PRIVATE ${server_test_definitions})
 add_dependencies(test_server_api millkin-test-server millkin)
