@@ -18,6 +18,7 @@
 #include "server/local_executor.hpp"
 #include "server/metrics.hpp"
 #include "server/schema_validator.hpp"
+#include "server/web_assets.hpp"
 
 #ifndef MILLKIN_DEFAULT_API_DIR
 #define MILLKIN_DEFAULT_API_DIR "api"
@@ -104,6 +105,7 @@ int Server::start() {
     listen_socket_ = sock;
   });
   api_->install(*http_);
+  install_web_assets(*http_, default_web_dir());  // the browser page under /ui/ (docs/web.md)
 
   port_ = config_.port == 0 ? http_->bind_to_any_port(config_.host) : config_.port;
   if (config_.port != 0 && !http_->bind_to_port(config_.host, config_.port)) port_ = -1;
