@@ -19,6 +19,7 @@ packages=(
   libomp-dev                    # OpenMP runtime headers (g++ uses libgomp)
   python3 python3-numpy python3-scipy   # PBM peer (scipy BDF)
   curl
+  chromium                      # the web page's browser test (tests/web, driven by playwright-core from npm)
   ccache                        # compiler cache: rebuilds in a fresh clone reuse earlier compiles
 )
 # Peers for the benchmarks only; not needed for the tests.
