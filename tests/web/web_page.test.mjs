@@ -195,6 +195,32 @@ try {
   waitingSpec.dem.seed = 99;
   const waitingId = await submitThroughPage('study', JSON.stringify(waitingSpec, null, 2));
 
+  // ---- cancel from the jobs list, live progress ----
+  await page.goto(`${base}/ui/#/jobs`);
+  await page.waitForSelector(`tr[data-job="${waitingId}"]`);
+  const before = (await api(`/jobs/${waitingId}`)).body.status;
+  await page.click(`tr[data-job="${waitingId}"] button.cancel`);
+  const cancelled = await waitJob(waitingId, finished, 30);
+  check(cancelled.status === 'dismissed', `cancel from the jobs list: job ${waitingId} was ${before}, is ${cancelled.status}`);
+  await page.waitForSelector(`tr[data-job="${waitingId}"][data-status="dismissed"]`, { timeout: 5000 });
+  check(true, 'the jobs list shows the cancelled job as dismissed');
+  // Live progress: while the study runs, the row's bar shows what GET /jobs/{id} says.
+  const seen = [];
+  for (let k = 0; k < 240; ++k) {
+    const shown = await page.evaluate((id) => {
+      const row = document.querySelector(`tr[data-job="${id}"]`);
+      return row ? { status: row.dataset.status, progress: Number(row.querySelector('progress').value) } : null;
+    }, studyId);
+    const now = (await api(`/jobs/${studyId}`)).body;
+    if (shown) seen.push(`${shown.status} ${shown.progress}`);
+    if (shown && shown.status === 'running' && now.status === 'running' && shown.progress > 0 && Math.abs(shown.progress - now.progress) <= 10) break;
+    if (finished(now)) break;
+    await page.waitForTimeout(250);
+  }
+  const last = seen.at(-1) || '';
+  check(/^running [1-9]/.test(last), `the jobs list shows the study running with its progress (seen: ${[...new Set(seen)].join(', ')})`);
+  await page.screenshot({ path: join(shots, 'jobs.png'), fullPage: true });
+
   await openJob(pbmId);
   const pbm = (await api(`/jobs/${pbmId}/results`)).body.summary;
   const pbmH5 = await h5(pbmId);
@@ -238,35 +264,14 @@ try {
   check(direct.status === 400 && JSON.stringify(shown.map((e) => e.pointer)) === JSON.stringify(direct.body.errors.map((e) => e.pointer)),
     `the page lists the server's errors at their pointers: ${JSON.stringify(shown)}`);
   check(shown.some((e) => e.pointer === '/grid/ratio' && e.text.includes(direct.body.errors.find((d) => d.pointer === '/grid/ratio').reason)), 'the /grid/ratio error is shown with the server\'s reason');
-  const selected = await page.evaluate(() => { const t = document.querySelector('#spec'); return t.value.slice(t.selectionStart, t.selectionEnd); });
-  check(selected === '"ratio"', `the editor selects the field at the pointer (${selected})`);
+  const { selected, visible } = await page.evaluate(() => {
+    const t = document.querySelector('#spec');
+    const line = t.value.slice(0, t.selectionStart).split('\n').length - 1;
+    const y = line * (parseFloat(getComputedStyle(t).lineHeight) || 15);
+    return { selected: t.value.slice(t.selectionStart, t.selectionEnd), visible: y >= t.scrollTop && y < t.scrollTop + t.clientHeight };
+  });
+  check(selected === '"ratio"' && visible, `the editor selects the field at the pointer, in view (${selected}, visible ${visible})`);
   await page.screenshot({ path: join(shots, 'validation-error.png'), fullPage: true });
-
-  // ---- cancel from the jobs list, live progress ----
-  await page.goto(`${base}/ui/#/jobs`);
-  await page.waitForSelector(`tr[data-job="${waitingId}"]`);
-  const before = (await api(`/jobs/${waitingId}`)).body.status;
-  await page.click(`tr[data-job="${waitingId}"] button.cancel`);
-  const cancelled = await waitJob(waitingId, finished, 30);
-  check(cancelled.status === 'dismissed', `cancel from the jobs list: job ${waitingId} was ${before}, is ${cancelled.status}`);
-  await page.waitForSelector(`tr[data-job="${waitingId}"][data-status="dismissed"]`, { timeout: 5000 });
-  check(true, 'the jobs list shows the cancelled job as dismissed');
-  // Live progress: while the study runs, the row's bar shows what GET /jobs/{id} says.
-  const seen = [];
-  for (let k = 0; k < 240; ++k) {
-    const shown = await page.evaluate((id) => {
-      const row = document.querySelector(`tr[data-job="${id}"]`);
-      return row ? { status: row.dataset.status, progress: Number(row.querySelector('progress').value) } : null;
-    }, studyId);
-    const now = (await api(`/jobs/${studyId}`)).body;
-    if (shown) seen.push(`${shown.status} ${shown.progress}`);
-    if (shown && shown.status === 'running' && now.status === 'running' && shown.progress > 0 && Math.abs(shown.progress - now.progress) <= 10) break;
-    if (finished(now)) break;
-    await page.waitForTimeout(250);
-  }
-  const last = seen.at(-1) || '';
-  check(/^running [1-9]/.test(last), `the jobs list shows the study running with its progress (seen: ${[...new Set(seen)].join(', ')})`);
-  await page.screenshot({ path: join(shots, 'jobs.png'), fullPage: true });
 
   // ---- the dem-impact job ----
   const demJob = await waitJob(demId, finished, 300);

@@ -78,7 +78,7 @@ export function plot(parent, spec) {
     if (s.style === 'bars') Object.assign(entry, { paths: uPlot.paths.bars({ size: [0.6, 60] }), fill: stroke + '99', points: { show: false } });
     series.push(entry);
   });
-  const axes = [{ label: spec.xLabel }, { label: spec.yLabel, scale: 'y', values: ticks, size: 60 }];
+  const axes = [{ label: spec.xLabel, values: ticks }, { label: spec.yLabel, scale: 'y', values: ticks, size: 60 }];
   const scales = { x: { time: false, distr: spec.logX ? 3 : 1 }, y: { distr: spec.logY ? 3 : 1 } };
   if (spec.categories) {
     scales.x.range = () => [-0.5, spec.categories.length - 0.5];

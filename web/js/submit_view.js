@@ -82,7 +82,13 @@ export async function submitView(main, params) {
           class: 'field-error', dataset: { pointer: f.pointer },
           onclick: () => {
             const where = locatePointer(editor.value, f.pointer);
-            if (where) { editor.focus(); editor.setSelectionRange(where.start, where.end); }
+            if (!where) return;
+            editor.focus();
+            editor.setSelectionRange(where.start, where.end);
+            // Chromium does not scroll a textarea to a selection set from script: bring its line into view.
+            const line = editor.value.slice(0, where.start).split('\n').length - 1;
+            const height = parseFloat(getComputedStyle(editor).lineHeight) || 15;
+            editor.scrollTop = Math.max(0, (line - 3) * height);
           },
         }, el('code', {}, f.pointer || '/'), ': ', f.reason))));
       // The first bad field is selected at once, so it is in view where it is.
