@@ -344,6 +344,17 @@ try {
   'study-pbm-psd: the non-linear curves equal the cumulative sums of pbm/nonlinear_mass_fraction');
   await page.screenshot({ path: join(shots, 'study-job.png'), fullPage: true });
 
+  // ---- cancel a running job from its own view ----
+  const demSpec = JSON.parse(readFileSync(join(examples, 'dem-impact-small.json'), 'utf8'));
+  demSpec.bed.seed = 8;  // a bed not settled yet: the job runs for seconds
+  const runningId = await submitThroughPage('dem-impact', JSON.stringify(demSpec, null, 2));
+  await page.waitForSelector('#job-head[data-status="running"]', { timeout: 60000 });
+  await page.click('#job-head button.cancel');
+  const stopped = await waitJob(runningId, finished, 30);
+  await page.waitForSelector('#job-head[data-status="dismissed"]', { timeout: 10000 });
+  check(stopped.status === 'dismissed' && stopped.started !== undefined && stopped.progress < 100,
+    `cancel from the job view: running job ${runningId} is ${stopped.status} at ${stopped.progress} % (${stopped.message})`);
+
   // The refused submits (401 without the token, 400 for the bad grid) are logged by chromium as failed loads.
   const unexpected = consoleErrors.filter((m) => !/Failed to load resource.*status of (400|401)/.test(m));
   check(unexpected.length === 0, `no unexpected errors in the browser console${unexpected.length ? `: ${unexpected.join(' | ')}` : ''}`);
