@@ -37,7 +37,16 @@ async function request(method, path, body) {
 export const api = {
   processes: () => request('GET', '/processes'),
   process: (id) => request('GET', `/processes/${encodeURIComponent(id)}`),
-  jobs: (limit = 100) => request('GET', `/jobs?limit=${limit}`),
+  // Every job, oldest first: GET /jobs pages in submission order only, so the newest are on the last page.
+  jobs: async () => {
+    const all = [];
+    for (let href = '/jobs?limit=1000'; href;) {
+      const page = await request('GET', href);
+      all.push(...page.jobs);
+      href = (page.links.find((l) => l.rel === 'next') || {}).href;
+    }
+    return { jobs: all };
+  },
   job: (id) => request('GET', `/jobs/${encodeURIComponent(id)}`),
   results: (id) => request('GET', `/jobs/${encodeURIComponent(id)}/results`),
   // The spec goes as the user typed it: the server's parser and validators give the errors.

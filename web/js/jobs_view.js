@@ -26,6 +26,8 @@ export function downloads(job) {
     el('a', { href: hdf5Href(job.jobID), class: 'hdf5', download: `${job.jobID}.h5` }, 'HDF5'));
 }
 
+const kShown = 200;  // the newest jobs shown
+
 export async function jobsView(main) {
   const error = el('p', { class: 'errors' });
   const body = el('tbody');
@@ -35,7 +37,7 @@ export async function jobsView(main) {
     try {
       const { jobs } = await api.jobs();
       error.textContent = '';
-      body.replaceChildren(...jobs.slice().reverse().map((j) => el('tr', { dataset: { job: j.jobID, status: j.status } },
+      body.replaceChildren(...jobs.slice(-kShown).reverse().map((j) => el('tr', { dataset: { job: j.jobID, status: j.status } },
         el('td', {}, el('a', { href: `#/job/${j.jobID}` }, el('code', {}, j.jobID.slice(0, 12)))),
         el('td', {}, j.processID),
         el('td', { class: `status status-${j.status}` }, j.status),
