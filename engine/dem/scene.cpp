@@ -4,9 +4,9 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "breakage/energy_accounting_spec.hpp"
+#include "common/spec_reader.hpp"
 #include "common/validation.hpp"
 
 namespace millkin::dem {
@@ -15,160 +15,20 @@ namespace {
 
 using nlohmann::json;
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+// Limits shared by several fields (api/schemas/dem-impact.schema.json states every limit too; the parity test
+// in tests/contract checks that the two agree). Defaults are the members' initialisers in scene.hpp.
+constexpr double kMaxCoordinate = 100.0;  // m: any position, box side or impact point
+constexpr double kMaxVelocity = 1000.0;   // m/s, each component of the ball's velocity
+constexpr double kMaxGravity = 1000.0;    // m/s^2
+constexpr std::int64_t kMaxCount = 100000000;
+constexpr double kDropGravity = 9.81;  // m/s^2: drop_height gives the speed of a free fall in standard gravity
 
-// Reads one JSON object: each accessor records the key as known and checks its type and range; finish()
-// refuses keys nobody asked for.
-// An inline settled bed: rows [x, y, z, radius, class] (SI, class 0-based), each checked by its pointer.
-std::vector<std::array<double, 5>> inline_particles(const json& rows, std::size_t n_classes, FieldErrors& errors) {
-  std::vector<std::array<double, 5>> out;
-  if (!rows.is_array() || rows.empty()) {
-    errors.add("/bed/particles", "must be a non-empty array of [x, y, z, radius, class] rows (SI, class 0-based)");
-    return out;
-  }
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const json& row = rows[k];
-    const std::string p = "/bed/particles/" + std::to_string(k);
-    const bool numbers = row.is_array() && row.size() == 5 &&
-                         std::all_of(row.begin(), row.end(), [](const json& v) { return v.is_number(); });
-    if (!numbers) {
-      errors.add(p, "must be [x, y, z, radius, class]: five numbers");
-      continue;
-    }
-    std::array<double, 5> r{};
-    for (std::size_t c = 0; c < 5; ++c) r[c] = row[c].get<double>();
-    bool ok = true;
-    for (std::size_t c = 0; c < 3; ++c)
-      if (!std::isfinite(r[c]) || std::fabs(r[c]) > 100.0) errors.add(p + "/" + std::to_string(c), "must be a position in [-100, 100] m"), ok = false;
-    if (!(r[3] > 0.0 && r[3] <= 1.0)) errors.add(p + "/3", "radius must be in (0, 1] m"), ok = false;
-    if (!row[4].is_number_integer() || r[4] < 0.0 || r[4] >= static_cast<double>(n_classes))
-      errors.add(p + "/4", "class must be an integer in [0, " + std::to_string(n_classes) + ")"), ok = false;
-    if (ok) out.push_back(r);
-  }
-  return out;
-}
+using MaterialNames = std::map<std::string, int>;
 
-class ObjectReader {
- public:
-  ObjectReader(const json* j, std::string pointer, FieldErrors& errors)
-      : j_(j), ptr_(std::move(pointer)), errors_(errors) {
-    if (j_ && !j_->is_object()) {
-      errors_.add(ptr_.empty() ? "/" : ptr_, "must be an object");
-      j_ = nullptr;
-    }
-  }
-  bool valid() const { return j_ != nullptr; }
-  bool has(const std::string& key) {
-    known_.insert(key);
-    return j_ && j_->contains(key);
-  }
-  const json* get(const std::string& key) {
-    if (!has(key)) return nullptr;
-    return &(*j_)[key];
-  }
-  std::string at(const std::string& key) const { return ptr_ + "/" + key; }
-
-  // A number in [lo, hi] (exclusive bounds where asked); default when absent and not required.
-  double number(const std::string& key, double def, double lo, double hi, bool lo_open = false, bool required = false) {
-    const json* v = get(key);
-    if (!v) {
-      if (required && j_) errors_.add(at(key), "is required");
-      return def;
-    }
-    return check_number(*v, at(key), def, lo, hi, lo_open);
-  }
-  double check_number(const json& v, const std::string& p, double def, double lo, double hi, bool lo_open) {
-    double x = def;
-    return read_number(v, p, lo, hi, lo_open, x) ? x : def;
-  }
-  bool read_number(const json& v, const std::string& p, double lo, double hi, bool lo_open, double& out) {
-    if (!v.is_number()) {
-      errors_.add(p, "must be a number");
-      return false;
-    }
-    const double x = v.get<double>();
-    const bool below = lo_open ? !(x > lo) : !(x >= lo);
-    if (below || !(x <= hi) || !std::isfinite(x)) {
-      errors_.add(p, std::string("must be ") + (lo_open ? "> " : ">= ") + fmt(lo) + " and <= " + fmt(hi) + ", got " +
-                         fmt(x));
-      return false;
-    }
-    out = x;
-    return true;
-  }
-  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
-    const json* v = get(key);
-    if (!v) return def;
-    if (!v->is_number_integer()) {
-      errors_.add(at(key), "must be an integer");
-      return def;
-    }
-    const auto x = v->get<std::int64_t>();
-    if (x < lo || x > hi) {
-      errors_.add(at(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-      return def;
-    }
-    return x;
-  }
-  bool boolean(const std::string& key, bool def) {
-    const json* v = get(key);
-    if (!v) return def;
-    if (!v->is_boolean()) {
-      errors_.add(at(key), "must be true or false");
-      return def;
-    }
-    return v->get<bool>();
-  }
-  std::string string(const std::string& key, const std::string& def, const std::vector<std::string>& allowed = {}) {
-    const json* v = get(key);
-    if (!v) return def;
-    if (!v->is_string()) {
-      errors_.add(at(key), "must be a string");
-      return def;
-    }
-    auto s = v->get<std::string>();
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      errors_.add(at(key), "must be one of " + list + ", got '" + s + "'");
-      return def;
-    }
-    return s;
-  }
-  template <std::size_t N>
-  std::optional<std::array<double, N>> vector(const std::string& key, double lo, double hi) {
-    const json* v = get(key);
-    if (!v) return std::nullopt;
-    if (!v->is_array() || v->size() != N) {
-      errors_.add(at(key), "must be an array of " + std::to_string(N) + " numbers");
-      return std::nullopt;
-    }
-    std::array<double, N> out{};
-    bool ok = true;
-    for (std::size_t k = 0; k < N; ++k) ok = read_number((*v)[k], at(key) + "/" + std::to_string(k), lo, hi, false, out[k]) && ok;
-    if (!ok) return std::nullopt;
-    return out;
-  }
-  void finish() {
-    if (!j_) return;
-    for (const auto& [key, value] : j_->items())
-      if (!known_.count(key)) errors_.add(at(key), "unknown field");
-  }
- private:
-  const json* j_;
-  std::string ptr_;
-  FieldErrors& errors_;
-  std::set<std::string> known_;
-};
-
-int material_index(const std::map<std::string, int>& names, const json* v, const std::string& ptr, FieldErrors& errors,
-                   bool required) {
+// A material given by name at `ptr` (every material reference is required).
+int material_index(const MaterialNames& names, const json* v, const std::string& ptr, FieldErrors& errors) {
   if (!v) {
-    if (required) errors.add(ptr, "is required (a material name)");
+    errors.add(ptr, "is required (a material name)");
     return 0;
   }
   if (!v->is_string()) {
@@ -183,12 +43,308 @@ int material_index(const std::map<std::string, int>& names, const json* v, const
   return it->second;
 }
 
-PairProps read_pair(ObjectReader& r) {
+int read_material_name(SpecObject& r, const std::string& key, const MaterialNames& names) {
+  const json* v = r.get(key);
+  if (!v && !r.valid()) return 0;  // the object itself is reported
+  return material_index(names, v, r.pointer_of(key), r.errors());
+}
+
+// materials: {"name": {youngs_modulus, poisson_ratio, density}}.
+MaterialNames read_materials(SpecObject& root, Scene& s) {
+  MaterialNames names;
+  const json* m = root.get("materials");
+  if (!m || !m->is_object() || m->empty()) {
+    root.error("materials", "is required: an object of named materials {youngs_modulus, poisson_ratio, density}");
+    return names;
+  }
+  for (const auto& [name, value] : m->items()) {
+    SpecObject r(value, child_pointer(root.pointer_of("materials"), name), root.errors());
+    MaterialSpec ms;
+    ms.name = name;
+    ms.props.E = r.number("youngs_modulus").range(1e3, 1e13).open_below().required().or_default(ms.props.E);
+    ms.props.nu = r.number("poisson_ratio").range(-0.99, 0.5).or_default(kDefaultPoissonRatio);
+    ms.props.rho = r.number("density").range(1.0, 1e5).open_below().required().or_default(ms.props.rho);
+    r.finish();
+    names[name] = static_cast<int>(s.materials.size());
+    s.materials.push_back(ms);
+  }
+  return names;
+}
+
+PairProps read_pair(SpecObject& r) {
   PairProps p;
-  p.restitution = r.number("restitution", 0.5, 0.0, 1.0, true, true);
-  p.friction = r.number("friction", 0.0, 0.0, 10.0);
-  p.rolling_friction = r.number("rolling_friction", 0.0, 0.0, 1.0);
+  p.restitution = r.number("restitution").range(0.0, 1.0).open_below().required().or_default(p.restitution);
+  p.friction = r.number("friction").range(0.0, 10.0).or_default(p.friction);
+  p.rolling_friction = r.number("rolling_friction").range(0.0, 1.0).or_default(p.rolling_friction);
   return p;
+}
+
+// interaction_default and interactions: one PairProps per material pair (n x n, symmetric), empty where
+// neither gives one.
+struct PairTable {
+  std::vector<std::optional<PairProps>> given;
+  std::optional<PairProps> fallback;
+};
+
+PairTable read_interactions(SpecObject& root, const MaterialNames& names, std::size_t nm) {
+  PairTable t{std::vector<std::optional<PairProps>>(nm * nm), std::nullopt};
+  if (root.has("interaction_default")) {  // when not an object, that is its one error (no missing pairs)
+    SpecObject d = root.object("interaction_default");
+    t.fallback = read_pair(d);
+    d.finish();
+  }
+  const json* list = root.get("interactions");
+  if (!list) return t;
+  if (!list->is_array()) {
+    root.error("interactions", "must be an array");
+    return t;
+  }
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    SpecObject r((*list)[k], child_pointer(root.pointer_of("interactions"), k), root.errors());
+    if (!r.valid()) continue;
+    const json* mats = r.get("materials");
+    std::size_t a = 0, b = 0;
+    if (!mats || !mats->is_array() || mats->size() != 2) {
+      r.error("materials", "must be an array of two material names");
+    } else {
+      const std::string p = r.pointer_of("materials");
+      a = static_cast<std::size_t>(material_index(names, &(*mats)[0], child_pointer(p, 0), root.errors()));
+      b = static_cast<std::size_t>(material_index(names, &(*mats)[1], child_pointer(p, 1), root.errors()));
+    }
+    const PairProps props = read_pair(r);
+    r.finish();
+    if (nm) t.given[a * nm + b] = t.given[b * nm + a] = props;
+  }
+  return t;
+}
+
+void read_classes(SpecObject& root, const MaterialNames& names, Scene& s) {
+  const json* cl = root.get("classes");
+  if (!cl || !cl->is_array() || cl->empty()) {
+    root.error("classes", "is required: a non-empty array of particle classes");
+    return;
+  }
+  int with_fraction = 0, with_count = 0;
+  for (std::size_t k = 0; k < cl->size(); ++k) {
+    SpecObject r((*cl)[k], child_pointer(root.pointer_of("classes"), k), root.errors());
+    ClassSpec c;
+    c.diameter = r.number("diameter").range(1e-6, 1.0).open_below().required().or_default(1e-3);
+    c.spread = r.number("spread").range(0.0, 0.2).or_default(c.spread);
+    c.material = read_material_name(r, "material", names);
+    const bool f = r.has("mass_fraction"), n = r.has("count");
+    if (r.valid() && f == n) root.errors().add(r.pointer(), "needs exactly one of mass_fraction or count");
+    if (f) c.mass_fraction = r.number("mass_fraction").range(0.0, 1.0).or_default(1.0), ++with_fraction;
+    if (n) c.count = r.integer("count").range(0, kMaxCount).or_default(1), ++with_count;
+    r.finish();
+    s.classes.push_back(c);
+  }
+  if (with_fraction && with_count) root.error("classes", "use mass_fraction for every class or count for every class");
+}
+
+// An inline settled bed: rows [x, y, z, radius, class] (SI, class 0-based), each checked by its pointer.
+std::vector<std::array<double, 5>> read_particles(const json& rows, const std::string& ptr, std::size_t n_classes,
+                                                  FieldErrors& errors) {
+  std::vector<std::array<double, 5>> out;
+  if (!rows.is_array() || rows.empty()) {
+    errors.add(ptr, "must be a non-empty array of [x, y, z, radius, class] rows (SI, class 0-based)");
+    return out;
+  }
+  const Interval position{-kMaxCoordinate, kMaxCoordinate}, radius{0.0, 1.0, true, false};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const json& row = rows[k];
+    const std::string p = child_pointer(ptr, k);
+    const bool numbers = row.is_array() && row.size() == 5 &&
+                         std::all_of(row.begin(), row.end(), [](const json& v) { return v.is_number(); });
+    if (!numbers) {
+      errors.add(p, "must be [x, y, z, radius, class]: five numbers");
+      continue;
+    }
+    std::array<double, 5> r{};
+    for (std::size_t c = 0; c < 5; ++c) r[c] = row[c].get<double>();
+    bool ok = true;
+    for (std::size_t c = 0; c < 3; ++c)
+      if (!position.contains(r[c]))
+        errors.add(child_pointer(p, c), "must be a position " + position.describe() + " m, got " + format_number(r[c])), ok = false;
+    if (!radius.contains(r[3]))
+      errors.add(child_pointer(p, 3), "radius must be " + radius.describe() + " m, got " + format_number(r[3])), ok = false;
+    if (!row[4].is_number_integer() || r[4] < 0.0 || r[4] >= static_cast<double>(n_classes))
+      errors.add(child_pointer(p, 4), "class must be an integer in [0, " + std::to_string(n_classes) + ")"), ok = false;
+    if (ok) out.push_back(r);
+  }
+  return out;
+}
+
+SettleSpec read_settle(SpecObject& r) {
+  SettleSpec st;
+  st.max_time = r.number("max_time").range(0.0, 100.0).open_below().or_default(st.max_time);
+  st.rest_speed = r.number("rest_speed").range(0.0, 10.0).open_below().or_default(st.rest_speed);
+  // Random sequential insertion jams near 0.38 solid; above 0.35 it needs many retries.
+  st.insertion_solid_fraction = r.number("insertion_solid_fraction").range(0.01, 0.35).or_default(st.insertion_solid_fraction);
+  st.stiffness_scale = r.number("stiffness_scale").range(1e-4, 1.0).or_default(st.stiffness_scale);
+  r.finish();
+  return st;
+}
+
+void read_bed(SpecObject& root, const MaterialNames& names, Scene& s) {
+  SpecObject bed = root.required_object("bed");
+  if (!bed.valid()) return;
+  BedSpec& b = s.bed;
+  if (const auto size = bed.numbers("size").range(1e-6, kMaxCoordinate).size(2).required().get())
+    b.Lx = (*size)[0], b.Ly = (*size)[1];
+  b.periodic = bed.text("boundaries").one_of({"periodic", "walls"}).or_default("periodic") == "periodic";
+  b.from_file = bed.text("from_file").or_default("");
+  if (const json* rows = bed.get("particles")) b.particles = read_particles(*rows, bed.pointer_of("particles"), s.classes.size(), bed.errors());
+  if (!b.from_file.empty() && !b.particles.empty()) bed.error("particles", "give either particles or from_file, not both");
+  const bool counts = !s.classes.empty() && s.classes[0].count >= 0;
+  const bool given = !b.from_file.empty() || !b.particles.empty();
+  if (!given && !counts && bed.has("mass") == bed.has("height"))
+    bed.errors().add(bed.pointer(), "needs exactly one of mass or height (classes given by mass fraction)");
+  b.mass = bed.number("mass").range(0.0, 1e4).open_below().or_default(b.mass);
+  b.height = bed.number("height").range(0.0, 10.0).open_below().or_default(b.height);
+  b.seed = static_cast<std::uint64_t>(bed.integer("seed").at_least(0).or_default(static_cast<std::int64_t>(b.seed)));
+  b.plate_material = read_material_name(bed, "plate_material", names);
+  b.wall_material = bed.has("wall_material") ? read_material_name(bed, "wall_material", names) : b.plate_material;
+  if (SpecObject st = bed.object("settle"); st.valid()) b.settle = read_settle(st);
+  b.cache_dir = bed.text("cache_dir").or_default("");
+  b.cache = bed.boolean("cache").or_default(b.cache);
+  bed.finish();
+}
+
+std::optional<std::array<double, 3>> vec3(const std::optional<std::vector<double>>& v) {
+  if (!v) return std::nullopt;
+  return std::array<double, 3>{(*v)[0], (*v)[1], (*v)[2]};
+}
+
+// The ball: where and how fast it meets the bed, either by speed (or drop height) and impact point, or as an
+// exact initial state (position + velocity).
+void read_ball(SpecObject& root, const MaterialNames& names, Scene& s) {
+  SpecObject ball = root.required_object("ball");
+  if (!ball.valid()) return;
+  BallSpec& b = s.ball;
+  b.diameter = ball.number("diameter").range(1e-6, 1.0).open_below().required().or_default(0.01);
+  b.material = read_material_name(ball, "material", names);
+  b.position = vec3(ball.numbers("position").range(-kMaxCoordinate, kMaxCoordinate).size(3).get());
+  b.velocity = vec3(ball.numbers("velocity").range(-kMaxVelocity, kMaxVelocity).size(3).get());
+  const bool exact = ball.has("position") || ball.has("velocity");
+  const bool sp = ball.has("speed"), dh = ball.has("drop_height");
+  if (exact) {
+    if (!(ball.has("position") && ball.has("velocity"))) ball.errors().add(ball.pointer(), "position and velocity go together");
+    if (sp || dh || ball.has("point")) ball.errors().add(ball.pointer(), "position/velocity exclude speed, drop_height and point");
+  } else if (sp == dh) {
+    ball.errors().add(ball.pointer(), "needs exactly one of speed or drop_height (or position + velocity)");
+  }
+  b.speed = ball.number("speed").range(0.0, 100.0).open_below().or_default(1.0);
+  if (dh) b.speed = std::sqrt(2.0 * kDropGravity * ball.number("drop_height").range(0.0, 1000.0).open_below().or_default(0.05));
+  if (exact && b.velocity) b.speed = std::hypot((*b.velocity)[0], (*b.velocity)[1], (*b.velocity)[2]);
+  if (const json* pt = ball.get("point"); pt && pt->is_string() && pt->get<std::string>() == "random") {
+    b.point.reset();
+  } else if (pt) {
+    if (const auto p = ball.numbers("point").range(-kMaxCoordinate, kMaxCoordinate).size(2).get())
+      b.point = std::array<double, 2>{(*p)[0], (*p)[1]};
+  } else if (!exact) {
+    b.point = std::array<double, 2>{0.5 * s.bed.Lx, 0.5 * s.bed.Ly};
+  }
+  b.impact_seed = static_cast<std::uint64_t>(ball.integer("impact_seed").at_least(0).or_default(static_cast<std::int64_t>(b.impact_seed)));
+  b.gap = ball.number("gap").range(0.0, 10.0).or_default(b.gap);
+  ball.finish();
+}
+
+// gravity: a magnitude g (pointing down) or the vector.
+void read_gravity(SpecObject& root, Scene& s) {
+  const json* g = root.get("gravity");
+  if (!g) return;
+  if (g->is_number()) {
+    if (const auto v = root.number("gravity").range(0.0, kMaxGravity).get()) s.gravity = {0.0, 0.0, -*v};
+  } else if (const auto v = vec3(root.numbers("gravity").range(-kMaxGravity, kMaxGravity).size(3).get())) {
+    s.gravity = *v;
+  }
+}
+
+ContactModelSpec read_contact_model(SpecObject& r) {
+  ContactModelSpec c;
+  const auto type = r.text("type").one_of({"hertz_mindlin", "linear_spring_dashpot"}).or_default("hertz_mindlin");
+  c.model = type == "hertz_mindlin" ? NormalModel::Hertz : NormalModel::Linear;
+  auto stiffness = r.number("stiffness").range(0.0, 1e12).open_below();
+  if (c.model == NormalModel::Linear) stiffness.required();
+  c.linear.k_n = stiffness.or_default(c.linear.k_n);
+  c.linear.tangential_ratio = r.number("tangential_stiffness_ratio").range(0.0, 10.0).or_default(c.linear.tangential_ratio);
+  c.clip_normal_force = r.boolean("clip_normal_force").or_default(c.clip_normal_force);
+  r.finish();
+  return c;
+}
+
+TimeStepSpec read_time_step(SpecObject& r) {
+  TimeStepSpec t;
+  t.dt = r.number("dt").range(0.0, 1.0).open_below().or_default(t.dt);
+  t.check = r.boolean("check").or_default(t.check);
+  t.rayleigh_fraction = r.number("rayleigh_fraction").range(0.0, 1.0).open_below().or_default(t.rayleigh_fraction);
+  t.contact_fraction = r.number("contact_fraction").range(0.0, 1.0).open_below().or_default(t.contact_fraction);
+  r.finish();
+  return t;
+}
+
+EndSpec read_end(SpecObject& r) {
+  EndSpec e;
+  e.max_time = r.number("max_time").range(0.0, 100.0).open_below().or_default(e.max_time);
+  e.max_steps = r.integer("max_steps").at_least(1).or_default(e.max_steps);
+  e.at_rest = r.boolean("at_rest").or_default(e.at_rest);
+  e.ke_fraction = r.number("ke_fraction").range(0.0, 1.0).open_below().or_default(e.ke_fraction);
+  r.finish();
+  return e;
+}
+
+RecordSpec read_record(SpecObject& r) {
+  RecordSpec c;
+  c.events = r.boolean("events").or_default(c.events);
+  c.event_table = r.boolean("event_table").or_default(c.event_table);
+  c.aggregates = r.boolean("aggregates").or_default(c.aggregates);
+  c.history_every = static_cast<int>(r.integer("history_every").range(1, kMaxCount).or_default(c.history_every));
+  c.bins_per_decade = static_cast<int>(r.integer("bins_per_decade").range(1, 100).or_default(c.bins_per_decade));
+  c.impact_record = r.boolean("impact_record").or_default(c.impact_record);
+  r.finish();
+  if ((c.aggregates || c.event_table || c.impact_record) && !c.events)
+    r.error("events", "must be true when aggregates, event_table or impact_record are asked for");
+  return c;
+}
+
+// Every pair of materials that can meet needs its PairProps: listed, or the default.
+void check_pairs(const PairTable& t, Scene& s, FieldErrors& errors) {
+  const std::size_t nm = s.materials.size();
+  std::set<int> used;
+  for (const auto& c : s.classes) used.insert(c.material);
+  used.insert(s.ball.material);
+  used.insert(s.bed.plate_material);
+  if (!s.bed.periodic) used.insert(s.bed.wall_material);
+  s.pairs.assign(nm * nm, PairProps{});
+  for (std::size_t a = 0; a < nm; ++a)
+    for (std::size_t b = 0; b < nm; ++b) {
+      if (t.given[a * nm + b]) s.pairs[a * nm + b] = *t.given[a * nm + b];
+      else if (t.fallback) s.pairs[a * nm + b] = *t.fallback;
+      else if (a <= b && used.count(static_cast<int>(a)) && used.count(static_cast<int>(b)))
+        errors.add("/interactions", "no interaction for materials '" + s.materials[a].name + "' and '" +
+                                        s.materials[b].name + "' (add one or an interaction_default)");
+    }
+}
+
+// Cross-field checks, once the parts are known.
+void check_classes_and_box(const Scene& s, FieldErrors& errors) {
+  if (!s.classes.empty() && s.classes[0].mass_fraction >= 0.0) {
+    double sum = 0.0;
+    for (const auto& c : s.classes) sum += std::max(0.0, c.mass_fraction);
+    if (std::fabs(sum - 1.0) > 1e-6) errors.add("/classes", "mass fractions must sum to 1, got " + format_number(sum));
+  }
+  if (s.bed.Lx > 0.0 && !s.classes.empty()) {
+    // Minimum image must be unique: the box must be wider than two contact ranges.
+    const double need_p = 2.0 * (s.max_diameter() * (1.0 + 2.0 * s.skin_fraction));
+    const double need_b = 2.0 * (0.5 * s.ball.diameter + s.max_diameter());
+    const double need = s.bed.periodic ? std::max(need_p, need_b) : s.max_diameter();
+    const auto side = [&](const char* ptr, double L) {
+      if (L <= need)
+        errors.add(ptr, "must be > " + format_number(need) + " m (two contact ranges), got " + format_number(L));
+    };
+    side("/bed/size/0", s.bed.Lx);
+    side("/bed/size/1", s.bed.Ly);
+  }
 }
 
 }  // namespace
@@ -207,232 +363,27 @@ double Scene::max_diameter() const {
 Scene parse_scene(const json& spec) {
   FieldErrors errors;
   Scene s;
-  ObjectReader root(&spec, "", errors);
+  SpecObject root(spec, "", errors);
   if (!root.valid()) errors.throw_if_any();
-
-  // Materials: {"name": {"youngs_modulus", "poisson_ratio", "density"}}
-  std::map<std::string, int> names;
-  if (const json* m = root.get("materials"); m && m->is_object() && !m->empty()) {
-    for (const auto& [name, value] : m->items()) {
-      ObjectReader r(&value, "/materials/" + name, errors);
-      MaterialSpec ms;
-      ms.name = name;
-      ms.props.E = r.number("youngs_modulus", 1e9, 1e3, 1e13, true, true);
-      ms.props.nu = r.number("poisson_ratio", 0.3, -0.99, 0.5);
-      ms.props.rho = r.number("density", 2500, 1.0, 1e5, true, true);
-      r.finish();
-      names[name] = static_cast<int>(s.materials.size());
-      s.materials.push_back(ms);
-    }
-  } else {
-    errors.add("/materials", "is required: an object of named materials {youngs_modulus, poisson_ratio, density}");
-  }
-  const std::size_t nm = s.materials.size();
-
-  // Interactions: per material pair, plus an optional default for pairs not listed.
-  std::vector<std::optional<PairProps>> pairs(nm * nm);
-  std::optional<PairProps> pair_default;
-  if (const json* d = root.get("interaction_default")) {
-    ObjectReader r(d, "/interaction_default", errors);
-    pair_default = read_pair(r);
-    r.finish();
-  }
-  if (const json* list = root.get("interactions")) {
-    if (!list->is_array()) errors.add("/interactions", "must be an array");
-    else
-      for (std::size_t k = 0; k < list->size(); ++k) {
-        const std::string p = "/interactions/" + std::to_string(k);
-        ObjectReader r(&(*list)[k], p, errors);
-        const json* mats = r.get("materials");
-        int a = 0, b = 0;
-        if (!mats || !mats->is_array() || mats->size() != 2) {
-          errors.add(p + "/materials", "must be an array of two material names");
-        } else {
-          a = material_index(names, &(*mats)[0], p + "/materials/0", errors, true);
-          b = material_index(names, &(*mats)[1], p + "/materials/1", errors, true);
-        }
-        const PairProps props = read_pair(r);
-        r.finish();
-        if (nm) pairs[static_cast<std::size_t>(a) * nm + b] = pairs[static_cast<std::size_t>(b) * nm + a] = props;
-      }
-  }
-
-  // Classes
-  if (const json* cl = root.get("classes"); cl && cl->is_array() && !cl->empty()) {
-    int with_fraction = 0, with_count = 0;
-    for (std::size_t k = 0; k < cl->size(); ++k) {
-      const std::string p = "/classes/" + std::to_string(k);
-      ObjectReader r(&(*cl)[k], p, errors);
-      ClassSpec c;
-      c.diameter = r.number("diameter", 1e-3, 1e-6, 1.0, true, true);
-      c.spread = r.number("spread", 0.0, 0.0, 0.2);
-      c.material = material_index(names, r.get("material"), p + "/material", errors, true);
-      const bool f = r.has("mass_fraction"), n = r.has("count");
-      if (f == n) errors.add(p, "needs exactly one of mass_fraction or count");
-      if (f) c.mass_fraction = r.number("mass_fraction", 1.0, 0.0, 1.0), ++with_fraction;
-      if (n) c.count = r.integer("count", 1, 0, 100000000), ++with_count;
-      r.finish();
-      s.classes.push_back(c);
-    }
-    if (with_fraction && with_count) errors.add("/classes", "use mass_fraction for every class or count for every class");
-  } else {
-    errors.add("/classes", "is required: a non-empty array of particle classes");
-  }
-
-  // Bed
-  ObjectReader bed(root.get("bed"), "/bed", errors);
-  if (!root.has("bed")) errors.add("/bed", "is required");
-  if (bed.valid()) {
-    if (auto size = bed.vector<2>("size", 1e-6, 100.0)) s.bed.Lx = (*size)[0], s.bed.Ly = (*size)[1];
-    else if (!bed.has("size")) errors.add("/bed/size", "is required: [Lx, Ly] in m");
-    s.bed.periodic = bed.string("boundaries", "periodic", {"periodic", "walls"}) == "periodic";
-    s.bed.from_file = bed.string("from_file", "");
-    if (const json* rows = bed.get("particles")) s.bed.particles = inline_particles(*rows, s.classes.size(), errors);
-    if (!s.bed.from_file.empty() && !s.bed.particles.empty())
-      errors.add("/bed/particles", "give either particles or from_file, not both");
-    const bool has_mass = bed.has("mass"), has_height = bed.has("height");
-    const bool counts = !s.classes.empty() && s.classes[0].count >= 0;
-    const bool given = !s.bed.from_file.empty() || !s.bed.particles.empty();
-    if (!given && !counts && has_mass == has_height)
-      errors.add("/bed", "needs exactly one of mass or height (classes given by mass fraction)");
-    s.bed.mass = bed.number("mass", 0.0, 0.0, 1e4, true);
-    s.bed.height = bed.number("height", 0.0, 0.0, 10.0, true);
-    s.bed.seed = static_cast<std::uint64_t>(bed.integer("seed", 1, 0, INT64_MAX));
-    s.bed.plate_material = material_index(names, bed.get("plate_material"), "/bed/plate_material", errors, true);
-    s.bed.wall_material = bed.has("wall_material")
-                              ? material_index(names, bed.get("wall_material"), "/bed/wall_material", errors, true)
-                              : s.bed.plate_material;
-    if (const json* st = bed.get("settle")) {
-      ObjectReader r(st, "/bed/settle", errors);
-      const SettleSpec def;
-      s.bed.settle.max_time = r.number("max_time", def.max_time, 0.0, 100.0, true);
-      s.bed.settle.rest_speed = r.number("rest_speed", def.rest_speed, 0.0, 10.0, true);
-      // Random sequential insertion jams near 0.38 solid; above 0.35 it needs many retries.
-      s.bed.settle.insertion_solid_fraction =
-          r.number("insertion_solid_fraction", def.insertion_solid_fraction, 0.01, 0.35);
-      s.bed.settle.stiffness_scale = r.number("stiffness_scale", def.stiffness_scale, 1e-4, 1.0);
-      r.finish();
-    }
-    s.bed.cache_dir = bed.string("cache_dir", "");
-    s.bed.cache = bed.boolean("cache", true);
-    bed.finish();
-  }
-
-  // Ball
-  ObjectReader ball(root.get("ball"), "/ball", errors);
-  if (!root.has("ball")) errors.add("/ball", "is required");
-  if (ball.valid()) {
-    s.ball.diameter = ball.number("diameter", 0.01, 1e-6, 1.0, true, true);
-    s.ball.material = material_index(names, ball.get("material"), "/ball/material", errors, true);
-    s.ball.position = ball.vector<3>("position", -100.0, 100.0);
-    s.ball.velocity = ball.vector<3>("velocity", -1000.0, 1000.0);
-    const bool exact = ball.has("position") || ball.has("velocity");
-    const bool sp = ball.has("speed"), dh = ball.has("drop_height");
-    if (exact) {
-      if (!(ball.has("position") && ball.has("velocity"))) errors.add("/ball", "position and velocity go together");
-      if (sp || dh || ball.has("point")) errors.add("/ball", "position/velocity exclude speed, drop_height and point");
-    } else if (sp == dh) {
-      errors.add("/ball", "needs exactly one of speed or drop_height (or position + velocity)");
-    }
-    const double g = 9.81;
-    s.ball.speed = ball.number("speed", 1.0, 0.0, 100.0, true);
-    if (dh) s.ball.speed = std::sqrt(2.0 * g * ball.number("drop_height", 0.05, 0.0, 1000.0, true));
-    if (exact && s.ball.velocity) s.ball.speed = std::hypot((*s.ball.velocity)[0], (*s.ball.velocity)[1], (*s.ball.velocity)[2]);
-    if (const json* pt = ball.get("point")) {
-      if (pt->is_string() && pt->get<std::string>() == "random") s.ball.point.reset();
-      else s.ball.point = ball.vector<2>("point", -100.0, 100.0);
-    } else if (!exact) {
-      s.ball.point = std::array<double, 2>{0.5 * s.bed.Lx, 0.5 * s.bed.Ly};
-    }
-    s.ball.impact_seed = static_cast<std::uint64_t>(ball.integer("impact_seed", 1, 0, INT64_MAX));
-    s.ball.gap = ball.number("gap", -1.0, 0.0, 10.0);
-    ball.finish();
-  }
-
-  if (const json* g = root.get("gravity")) {
-    if (g->is_number()) s.gravity = {0.0, 0.0, -root.check_number(*g, "/gravity", 9.81, 0.0, 1000.0, false)};
-    else if (auto v = root.vector<3>("gravity", -1000.0, 1000.0)) s.gravity = *v;
-  }
-
-  if (const json* cm = root.get("contact_model")) {
-    ObjectReader r(cm, "/contact_model", errors);
-    const auto type = r.string("type", "hertz_mindlin", {"hertz_mindlin", "linear_spring_dashpot"});
-    s.contact.model = type == "hertz_mindlin" ? NormalModel::Hertz : NormalModel::Linear;
-    s.contact.linear.k_n = r.number("stiffness", 0.0, 0.0, 1e12, true, s.contact.model == NormalModel::Linear);
-    s.contact.linear.tangential_ratio = r.number("tangential_stiffness_ratio", 2.0 / 7.0, 0.0, 10.0);
-    s.contact.clip_normal_force = r.boolean("clip_normal_force", false);
-    r.finish();
-  }
-
-  if (const json* ts = root.get("time_step")) {
-    ObjectReader r(ts, "/time_step", errors);
-    s.time_step.dt = r.number("dt", 0.0, 0.0, 1.0, true);
-    s.time_step.check = r.boolean("check", true);
-    s.time_step.rayleigh_fraction = r.number("rayleigh_fraction", 0.2, 0.0, 1.0, true);
-    s.time_step.contact_fraction = r.number("contact_fraction", 0.02, 0.0, 1.0, true);
-    r.finish();
-  }
-
-  if (const json* e = root.get("end")) {
-    ObjectReader r(e, "/end", errors);
-    s.end.max_time = r.number("max_time", 0.05, 0.0, 100.0, true);
-    s.end.max_steps = r.integer("max_steps", 0, 1, INT64_MAX);
-    s.end.at_rest = r.boolean("at_rest", true);
-    s.end.ke_fraction = r.number("ke_fraction", 0.01, 0.0, 1.0, true);
-    r.finish();
-  }
-
-  if (const json* rec = root.get("record")) {
-    ObjectReader r(rec, "/record", errors);
-    s.record.events = r.boolean("events", true);
-    s.record.event_table = r.boolean("event_table", true);
-    s.record.aggregates = r.boolean("aggregates", true);
-    s.record.history_every = static_cast<int>(r.integer("history_every", 100, 1, 100000000));
-    s.record.bins_per_decade = static_cast<int>(r.integer("bins_per_decade", 5, 1, 100));
-    s.record.impact_record = r.boolean("impact_record", false);
-    r.finish();
-    if ((s.record.aggregates || s.record.event_table || s.record.impact_record) && !s.record.events)
-      errors.add("/record/events", "must be true when aggregates, event_table or impact_record are asked for");
-  }
-
-  if (const json* nb = root.get("neighbor")) {
-    ObjectReader r(nb, "/neighbor", errors);
-    s.skin_fraction = r.number("skin", 0.1, 0.0, 2.0, true);
+  const MaterialNames names = read_materials(root, s);
+  const PairTable pairs = read_interactions(root, names, s.materials.size());
+  read_classes(root, names, s);
+  read_bed(root, names, s);
+  read_ball(root, names, s);
+  read_gravity(root, s);
+  if (SpecObject r = root.object("contact_model"); r.valid()) s.contact = read_contact_model(r);
+  if (SpecObject r = root.object("time_step"); r.valid()) s.time_step = read_time_step(r);
+  if (SpecObject r = root.object("end"); r.valid()) s.end = read_end(r);
+  if (SpecObject r = root.object("record"); r.valid()) s.record = read_record(r);
+  if (SpecObject r = root.object("neighbor"); r.valid()) {
+    s.skin_fraction = r.number("skin").range(0.0, 2.0).open_below().or_default(s.skin_fraction);
     r.finish();
   }
   s.energy = breakage::parse_energy_accounting(root.get("energy"), "/energy", errors);
-  root.has("$schema");
-  root.has("description");
+  root.allow({"$schema", "description"});
   root.finish();
-
-  // Cross-field checks, once the parts are known.
-  std::set<int> used;
-  for (const auto& c : s.classes) used.insert(c.material);
-  used.insert(s.ball.material);
-  used.insert(s.bed.plate_material);
-  if (!s.bed.periodic) used.insert(s.bed.wall_material);
-  s.pairs.assign(nm * nm, PairProps{});
-  for (std::size_t a = 0; a < nm; ++a)
-    for (std::size_t b = 0; b < nm; ++b) {
-      if (pairs[a * nm + b]) s.pairs[a * nm + b] = *pairs[a * nm + b];
-      else if (pair_default) s.pairs[a * nm + b] = *pair_default;
-      else if (a <= b && used.count(static_cast<int>(a)) && used.count(static_cast<int>(b)))
-        errors.add("/interactions", "no interaction for materials '" + s.materials[a].name + "' and '" +
-                                        s.materials[b].name + "' (add one or an interaction_default)");
-    }
-  if (!s.classes.empty() && s.classes[0].mass_fraction >= 0.0) {
-    double sum = 0.0;
-    for (const auto& c : s.classes) sum += std::max(0.0, c.mass_fraction);
-    if (std::fabs(sum - 1.0) > 1e-6) errors.add("/classes", "mass fractions must sum to 1, got " + fmt(sum));
-  }
-  if (s.bed.Lx > 0.0 && !s.classes.empty()) {
-    // Minimum image must be unique: the box must be wider than two contact ranges.
-    const double need_p = 2.0 * (s.max_diameter() * (1.0 + 2.0 * s.skin_fraction));
-    const double need_b = 2.0 * (0.5 * s.ball.diameter + s.max_diameter());
-    const double need = s.bed.periodic ? std::max(need_p, need_b) : s.max_diameter();
-    if (s.bed.Lx <= need) errors.add("/bed/size/0", "must be > " + fmt(need) + " m (two contact ranges), got " + fmt(s.bed.Lx));
-    if (s.bed.Ly <= need) errors.add("/bed/size/1", "must be > " + fmt(need) + " m (two contact ranges), got " + fmt(s.bed.Ly));
-  }
+  check_pairs(pairs, s, errors);
+  check_classes_and_box(s, errors);
   errors.throw_if_any();
   return s;
 }

@@ -14,6 +14,8 @@
 
 namespace millkin::dem {
 
+inline constexpr double kDefaultPoissonRatio = 0.3;  // a material's nu when the spec gives none
+
 struct MaterialSpec {
   std::string name;
   MaterialProps props;  // E (Pa), nu, rho (kg/m^3)
@@ -63,11 +65,15 @@ struct BallSpec {
   double gap = -1.0;                          // m between ball and bed top at start (-1: half a particle diameter)
 };
 
+// The automatic step, dt = min(rayleigh_fraction t_R, contact_fraction t_c) (method.md §3.2; time_step.hpp).
+inline constexpr double kDefaultRayleighFraction = 0.2;
+inline constexpr double kDefaultContactFraction = 1.0 / 50.0;
+
 struct TimeStepSpec {
   double dt = 0.0;                // s; 0 = automatic
   bool check = true;              // refuse a given dt above the stability limit
-  double rayleigh_fraction = 0.2;
-  double contact_fraction = 1.0 / 50.0;
+  double rayleigh_fraction = kDefaultRayleighFraction;
+  double contact_fraction = kDefaultContactFraction;
 };
 
 struct EndSpec {

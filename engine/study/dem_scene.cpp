@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "dem/contact/effective_properties.hpp"
+#include "dem/scene.hpp"
 
 namespace millkin::study {
 
@@ -56,7 +57,8 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
       {"classes", classes},
       {"bed", bed_json},
       {"ball", ball},
-      {"time_step", {{"rayleigh_fraction", 0.2 * f.dt_fraction}, {"contact_fraction", 0.02 * f.dt_fraction}}},
+      {"time_step", {{"rayleigh_fraction", dem::kDefaultRayleighFraction * f.dt_fraction},
+                     {"contact_fraction", dem::kDefaultContactFraction * f.dt_fraction}}},
       {"record", {{"events", true}, {"event_table", false}, {"aggregates", false}, {"history_every", 100000000}}},
   };
   if (d.max_time > 0.0) scene["end"] = {{"max_time", d.max_time}};

@@ -225,8 +225,8 @@ TEST(Bed, SettleOptionsOutOfRangeNameTheFieldAndLimit) {
     std::set<std::string> pointers;
     for (const auto& f : e.errors()) pointers.insert(f.pointer + " " + f.reason);
     const std::string all = [&] { std::string a; for (const auto& p : pointers) a += p + "\n"; return a; }();
-    EXPECT_NE(all.find("/bed/settle/stiffness_scale must be >= 0.0001"), std::string::npos) << all;
-    EXPECT_NE(all.find("/bed/settle/insertion_solid_fraction must be >= 0.01 and <= 0.35"), std::string::npos) << all;
+    EXPECT_NE(all.find("/bed/settle/stiffness_scale must be in [0.0001, 1], got 0"), std::string::npos) << all;
+    EXPECT_NE(all.find("/bed/settle/insertion_solid_fraction must be in [0.01, 0.35], got 0.5"), std::string::npos) << all;
   }
 }
 
