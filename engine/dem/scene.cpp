@@ -380,7 +380,8 @@ Scene parse_scene(const json& spec) {
     r.finish();
   }
   s.energy = breakage::parse_energy_accounting(root.get("energy"), "/energy", errors);
-  root.allow({"$schema", "description"});
+  root.text("$schema").get();  // the schema's name and a note: read only to be strings
+  root.text("description").get();
   root.finish();
   check_pairs(pairs, s, errors);
   check_classes_and_box(s, errors);
