@@ -127,9 +127,10 @@ std::string NumbersField::what() const {
   if (min_size_ == max_size_) count = std::to_string(min_size_) + " ";
   else if (max_size_ != std::numeric_limits<std::size_t>::max())
     count = std::to_string(min_size_) + " to " + std::to_string(max_size_) + " ";
-  else if (min_size_ > 0) count = "at least " + std::to_string(min_size_) + " ";
+  else if (min_size_ > 1) count = "at least " + std::to_string(min_size_) + " ";
   const std::string each = interval_.describe();
-  return "an array of " + count + "numbers" + (each == "finite" ? "" : " " + each);
+  const bool non_empty = min_size_ == 1 && max_size_ == std::numeric_limits<std::size_t>::max();
+  return std::string(non_empty ? "a non-empty array of " : "an array of ") + count + "numbers" + (each == "finite" ? "" : " " + each);
 }
 
 std::optional<std::vector<double>> NumbersField::get() const {

@@ -5,6 +5,7 @@
 // of them at once; a SpecObject refuses, in finish(), every key nobody read. One wording for every spec:
 //   "is required (a number in (1000, 1e+13])", "must be a number in [0, 1]", "must be in (0, 1], got 2",
 //   "must be >= 1, got 0", "must be one of \"a\", \"b\", got \"c\"", "unknown field (known: a, b)".
+#include <algorithm>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -121,6 +122,7 @@ class NumbersField : public FieldAt, public Limited<NumbersField> {
   using FieldAt::FieldAt;
   NumbersField& size(std::size_t n) { return min_size_ = max_size_ = n, *this; }
   NumbersField& size(std::size_t min, std::size_t max) { return min_size_ = min, max_size_ = max, *this; }
+  NumbersField& non_empty() { return min_size_ = std::max<std::size_t>(min_size_, 1), *this; }
   NumbersField& required() { return required_ = true, *this; }
   std::optional<std::vector<double>> get() const;
 

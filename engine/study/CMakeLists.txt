@@ -10,7 +10,6 @@ add_library(millkin_study STATIC
   pbm_comparison.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp
-  spec_reader.cpp
   study_spec.cpp
   study_process.cpp
   study_runner.cpp)

@@ -117,6 +117,7 @@ TEST(NumbersField, LengthAndEachElementAreChecked) {
   EXPECT_FALSE(o.numbers("bad").range(0.0, 1.0).get());
   EXPECT_FALSE(o.numbers("scalar").size(3).get());
   o.numbers("m0").at_least(0.0).size(1, 4).required().get();
+  o.numbers("fractions").range(0.0, 1.0).non_empty().required().get();
   const auto r = reasons(errors);
   EXPECT_EQ(r.at("/bed/short"), "must be an array of 2 to 5 numbers, got 1 entry");
   EXPECT_EQ(r.at("/bed/bad/1"), "must be in [0, 1], got -1");
@@ -124,6 +125,7 @@ TEST(NumbersField, LengthAndEachElementAreChecked) {
   EXPECT_FALSE(r.count("/bed/bad/0"));
   EXPECT_EQ(r.at("/bed/scalar"), "must be an array of 3 numbers");
   EXPECT_EQ(r.at("/bed/m0"), "is required (an array of 1 to 4 numbers >= 0)");
+  EXPECT_EQ(r.at("/bed/fractions"), "is required (a non-empty array of numbers in [0, 1])");
 }
 
 TEST(SpecObject, FinishRefusesKeysNobodyReadAndListsTheKnownOnes) {
