@@ -8,9 +8,9 @@ namespace millkin {
 
 using nlohmann::json;
 
-std::string format_number(double v) {
+std::string format_number(double v, int significant_digits) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(significant_digits);
   s << v;
   return s.str();
 }

@@ -20,8 +20,9 @@
 
 namespace millkin {
 
-// How every spec message shows a number: up to 10 significant digits (1e6 as 1000000, 1e13 as 1e+13).
-std::string format_number(double v);
+// How every spec message shows a number: up to 10 significant digits (1e6 as 1000000, 1e13 as 1e+13); more
+// where a message must show a difference in the last digits (a sum off by 1e-12).
+std::string format_number(double v, int significant_digits = 10);
 
 // RFC 6901: `key` appended to `pointer`, with "~" and "/" inside the key escaped as "~0" and "~1".
 std::string child_pointer(const std::string& pointer, const std::string& key);
@@ -79,6 +80,8 @@ class NumberField : public FieldAt, public Limited<NumberField> {
   NumberField& required() { return required_ = true, *this; }
   std::optional<double> get() const;  // empty when absent or refused
   double or_default(double fallback) const { return get().value_or(fallback); }
+  // `fallback` when absent (and not required), empty when refused: for readers that stop at a bad field.
+  std::optional<double> get_or(double fallback) const { return value_ || required_ ? get() : fallback; }
 };
 
 class IntegerField : public FieldAt {
@@ -89,6 +92,7 @@ class IntegerField : public FieldAt {
   IntegerField& required() { return required_ = true, *this; }
   std::optional<std::int64_t> get() const;
   std::int64_t or_default(std::int64_t fallback) const { return get().value_or(fallback); }
+  std::optional<std::int64_t> get_or(std::int64_t fallback) const { return value_ || required_ ? get() : fallback; }
 
  private:
   std::int64_t lo_ = std::numeric_limits<std::int64_t>::min();
@@ -110,6 +114,7 @@ class TextField : public FieldAt {
   TextField& required() { return required_ = true, *this; }
   std::optional<std::string> get() const;
   std::string or_default(const std::string& fallback) const { return get().value_or(fallback); }
+  std::optional<std::string> get_or(const std::string& fallback) const { return value_ || required_ ? get() : fallback; }
 
  private:
   std::vector<std::string> allowed_;

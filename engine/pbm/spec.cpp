@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <set>
-#include <sstream>
 
+#include "common/spec_reader.hpp"
 #include "common/validation.hpp"
 #include "pbm/bounded_effectiveness.hpp"
 #include "pbm/effectiveness_factor.hpp"
@@ -17,167 +16,50 @@ namespace {
 
 using nlohmann::json;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-// Field reader: every check adds to the shared FieldErrors and returns what it could read.
-class Reader {
- public:
-  explicit Reader(FieldErrors& errors) : errors_(errors) {}
-
-  void error(const std::string& pointer, const std::string& reason) { errors_.add(pointer, reason); }
-
-  bool object(const json& j, const std::string& pointer) {
-    if (j.is_object()) return true;
-    error(pointer, "must be an object");
-    return false;
-  }
-
-  void only_keys(const json& j, const std::string& pointer, std::set<std::string> allowed) {
-    for (const auto& [key, value] : j.items())
-      if (!allowed.count(key)) error(pointer + "/" + key, "unknown field");
-  }
-
-  // A number in [lo, hi] (open ends where asked). Empty when missing (error if required) or invalid.
-  std::optional<double> number(const json& obj, const std::string& pointer, const std::string& key, double lo,
-                               double hi, bool required, bool lo_open = false, bool hi_open = false) {
-    const std::string where = pointer + "/" + key;
-    if (!obj.contains(key)) {
-      if (required) error(where, "is required");
-      return std::nullopt;
-    }
-    return check_number(obj.at(key), where, lo, hi, lo_open, hi_open);
-  }
-
-  std::optional<double> check_number(const json& v, const std::string& where, double lo, double hi, bool lo_open = false,
-                                     bool hi_open = false) {
-    if (!v.is_number()) {
-      error(where, "must be a number");
-      return std::nullopt;
-    }
-    const double x = v.get<double>();
-    const bool below = lo_open ? !(x > lo) : !(x >= lo);
-    const bool above = hi_open ? !(x < hi) : !(x <= hi);
-    if (!std::isfinite(x) || below || above) {
-      error(where, std::string("must be in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]") +
-                       ", got " + num(x));
-      return std::nullopt;
-    }
-    return x;
-  }
-
-  std::optional<long> integer(const json& obj, const std::string& pointer, const std::string& key, long lo, long hi,
-                              bool required) {
-    const std::string where = pointer + "/" + key;
-    if (!obj.contains(key)) {
-      if (required) error(where, "is required");
-      return std::nullopt;
-    }
-    const json& v = obj.at(key);
-    if (!v.is_number_integer()) {
-      error(where, "must be an integer");
-      return std::nullopt;
-    }
-    const long x = v.get<long>();
-    if (x < lo || x > hi) {
-      error(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
-      return std::nullopt;
-    }
-    return x;
-  }
-
-  std::optional<std::string> choice(const json& obj, const std::string& pointer, const std::string& key,
-                                    const std::vector<std::string>& options, std::optional<std::string> fallback) {
-    const std::string where = pointer + "/" + key;
-    if (!obj.contains(key)) {
-      if (!fallback) error(where, "is required");
-      return fallback;
-    }
-    const json& v = obj.at(key);
-    std::string list;
-    for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-    if (v.is_string())
-      for (const auto& o : options)
-        if (v.get<std::string>() == o) return o;
-    error(where, "must be one of " + list);
-    return std::nullopt;
-  }
-
-  // An array of numbers each in [lo, hi]; length in [min_len, max_len]. Empty optional when invalid.
-  std::optional<std::vector<double>> numbers(const json& v, const std::string& where, double lo, double hi,
-                                             std::size_t min_len, std::size_t max_len) {
-    if (!v.is_array()) {
-      error(where, "must be an array of numbers");
-      return std::nullopt;
-    }
-    if (v.size() < min_len || v.size() > max_len) {
-      error(where, "must have " + std::to_string(min_len) + (min_len == max_len ? "" : " to " + std::to_string(max_len)) +
-                       " entries, got " + std::to_string(v.size()));
-      return std::nullopt;
-    }
-    std::vector<double> out;
-    bool ok = true;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const auto x = check_number(v[i], where + "/" + std::to_string(i), lo, hi);
-      ok = ok && x.has_value();
-      out.push_back(x.value_or(0.0));
-    }
-    if (!ok) return std::nullopt;
-    return out;
-  }
-
- private:
-  FieldErrors& errors_;
-};
+constexpr double kMaxWeightExponent = 3.0;  // omega (omega_a, omega_d) of the power-law family
 
 // [lo, hi] with 0 < lo <= 1 <= hi <= kMaxEffectivenessBound; each end named by its own pointer.
-std::optional<EffectivenessBounds> read_bounds(Reader& r, const json& v, const std::string& where) {
+std::optional<EffectivenessBounds> read_bounds(const json& v, const std::string& where, FieldErrors& errors) {
   if (!v.is_array() || v.size() != 2) {
-    r.error(where, "must be [lo, hi], two numbers with 0 < lo <= 1 <= hi <= " + num(kMaxEffectivenessBound));
+    errors.add(where, "must be [lo, hi], two numbers with 0 < lo <= 1 <= hi <= " + format_number(kMaxEffectivenessBound));
     return std::nullopt;
   }
-  const auto lo = r.check_number(v[0], where + "/0", 0.0, 1.0, true);
-  const auto hi = r.check_number(v[1], where + "/1", 1.0, kMaxEffectivenessBound);
+  const auto lo = number_at(v[0], child_pointer(where, 0), errors).range(0.0, 1.0).open_below().get();
+  const auto hi = number_at(v[1], child_pointer(where, 1), errors).range(1.0, kMaxEffectivenessBound).get();
   if (!lo || !hi) return std::nullopt;
   return EffectivenessBounds{*lo, *hi};
 }
 
-std::optional<SizeGrid> read_grid(Reader& r, const json& spec) {
-  const std::string ptr = "/grid";
-  if (!spec.contains("grid")) {
-    r.error(ptr, "is required");
-    return std::nullopt;
-  }
-  const json& g = spec.at("grid");
-  if (!r.object(g, ptr)) return std::nullopt;
-  if (g.contains("upper_sizes")) {
-    r.only_keys(g, ptr, {"upper_sizes"});
-    const auto u = r.numbers(g.at("upper_sizes"), ptr + "/upper_sizes", 0.0, 1.0, 2, kMaxClasses);
-    if (!u) return std::nullopt;
-    bool ok = true;
-    for (std::size_t i = 0; i < u->size(); ++i) {
-      if (!((*u)[i] > 0.0)) {
-        r.error(ptr + "/upper_sizes/" + std::to_string(i), "must be > 0 (metres)");
-        ok = false;
-      } else if (i > 0 && !((*u)[i] < (*u)[i - 1])) {
-        r.error(ptr + "/upper_sizes/" + std::to_string(i),
-                "sizes must be strictly decreasing, got " + num((*u)[i]) + " after " + num((*u)[i - 1]));
-        ok = false;
-      }
+// Explicit class boundaries, coarse to fine.
+std::optional<SizeGrid> read_upper_sizes(SpecObject& g) {
+  const auto u = g.numbers("upper_sizes").range(0.0, 1.0).size(2, kMaxClasses).get();
+  g.finish();
+  if (!u) return std::nullopt;
+  bool ok = true;
+  for (std::size_t i = 0; i < u->size(); ++i) {
+    if (!((*u)[i] > 0.0)) {
+      g.error("upper_sizes", i, "must be > 0 (metres)");
+      ok = false;
+    } else if (i > 0 && !((*u)[i] < (*u)[i - 1])) {
+      g.error("upper_sizes", i, "sizes must be strictly decreasing, got " + format_number((*u)[i]) + " after " +
+                                    format_number((*u)[i - 1]));
+      ok = false;
     }
-    if (!ok) return std::nullopt;
-    return SizeGrid::from_upper_sizes(*u);
   }
-  r.only_keys(g, ptr, {"top_size", "ratio", "classes"});
-  const auto top = r.number(g, ptr, "top_size", 0.0, 1.0, true, true);
-  const auto ratio = r.number(g, ptr, "ratio", 1.0, 10.0, false, true);
-  const auto classes = r.integer(g, ptr, "classes", 2, static_cast<long>(kMaxClasses), true);
-  if (!top || !classes || (g.contains("ratio") && !ratio)) return std::nullopt;
-  return SizeGrid::geometric(*top, ratio.value_or(std::sqrt(2.0)), static_cast<std::size_t>(*classes));
+  if (!ok) return std::nullopt;
+  return SizeGrid::from_upper_sizes(*u);
+}
+
+std::optional<SizeGrid> read_grid(SpecObject& root) {
+  SpecObject g = root.required_object("grid");
+  if (!g.valid()) return std::nullopt;
+  if (g.has("upper_sizes")) return read_upper_sizes(g);
+  const auto top = g.number("top_size").range(0.0, 1.0).open_below().required().get();
+  const auto ratio = g.number("ratio").range(1.0, 10.0).open_below().get_or(std::sqrt(2.0));
+  const auto classes = g.integer("classes").range(2, static_cast<std::int64_t>(kMaxClasses)).required().get();
+  g.finish();
+  if (!top || !ratio || !classes) return std::nullopt;
+  return SizeGrid::geometric(*top, *ratio, static_cast<std::size_t>(*classes));
 }
 
 struct RateRead {
@@ -185,46 +67,37 @@ struct RateRead {
   std::optional<AustinRateParams> austin;
 };
 
-std::optional<RateRead> read_rates(Reader& r, const json& spec, const SizeGrid* grid) {
-  const std::string ptr = "/breakage_rate";
-  if (!spec.contains("breakage_rate")) {
-    r.error(ptr, "is required");
+std::optional<RateRead> read_rate_table(SpecObject& j, const SizeGrid* grid) {
+  const auto S = j.numbers("S").range(0.0, 1e300).size(1, kMaxClasses).required().get();
+  j.finish();
+  if (!S || !grid) return std::nullopt;
+  const std::size_t n = grid->size();
+  if (S->size() != n && S->size() + 1 != n) {
+    j.error("S", "must have N = " + std::to_string(n) + " or N-1 entries, got " + std::to_string(S->size()));
     return std::nullopt;
   }
-  const json& j = spec.at("breakage_rate");
-  if (!r.object(j, ptr)) return std::nullopt;
-  const auto form = r.choice(j, ptr, "form", {"austin", "table"}, std::string("austin"));
-  if (!form) return std::nullopt;
-  if (*form == "table") {
-    r.only_keys(j, ptr, {"form", "S"});
-    if (!j.contains("S")) {
-      r.error(ptr + "/S", "is required");
-      return std::nullopt;
-    }
-    const auto S = r.numbers(j.at("S"), ptr + "/S", 0.0, 1e300, 1, kMaxClasses);
-    if (!S || !grid) return std::nullopt;
-    const std::size_t n = grid->size();
-    if (S->size() != n && S->size() + 1 != n) {
-      r.error(ptr + "/S", "must have N = " + std::to_string(n) + " or N-1 entries, got " + std::to_string(S->size()));
-      return std::nullopt;
-    }
-    if (S->size() == n && S->back() != 0.0) {
-      r.error(ptr + "/S/" + std::to_string(n - 1), "the sink's rate must be 0");
-      return std::nullopt;
-    }
-    return RateRead{tabulated_rates(*S, *grid), std::nullopt};
+  if (S->size() == n && S->back() != 0.0) {
+    j.error("S", n - 1, "the sink's rate must be 0");
+    return std::nullopt;
   }
-  r.only_keys(j, ptr, {"form", "A", "alpha", "mu", "Lambda"});
-  AustinRateParams p;
-  const auto A = r.number(j, ptr, "A", 0.0, 1e15, true);
-  const auto alpha = r.number(j, ptr, "alpha", 0.0, 5.0, true);
-  const auto mu = r.number(j, ptr, "mu", 0.0, 1.0, false, true);
-  const auto Lambda = r.number(j, ptr, "Lambda", 0.0, 20.0, j.contains("mu"));
-  if (!A || !alpha || (j.contains("mu") && (!mu || !Lambda)) || !grid) return std::nullopt;
-  p.A = *A;
-  p.alpha = *alpha;
-  p.mu = mu.value_or(0.0);
-  p.Lambda = Lambda.value_or(0.0);
+  return RateRead{tabulated_rates(*S, *grid), std::nullopt};
+}
+
+std::optional<RateRead> read_rates(SpecObject& root, const SizeGrid* grid) {
+  SpecObject j = root.required_object("breakage_rate");
+  if (!j.valid()) return std::nullopt;
+  const auto form = j.text("form").one_of({"austin", "table"}).get_or("austin");
+  if (!form) return std::nullopt;
+  if (*form == "table") return read_rate_table(j, grid);
+  const auto A = j.number("A").range(0.0, 1e15).required().get();
+  const auto alpha = j.number("alpha").range(0.0, 5.0).required().get();
+  const auto mu = j.number("mu").range(0.0, 1.0).open_below().get_or(0.0);
+  auto lambda = j.number("Lambda").range(0.0, 20.0);
+  if (j.has("mu")) lambda.required();  // the Austin knee needs both
+  const auto Lambda = lambda.get_or(0.0);
+  j.finish();
+  if (!A || !alpha || !mu || !Lambda || !grid) return std::nullopt;
+  const AustinRateParams p{*A, *alpha, *mu, *Lambda};
   return RateRead{austin_rates(p, *grid), p};
 }
 
@@ -233,77 +106,65 @@ struct DistributionRead {
   std::optional<AustinDistributionParams> austin;
 };
 
-std::optional<DistributionRead> read_distribution(Reader& r, const json& spec, const SizeGrid* grid) {
-  const std::string ptr = "/breakage_distribution";
-  if (!spec.contains("breakage_distribution")) {
-    r.error(ptr, "is required");
+// b[i][j]: the fraction of class j's broken mass that goes to class i; below the diagonal, columns summing to 1.
+std::optional<DistributionRead> read_distribution_matrix(SpecObject& j, const SizeGrid* grid) {
+  const json* rows = j.get("b");
+  j.finish();
+  if (!rows || !rows->is_array()) {
+    j.error("b", "is required: an N x N array of arrays, b[i][j] the fraction from class j into class i");
     return std::nullopt;
   }
-  const json& j = spec.at("breakage_distribution");
-  if (!r.object(j, ptr)) return std::nullopt;
-  const auto form = r.choice(j, ptr, "form", {"austin", "matrix"}, std::string("austin"));
-  if (!form) return std::nullopt;
-  if (*form == "matrix") {
-    r.only_keys(j, ptr, {"form", "b"});
-    if (!j.contains("b") || !j.at("b").is_array()) {
-      r.error(ptr + "/b", "is required: an N x N array of arrays, b[i][j] the fraction from class j into class i");
-      return std::nullopt;
-    }
-    if (!grid) return std::nullopt;
-    const auto n = static_cast<Eigen::Index>(grid->size());
-    const json& rows = j.at("b");
-    if (static_cast<Eigen::Index>(rows.size()) != n) {
-      r.error(ptr + "/b", "must have N = " + std::to_string(n) + " rows, got " + std::to_string(rows.size()));
-      return std::nullopt;
-    }
-    Eigen::MatrixXd b(n, n);
-    bool ok = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const auto row = r.numbers(rows[static_cast<std::size_t>(i)], ptr + "/b/" + std::to_string(i), 0.0, 1.0,
-                                 static_cast<std::size_t>(n), static_cast<std::size_t>(n));
-      if (!row) {
-        ok = false;
-        continue;
-      }
-      for (Eigen::Index q = 0; q < n; ++q) b(i, q) = (*row)[static_cast<std::size_t>(q)];
-    }
-    if (!ok) return std::nullopt;
-    for (Eigen::Index q = 0; q < n; ++q) {
-      double sum = 0.0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (i <= q && b(i, q) != 0.0)
-          r.error(ptr + "/b/" + std::to_string(i) + "/" + std::to_string(q),
-                  "must be 0: material breaks only into finer classes (i > j)");
-        if (i > q) sum += b(i, q);
-      }
-      if (q + 1 < n && std::abs(sum - 1.0) > kColumnSumTolerance) {
-        std::ostringstream msg;
-        msg.precision(17);
-        msg << "column " << q << " (b[i][" << q << "] over i > " << q << ") sums to " << sum << ", must be 1 within "
-            << kColumnSumTolerance;
-        r.error(ptr + "/b", msg.str());
-        ok = false;
-      }
-    }
-    if (!ok) return std::nullopt;
-    return DistributionRead{b, std::nullopt};
+  if (!grid) return std::nullopt;
+  const auto n = static_cast<Eigen::Index>(grid->size());
+  if (static_cast<Eigen::Index>(rows->size()) != n) {
+    j.error("b", "must have N = " + std::to_string(n) + " rows, got " + std::to_string(rows->size()));
+    return std::nullopt;
   }
-  r.only_keys(j, ptr, {"form", "phi", "gamma", "beta", "delta"});
-  AustinDistributionParams p;
-  const auto phi = r.number(j, ptr, "phi", 0.0, 1.0, true);
-  const auto gamma = r.number(j, ptr, "gamma", 0.0, 10.0, true, true);
-  const auto beta = r.number(j, ptr, "beta", 0.0, 20.0, true, true);
-  const auto delta = r.number(j, ptr, "delta", -5.0, 5.0, false);
-  if (!phi || !gamma || !beta || (j.contains("delta") && !delta) || !grid) return std::nullopt;
-  p.phi = *phi;
-  p.gamma = *gamma;
-  p.beta = *beta;
-  p.delta = delta.value_or(0.0);
+  Eigen::MatrixXd b(n, n);
+  bool ok = true;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto row = numbers_at((*rows)[static_cast<std::size_t>(i)], child_pointer(j.pointer_of("b"), static_cast<std::size_t>(i)),
+                                j.errors()).range(0.0, 1.0).size(static_cast<std::size_t>(n)).get();
+    if (!row) ok = false;
+    else for (Eigen::Index q = 0; q < n; ++q) b(i, q) = (*row)[static_cast<std::size_t>(q)];
+  }
+  if (!ok) return std::nullopt;
+  for (Eigen::Index q = 0; q < n; ++q) {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (i <= q && b(i, q) != 0.0)
+        j.errors().add(j.pointer_of("b") + "/" + std::to_string(i) + "/" + std::to_string(q),
+                       "must be 0: material breaks only into finer classes (i > j)");
+      if (i > q) sum += b(i, q);
+    }
+    if (q + 1 < n && std::abs(sum - 1.0) > kColumnSumTolerance) {
+      j.error("b", "column " + std::to_string(q) + " (b[i][" + std::to_string(q) + "] over i > " + std::to_string(q) +
+                       ") sums to " + format_number(sum, 17) + ", must be 1 within " + format_number(kColumnSumTolerance, 17));
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return DistributionRead{b, std::nullopt};
+}
+
+std::optional<DistributionRead> read_distribution(SpecObject& root, const SizeGrid* grid) {
+  SpecObject j = root.required_object("breakage_distribution");
+  if (!j.valid()) return std::nullopt;
+  const auto form = j.text("form").one_of({"austin", "matrix"}).get_or("austin");
+  if (!form) return std::nullopt;
+  if (*form == "matrix") return read_distribution_matrix(j, grid);
+  const auto phi = j.number("phi").range(0.0, 1.0).required().get();
+  const auto gamma = j.number("gamma").range(0.0, 10.0).open_below().required().get();
+  const auto beta = j.number("beta").range(0.0, 20.0).open_below().required().get();
+  const auto delta = j.number("delta").range(-5.0, 5.0).get_or(0.0);
+  j.finish();
+  if (!phi || !gamma || !beta || !delta || !grid) return std::nullopt;
+  const AustinDistributionParams p{*phi, *gamma, *beta, *delta};
   for (std::size_t q = 0; q + 1 < grid->size(); ++q) {
     const double phi_q = austin_phi(p, *grid, q);
     if (!(phi_q >= 0.0 && phi_q <= 1.0)) {
-      r.error(ptr + "/delta", "gives phi_j = phi (u_1/u_j)^delta = " + num(phi_q) + " outside [0, 1] at class " +
-                                  std::to_string(q));
+      j.error("delta", "gives phi_j = phi (u_1/u_j)^delta = " + format_number(phi_q) + " outside [0, 1] at class " +
+                           std::to_string(q));
       return std::nullopt;
     }
   }
@@ -317,251 +178,261 @@ struct EffectivenessRead {
   std::optional<EffectivenessBounds> bounds{};
 };
 
-std::optional<EffectivenessRead> read_form(Reader& r, const json& spec, const SizeGrid* grid);
-
-// The form, wrapped in its bound when /effectiveness/bounds is given (both read, so both report their errors).
-std::optional<EffectivenessRead> read_effectiveness(Reader& r, const json& spec, const SizeGrid* grid) {
-  auto read = read_form(r, spec, grid);
-  const json* j = spec.contains("effectiveness") ? &spec.at("effectiveness") : nullptr;
-  if (!j || !j->is_object() || !j->contains("bounds") || (read && !read->F)) return read;  // "none" refused it
-  const auto bounds = read_bounds(r, j->at("bounds"), "/effectiveness/bounds");
-  if (!read || !bounds) return std::nullopt;
-  read->bounds = bounds;
-  read->F = std::make_shared<BoundedEffectiveness>(read->F, *bounds);
-  return read;
+// One tabulated point {m, F} of the table form.
+std::optional<TabulatedPoint> read_point(const json& value, const std::string& where, std::size_t n, FieldErrors& errors) {
+  SpecObject pt(value, where, errors);
+  if (!pt.valid()) return std::nullopt;
+  const bool has_m = pt.has("m"), has_F = pt.has("F");
+  if (!has_m || !has_F) {
+    pt.finish();
+    errors.add(where, "needs m (composition) and F (N values)");
+    return std::nullopt;
+  }
+  const auto m = pt.numbers("m").range(0.0, 1.0).size(n).get();
+  const auto F = pt.numbers("F").range(0.0, 1e6).size(n).get();
+  pt.finish();
+  if (!m || !F) return std::nullopt;
+  return TabulatedPoint{*m, *F};
 }
 
-std::optional<EffectivenessRead> read_form(Reader& r, const json& spec, const SizeGrid* grid) {
-  const std::string ptr = "/effectiveness";
-  if (!spec.contains("effectiveness")) return EffectivenessRead{nullptr, "none"};
-  const json& j = spec.at("effectiveness");
-  if (!r.object(j, ptr)) return std::nullopt;
-  const auto form = r.choice(j, ptr, "form", {"none", "power_law", "split_power_law", "saturating", "table"},
-                             std::string("power_law"));
-  if (!form) return std::nullopt;
-  if (*form == "none") {
-    r.only_keys(j, ptr, {"form", "bounds"});
-    if (j.contains("bounds")) r.error(ptr + "/bounds", "has no effect with form none (F = 1 lies inside every bound)");
-    return EffectivenessRead{nullptr, "none"};
+std::optional<EffectivenessRead> read_table_form(SpecObject& j, const SizeGrid* grid) {
+  const auto interpolation =
+      j.text("interpolation").one_of({"inverse_distance", "fines_fraction"}).get_or("inverse_distance");
+  const bool by_fines = interpolation && *interpolation == "fines_fraction";
+  const auto power = j.number("power").range(1.0, 10.0).open_below().get_or(2.0);
+  auto fines = j.integer("fines_class").range(1, grid ? static_cast<std::int64_t>(grid->size()) - 1 : 1);
+  if (by_fines) fines.required();
+  const auto fines_class = fines.get_or(1);
+  const json* points = j.get("points");
+  j.finish();
+  if (!points || !points->is_array() || points->empty()) {
+    j.error("points", "is required: a non-empty array of {m, F}");
+    return std::nullopt;
   }
-  if (*form == "table") {
-    r.only_keys(j, ptr, {"form", "interpolation", "power", "fines_class", "points", "bounds"});
-    const auto interpolation =
-        r.choice(j, ptr, "interpolation", {"inverse_distance", "fines_fraction"}, std::string("inverse_distance"));
-    const auto power = r.number(j, ptr, "power", 1.0, 10.0, false, true);
-    const long n = grid ? static_cast<long>(grid->size()) : 2;
-    const auto fines_class = r.integer(j, ptr, "fines_class", 1, n - 1, *interpolation == "fines_fraction");
-    if (!j.contains("points") || !j.at("points").is_array() || j.at("points").empty()) {
-      r.error(ptr + "/points", "is required: a non-empty array of {m, F}");
-      return std::nullopt;
-    }
-    if (!grid || !interpolation) return std::nullopt;
-    std::vector<TabulatedPoint> points;
-    bool ok = true;
-    for (std::size_t k = 0; k < j.at("points").size(); ++k) {
-      const json& pt = j.at("points")[k];
-      const std::string where = ptr + "/points/" + std::to_string(k);
-      if (!r.object(pt, where)) {
-        ok = false;
-        continue;
-      }
-      r.only_keys(pt, where, {"m", "F"});
-      if (!pt.contains("m") || !pt.contains("F")) {
-        r.error(where, "needs m (composition) and F (N values)");
-        ok = false;
-        continue;
-      }
-      const auto m = r.numbers(pt.at("m"), where + "/m", 0.0, 1.0, grid->size(), grid->size());
-      const auto F = r.numbers(pt.at("F"), where + "/F", 0.0, 1e6, grid->size(), grid->size());
-      if (!m || !F) {
-        ok = false;
-        continue;
-      }
-      points.push_back({*m, *F});
-    }
-    if (!ok || (j.contains("power") && !power) || (j.contains("fines_class") && !fines_class)) return std::nullopt;
-    try {
-      auto F = std::make_shared<TabulatedEffectiveness>(
-          grid->size(), points,
-          *interpolation == "fines_fraction" ? TabulatedEffectiveness::Interpolation::FinesFraction
-                                             : TabulatedEffectiveness::Interpolation::InverseDistance,
-          power.value_or(2.0), static_cast<std::size_t>(fines_class.value_or(1)));
-      return EffectivenessRead{F, "table"};
-    } catch (const std::invalid_argument& e) {
-      r.error(ptr + "/points", e.what());
-      return std::nullopt;
-    }
+  if (!grid || !interpolation) return std::nullopt;
+  std::vector<TabulatedPoint> table;
+  bool ok = true;
+  for (std::size_t k = 0; k < points->size(); ++k) {
+    const auto p = read_point((*points)[k], child_pointer(j.pointer_of("points"), k), grid->size(), j.errors());
+    if (p) table.push_back(*p);
+    else ok = false;
   }
-  const bool split = *form == "split_power_law";
-  if (split) r.only_keys(j, ptr, {"form", "kappa", "omega_a", "omega_d", "floor", "bounds"});
-  else r.only_keys(j, ptr, {"form", "kappa", "omega", "floor", "bounds"});
-  const bool power_law = *form == "power_law" || split;
-  const auto kappa = power_law ? r.number(j, ptr, "kappa", -4.0, 4.0, true) : r.number(j, ptr, "kappa", 0.0, 1e6, true);
-  // The split form has one weight exponent per side (coarser neighbours omega_a, finer omega_d), same limits.
-  const auto omega = r.number(j, ptr, split ? "omega_a" : "omega", 0.0, 3.0, true);
-  const auto omega_d = split ? r.number(j, ptr, "omega_d", 0.0, 3.0, true) : omega;
-  const auto floor = r.number(j, ptr, "floor", 0.0, 1.0, false, true);
-  if (!kappa || !omega || !omega_d || (j.contains("floor") && !floor) || !grid) return std::nullopt;
+  if (!ok || !power || !fines_class) return std::nullopt;
+  try {
+    const auto how = by_fines ? TabulatedEffectiveness::Interpolation::FinesFraction
+                              : TabulatedEffectiveness::Interpolation::InverseDistance;
+    auto F = std::make_shared<TabulatedEffectiveness>(grid->size(), table, how, *power, static_cast<std::size_t>(*fines_class));
+    return EffectivenessRead{F, "table"};
+  } catch (const std::invalid_argument& e) {
+    j.error("points", e.what());
+    return std::nullopt;
+  }
+}
+
+// power_law, split_power_law (one weight exponent per side: coarser neighbours omega_a, finer omega_d, same
+// limits) and saturating.
+std::optional<EffectivenessRead> read_power_form(SpecObject& j, const std::string& form, const SizeGrid* grid) {
+  const bool split = form == "split_power_law", power_law = form == "power_law" || split;
+  auto kappa_field = j.number("kappa").required();
+  if (power_law) kappa_field.range(-4.0, 4.0);
+  else kappa_field.range(0.0, 1e6);
+  const auto kappa = kappa_field.get();
+  const char* omega_key = split ? "omega_a" : "omega";
+  const auto omega = j.number(omega_key).range(0.0, kMaxWeightExponent).required().get();
+  const auto omega_d = split ? j.number("omega_d").range(0.0, kMaxWeightExponent).required().get() : omega;
+  const auto floor = j.number("floor").range(0.0, 1.0).open_below().get_or(kDefaultFloor);
+  j.finish();
+  if (!kappa || !omega || !omega_d || !floor || !grid) return std::nullopt;
   const auto& x = grid->representative_sizes();
   const double log_span = std::log(x.front() / x.back());
   // Weights (x_q/x_i)^omega must be representable.
   const auto representable = [&](const char* name, double value) {
     if (value * log_span <= 600.0) return true;
-    r.error(ptr + "/" + name, std::string(name) + " * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^" + name +
-                                  " representable), got " + num(value * log_span));
+    j.error(name, std::string(name) + " * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^" + name +
+                      " representable), got " + format_number(value * log_span));
     return false;
   };
-  const bool omega_ok = representable(split ? "omega_a" : "omega", *omega);
+  const bool omega_ok = representable(omega_key, *omega);
   if (!omega_ok || (split && !representable("omega_d", *omega_d))) return std::nullopt;
-  EffectivenessRead out{nullptr, *form, *kappa, *omega, floor.value_or(kDefaultFloor)};
+  EffectivenessRead out{nullptr, form, *kappa, *omega, *floor};
   if (split) out.F = std::make_shared<SplitPowerLawEffectiveness>(x, out.kappa, *omega, *omega_d, out.floor);
   else if (power_law) out.F = std::make_shared<PowerLawEffectiveness>(x, out.kappa, out.omega, out.floor);
   else out.F = std::make_shared<SaturatingEffectiveness>(x, out.kappa, out.omega, out.floor);
   return out;
 }
 
-std::optional<Eigen::VectorXd> read_m0(Reader& r, const json& spec, const SizeGrid* grid) {
-  if (!spec.contains("m0")) {
-    r.error("/m0", "is required: N initial mass fractions");
+std::optional<EffectivenessRead> read_form(SpecObject& j, const SizeGrid* grid) {
+  const auto form = j.text("form").one_of({"none", "power_law", "split_power_law", "saturating", "table"}).get_or("power_law");
+  if (!form) return std::nullopt;
+  if (*form == "table") return read_table_form(j, grid);
+  if (*form != "none") return read_power_form(j, *form, grid);
+  j.finish();
+  if (j.has("bounds")) j.error("bounds", "has no effect with form none (F = 1 lies inside every bound)");
+  return EffectivenessRead{nullptr, "none"};
+}
+
+// The form, wrapped in its bound when /effectiveness/bounds is given (both read, so both report their errors).
+std::optional<EffectivenessRead> read_effectiveness(SpecObject& root, const SizeGrid* grid) {
+  if (!root.has("effectiveness")) return EffectivenessRead{nullptr, "none"};
+  SpecObject j = root.object("effectiveness");
+  if (!j.valid()) return std::nullopt;
+  const json* given = j.get("bounds");  // every form but none takes one
+  auto read = read_form(j, grid);
+  if (!given || (read && !read->F)) return read;  // "none" refused it
+  const auto bounds = read_bounds(*given, j.pointer_of("bounds"), j.errors());
+  if (!read || !bounds) return std::nullopt;
+  read->bounds = bounds;
+  read->F = std::make_shared<BoundedEffectiveness>(read->F, *bounds);
+  return read;
+}
+
+std::optional<Eigen::VectorXd> read_m0(SpecObject& root, const SizeGrid* grid) {
+  if (!root.has("m0")) {
+    root.error("m0", "is required: N initial mass fractions");
     return std::nullopt;
   }
   if (!grid) return std::nullopt;
-  const auto m0 = r.numbers(spec.at("m0"), "/m0", 0.0, 1.0, grid->size(), grid->size());
+  const auto m0 = root.numbers("m0").range(0.0, 1.0).size(grid->size()).get();
   if (!m0) return std::nullopt;
   double sum = 0.0;
   for (double v : *m0) sum += v;
   if (std::abs(sum - 1.0) > kMassRenormaliseTolerance) {
-    std::ostringstream msg;
-    msg.precision(15);
-    msg << "must sum to 1 within " << kMassRenormaliseTolerance << " (renormalised inside that), got " << sum;
-    r.error("/m0", msg.str());
+    root.error("m0", "must sum to 1 within " + format_number(kMassRenormaliseTolerance) +
+                         " (renormalised inside that), got " + format_number(sum, 15));
     return std::nullopt;
   }
   return Eigen::Map<const Eigen::VectorXd>(m0->data(), static_cast<Eigen::Index>(m0->size()));
 }
 
-std::optional<std::vector<double>> read_times(Reader& r, const json& v, const std::string& ptr, bool positive) {
-  const auto times = r.numbers(v, ptr, 0.0, 1e12, 1, kMaxTimes);
+// Output (or data) times: strictly increasing, >= 0 (> 0 where `positive`).
+std::optional<std::vector<double>> read_times(NumbersField field, bool positive, FieldErrors& errors) {
+  const auto times = field.range(0.0, 1e12).size(1, kMaxTimes).get();
   if (!times) return std::nullopt;
   for (std::size_t k = 0; k < times->size(); ++k) {
+    const std::string at = child_pointer(field.pointer(), k);
     if (positive && !((*times)[k] > 0.0)) {
-      r.error(ptr + "/" + std::to_string(k), "must be > 0");
+      errors.add(at, "must be > 0");
       return std::nullopt;
     }
     if (k > 0 && !((*times)[k] > (*times)[k - 1])) {
-      r.error(ptr + "/" + std::to_string(k), "times must be strictly increasing, got " + num((*times)[k]) + " after " +
-                                                 num((*times)[k - 1]));
+      errors.add(at, "times must be strictly increasing, got " + format_number((*times)[k]) + " after " +
+                         format_number((*times)[k - 1]));
       return std::nullopt;
     }
   }
   return times;
 }
 
-SolverOptions read_solver(Reader& r, const json& spec) {
+SolverOptions read_solver(SpecObject& root) {
   SolverOptions o;
-  if (!spec.contains("solver")) return o;
-  const std::string ptr = "/solver";
-  const json& j = spec.at("solver");
-  if (!r.object(j, ptr)) return o;
-  r.only_keys(j, ptr, {"method", "rtol", "atol", "max_steps", "jacobian", "positivity", "linear_solver"});
-  if (const auto m = r.choice(j, ptr, "method", {"auto", "exact", "cvode"}, std::string("auto")))
+  SpecObject j = root.object("solver");
+  if (!j.valid()) return o;
+  if (const auto m = j.text("method").one_of({"auto", "exact", "cvode"}).get())
     o.method = *m == "exact" ? Method::Exact : *m == "cvode" ? Method::Cvode : Method::Auto;
-  o.rtol = r.number(j, ptr, "rtol", 1e-14, 1e-2, false).value_or(o.rtol);
-  o.atol = r.number(j, ptr, "atol", 1e-20, 1e-2, false).value_or(o.atol);
-  o.max_steps = r.integer(j, ptr, "max_steps", 1, 100000000, false).value_or(o.max_steps);
-  if (const auto jac = r.choice(j, ptr, "jacobian", {"analytic", "difference_quotient"}, std::string("analytic")))
+  o.rtol = j.number("rtol").range(1e-14, 1e-2).or_default(o.rtol);
+  o.atol = j.number("atol").range(1e-20, 1e-2).or_default(o.atol);
+  o.max_steps = static_cast<long>(j.integer("max_steps").range(1, 100000000).or_default(o.max_steps));
+  if (const auto jac = j.text("jacobian").one_of({"analytic", "difference_quotient"}).get())
     o.jacobian = *jac == "analytic" ? JacobianKind::Analytic : JacobianKind::DifferenceQuotient;
-  if (const auto pos = r.choice(j, ptr, "positivity", {"projection", "constraints", "none"}, std::string("projection")))
+  if (const auto pos = j.text("positivity").one_of({"projection", "constraints", "none"}).get())
     o.positivity = *pos == "projection" ? Positivity::Projection
                    : *pos == "constraints" ? Positivity::Constraints
                                            : Positivity::None;
-  if (const auto ls = r.choice(j, ptr, "linear_solver", {"auto", "sundials_dense", "eigen_lu", "structured"},
-                              std::string("auto")))
+  if (const auto ls = j.text("linear_solver").one_of({"auto", "sundials_dense", "eigen_lu", "structured"}).get())
     o.linear_solver = *ls == "eigen_lu"         ? LinearSolver::EigenLU
                       : *ls == "sundials_dense" ? LinearSolver::SundialsDense
                       : *ls == "structured"     ? LinearSolver::Structured
                                                 : LinearSolver::Auto;
+  j.finish();
   return o;
 }
 
-std::optional<FitSpec> read_fit(Reader& r, const json& spec, const SizeGrid* grid) {
-  if (!spec.contains("fit")) return std::nullopt;
-  const std::string ptr = "/fit";
-  const json& j = spec.at("fit");
-  if (!r.object(j, ptr)) return std::nullopt;
-  FitSpec fit;
-  const auto kind = r.choice(j, ptr, "kind", {"effectiveness", "batch_milling"}, std::nullopt);
-  if (!kind) return std::nullopt;
-  fit.max_iterations = static_cast<int>(r.integer(j, ptr, "max_iterations", 1, 10000, false).value_or(100));
-  if (!grid) return std::nullopt;
-  const std::size_t n = grid->size();
-  if (*kind == "effectiveness") {
-    fit.kind = FitSpec::Kind::Effectiveness;
-    r.only_keys(j, ptr, {"kind", "max_iterations", "observations"});
-    if (!j.contains("observations") || !j.at("observations").is_array() || j.at("observations").size() < 2) {
-      r.error(ptr + "/observations", "is required: at least 2 {m, class, F, sigma?}");
-      return std::nullopt;
-    }
-    for (std::size_t k = 0; k < j.at("observations").size(); ++k) {
-      const json& o = j.at("observations")[k];
-      const std::string where = ptr + "/observations/" + std::to_string(k);
-      if (!r.object(o, where)) continue;
-      r.only_keys(o, where, {"m", "class", "F", "sigma"});
-      EffectivenessObservation obs;
-      std::optional<std::vector<double>> m;
-      if (o.contains("m")) m = r.numbers(o.at("m"), where + "/m", 0.0, 1.0, n, n);
-      else r.error(where + "/m", "is required");
-      const auto cls = r.integer(o, where, "class", 0, static_cast<long>(n) - 1, true);
-      const auto F = r.number(o, where, "F", 0.0, 1e6, true);
-      const auto sigma = r.number(o, where, "sigma", 0.0, 1e6, false, true);
-      if (!m || !cls || !F || (o.contains("sigma") && !sigma)) continue;
-      obs.composition = *m;
-      obs.class_index = static_cast<std::size_t>(*cls);
-      obs.F = *F;
-      obs.sigma = sigma.value_or(1.0);
-      fit.observations.push_back(std::move(obs));
-    }
-    return fit;
+// One observation {m, class, F, sigma?} of an effectiveness fit.
+std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::size_t n) {
+  if (!o.has("m")) o.error("m", "is required");
+  const auto m = o.numbers("m").range(0.0, 1.0).size(n).get();
+  const auto cls = o.integer("class").range(0, static_cast<std::int64_t>(n) - 1).required().get();
+  const auto F = o.number("F").range(0.0, 1e6).required().get();
+  const auto sigma = o.number("sigma").range(0.0, 1e6).open_below().get_or(1.0);
+  o.finish();
+  if (!m || !cls || !F || !sigma) return std::nullopt;
+  EffectivenessObservation obs;
+  obs.composition = *m;
+  obs.class_index = static_cast<std::size_t>(*cls);
+  obs.F = *F;
+  obs.sigma = *sigma;
+  return obs;
+}
+
+void read_observations(SpecObject& j, std::size_t n, FitSpec& fit) {
+  const json* list = j.get("observations");
+  j.finish();
+  if (!list || !list->is_array() || list->size() < 2) {
+    j.error("observations", "is required: at least 2 {m, class, F, sigma?}");
+    return;
   }
-  fit.kind = FitSpec::Kind::BatchMilling;
-  r.only_keys(j, ptr, {"kind", "max_iterations", "free", "data"});
-  if (!j.contains("free") || !j.at("free").is_array() || j.at("free").empty()) {
-    r.error(ptr + "/free", "is required: the names of the parameters to fit");
-  } else {
-    const auto& names = batch_milling_parameter_names();
-    for (std::size_t k = 0; k < j.at("free").size(); ++k) {
-      const json& v = j.at("free")[k];
-      const bool known = v.is_string() && std::find(names.begin(), names.end(), v.get<std::string>()) != names.end();
-      if (!known) r.error(ptr + "/free/" + std::to_string(k), "must be one of A, alpha, mu, Lambda, phi, gamma, beta, kappa, omega");
-      else fit.free.push_back(v.get<std::string>());
-    }
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    SpecObject o((*list)[k], child_pointer(j.pointer_of("observations"), k), j.errors());
+    if (!o.valid()) continue;
+    if (auto obs = read_observation(o, n)) fit.observations.push_back(std::move(*obs));
   }
-  if (!j.contains("data") || !j.at("data").is_object()) {
-    r.error(ptr + "/data", "is required: {times, m}");
-    return fit;
+}
+
+// The names of the batch-milling parameters to fit.
+void read_free(SpecObject& j, FitSpec& fit) {
+  const json* list = j.get("free");
+  if (!list || !list->is_array() || list->empty()) return j.error("free", "is required: the names of the parameters to fit");
+  const auto& names = batch_milling_parameter_names();
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    const json& v = (*list)[k];
+    const bool known = v.is_string() && std::find(names.begin(), names.end(), v.get<std::string>()) != names.end();
+    if (!known) j.error("free", k, "must be one of A, alpha, mu, Lambda, phi, gamma, beta, kappa, omega");
+    else fit.free.push_back(v.get<std::string>());
   }
-  const json& d = j.at("data");
-  r.only_keys(d, ptr + "/data", {"times", "m"});
-  std::optional<std::vector<double>> times;
-  if (d.contains("times")) times = read_times(r, d.at("times"), ptr + "/data/times", true);
-  else r.error(ptr + "/data/times", "is required");
-  if (!d.contains("m") || !d.at("m").is_array()) {
-    r.error(ptr + "/data/m", "is required: one array of N mass fractions per time");
-    return fit;
+}
+
+// Measured {times, m}: one row of N mass fractions per time.
+void read_batch_data(SpecObject& j, std::size_t n, FitSpec& fit) {
+  SpecObject d = j.object("data");
+  if (!d.valid()) {
+    if (!j.has("data")) j.error("data", "is required: {times, m}");
+    return;
   }
-  if (!times) return fit;
-  if (d.at("m").size() != times->size()) {
-    r.error(ptr + "/data/m", "must have one row per time (" + std::to_string(times->size()) + "), got " +
-                                 std::to_string(d.at("m").size()));
-    return fit;
-  }
+  if (!d.has("times")) d.error("times", "is required");
+  const auto times = read_times(d.numbers("times"), true, d.errors());
+  const json* rows = d.get("m");
+  d.finish();
+  if (!rows || !rows->is_array()) return d.error("m", "is required: one array of N mass fractions per time");
+  if (!times) return;
+  if (rows->size() != times->size())
+    return d.error("m", "must have one row per time (" + std::to_string(times->size()) + "), got " + std::to_string(rows->size()));
   fit.data.times = *times;
   fit.data.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(times->size()));
   for (std::size_t t = 0; t < times->size(); ++t) {
-    const auto row = r.numbers(d.at("m")[t], ptr + "/data/m/" + std::to_string(t), 0.0, 1.0, n, n);
+    const auto row = numbers_at((*rows)[t], child_pointer(d.pointer_of("m"), t), d.errors()).range(0.0, 1.0).size(n).get();
     if (!row) continue;
     for (std::size_t i = 0; i < n; ++i) fit.data.m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(t)) = (*row)[i];
   }
+}
+
+std::optional<FitSpec> read_fit(SpecObject& root, const SizeGrid* grid) {
+  if (!root.has("fit")) return std::nullopt;
+  SpecObject j = root.object("fit");
+  if (!j.valid()) return std::nullopt;
+  FitSpec fit;
+  const auto kind = j.text("kind").one_of({"effectiveness", "batch_milling"}).required().get();
+  if (!kind) return std::nullopt;
+  fit.max_iterations = static_cast<int>(j.integer("max_iterations").range(1, 10000).or_default(fit.max_iterations));
+  if (!grid) return std::nullopt;
+  if (*kind == "effectiveness") {
+    fit.kind = FitSpec::Kind::Effectiveness;
+    read_observations(j, grid->size(), fit);
+    return fit;
+  }
+  fit.kind = FitSpec::Kind::BatchMilling;
+  read_free(j, fit);
+  read_batch_data(j, grid->size(), fit);
+  j.finish();
   return fit;
 }
 
@@ -569,35 +440,30 @@ std::optional<FitSpec> read_fit(Reader& r, const json& spec, const SizeGrid* gri
 
 std::optional<EffectivenessBounds> parse_effectiveness_bounds(const json& value, const std::string& pointer,
                                                               FieldErrors& errors) {
-  Reader r(errors);
-  return read_bounds(r, value, pointer);
+  return read_bounds(value, pointer, errors);
 }
 
 PbmSpec parse_pbm_spec(const json& spec) {
   FieldErrors errors;
-  Reader r(errors);
-  if (!spec.is_object()) {
-    errors.add("", "the spec must be a JSON object");
-    errors.throw_if_any();
-  }
-  r.only_keys(spec, "", {"grid", "breakage_rate", "breakage_distribution", "effectiveness", "m0", "times", "solver", "fit"});
-  const auto grid = read_grid(r, spec);
+  SpecObject root(spec, "", errors);
+  errors.throw_if_any();
+  const auto grid = read_grid(root);
   const SizeGrid* g = grid ? &*grid : nullptr;
-  const auto rates = read_rates(r, spec, g);
-  const auto distribution = read_distribution(r, spec, g);
-  const auto effectiveness = read_effectiveness(r, spec, g);
-  const auto m0 = read_m0(r, spec, g);
-  std::optional<std::vector<double>> times;
-  if (spec.contains("times")) times = read_times(r, spec.at("times"), "/times", false);
-  else r.error("/times", "is required: output times, strictly increasing, >= 0");
-  const SolverOptions solver = read_solver(r, spec);
-  auto fit = read_fit(r, spec, g);
+  const auto rates = read_rates(root, g);
+  const auto distribution = read_distribution(root, g);
+  const auto effectiveness = read_effectiveness(root, g);
+  const auto m0 = read_m0(root, g);
+  if (!root.has("times")) root.error("times", "is required: output times, strictly increasing, >= 0");
+  const auto times = read_times(root.numbers("times"), false, errors);
+  const SolverOptions solver = read_solver(root);
+  auto fit = read_fit(root, g);
+  root.finish();
   if (effectiveness && effectiveness->F && !effectiveness->F->is_identity() && solver.method == Method::Exact)
-    r.error("/solver/method", "\"exact\" needs a linear problem (no effectiveness, or kappa = 0)");
+    errors.add("/solver/method", "\"exact\" needs a linear problem (no effectiveness, or kappa = 0)");
   const bool austin = rates && rates->austin && distribution && distribution->austin && effectiveness &&
                       (effectiveness->form == "none" || effectiveness->form == "power_law");
   if (fit && fit->kind == FitSpec::Kind::BatchMilling && rates && distribution && effectiveness && !austin)
-    r.error("/fit/kind", "batch_milling needs Austin breakage_rate and breakage_distribution and a power_law (or no) "
+    errors.add("/fit/kind", "batch_milling needs Austin breakage_rate and breakage_distribution and a power_law (or no) "
                          "effectiveness: they are the initial guess");
   errors.throw_if_any();
 

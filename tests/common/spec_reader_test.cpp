@@ -28,6 +28,8 @@ TEST(FormatNumber, ShowsTenSignificantDigits) {
   EXPECT_EQ(format_number(0.0001), "0.0001");
   EXPECT_EQ(format_number(-0.99), "-0.99");
   EXPECT_EQ(format_number(1.0 / 3.0), "0.3333333333");
+  EXPECT_EQ(format_number(1.0 + 2e-12), "1");
+  EXPECT_EQ(format_number(1.0 + 2e-12, 17), "1.000000000002");
 }
 
 TEST(ChildPointer, EscapesTildeAndSlash) {
@@ -66,6 +68,17 @@ TEST(NumberField, RangeOpenEndsAndRequiredAreNamedInTheReason) {
   EXPECT_EQ(r.at("/materials/glass/rho"), "must be a number >= 1");
   EXPECT_EQ(r.at("/materials/glass/needed"), "is required (a number in (0, 1])");
   EXPECT_EQ(r.size(), 4u);
+}
+
+TEST(NumberField, GetOrGivesTheFallbackOnlyWhenAbsent) {
+  const json j = {{"ratio", 0.5}};
+  FieldErrors errors;
+  SpecObject g(j, "/grid", errors);
+  EXPECT_EQ(g.number("absent").range(1.0, 10.0).get_or(1.5), 1.5);
+  EXPECT_FALSE(g.number("ratio").range(1.0, 10.0).open_below().get_or(1.5));  // refused: no fallback
+  EXPECT_FALSE(g.number("needed").required().get_or(1.5));
+  EXPECT_EQ(g.text("form").one_of({"austin", "table"}).get_or("austin"), "austin");
+  EXPECT_EQ(reasons(errors).size(), 2u);
 }
 
 TEST(IntegerField, RefusesFractionsAndValuesOutsideTheRange) {
