@@ -59,7 +59,12 @@ std::optional<SizeGrid> read_grid(SpecObject& root) {
   const auto classes = g.integer("classes").range(2, static_cast<std::int64_t>(kMaxClasses)).required().get();
   g.finish();
   if (!top || !ratio || !classes) return std::nullopt;
-  return SizeGrid::geometric(*top, *ratio, static_cast<std::size_t>(*classes));
+  try {
+    return SizeGrid::geometric(*top, *ratio, static_cast<std::size_t>(*classes));
+  } catch (const std::invalid_argument& e) {  // sizes that underflow to equal (a top_size near 1e-308)
+    g.error("top_size", "gives no grid of distinct sizes with this ratio and number of classes (" + std::string(e.what()) + ")");
+    return std::nullopt;
+  }
 }
 
 struct RateRead {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
@@ -61,17 +62,24 @@ class SchemaWalk {
 
   // The engine's reasons for refusing the value at `pointer` (or inside it); engine-only rules left out when
   // `without_engine_only`.
-  std::vector<std::string> engine_refusals(const json& spec, const std::string& pointer, bool without_engine_only) const {
+  // A field removed is refused by any error inside the object that held it (a missing discriminator such as
+  // "form" makes the engine read the object as another form and refuse that).
+  std::vector<std::string> engine_refusals(const json& spec, const std::string& pointer, bool without_engine_only,
+                                           bool removed = false) const {
     std::vector<std::string> out;
     try {
       parse_(spec);
     } catch (const ValidationError& e) {
       for (const auto& f : e.errors()) {
         // An element of an array may be refused by the row it is in ("must be five numbers").
-        const bool inside = f.pointer == pointer || f.pointer.rfind(pointer + "/", 0) == 0 ||
+        const std::string& scope = removed ? parent_of(pointer) : pointer;
+        const bool inside = f.pointer == scope || f.pointer.rfind(scope + "/", 0) == 0 ||
                             (element_of_array(pointer) && f.pointer == parent_of(pointer));
         if (inside && !(without_engine_only && engine_only(f))) out.push_back(f.pointer + " " + f.reason);
       }
+    } catch (const std::exception& e) {  // anything but a ValidationError is a bug of the reader
+      ADD_FAILURE() << pointer << ": the engine threw " << e.what() << " for " << spec.dump();
+      out.push_back(std::string("threw ") + e.what());
     }
     return out;
   }
@@ -170,7 +178,7 @@ class SchemaWalk {
     ++checks_;
     const bool schema_ok = schema_accepts(spec);
     // A value the schema allows may still break an engine-only rule; one it refuses, the engine must refuse.
-    const auto refusals = engine_refusals(spec, pointer, schema_ok);
+    const auto refusals = engine_refusals(spec, pointer, schema_ok, value.is_null());
     if (schema_ok != refusals.empty())
       mismatches_.push_back({pointer, value.is_null() ? "(removed)" : value.dump(), schema_ok, refusals.empty(),
                              refusals.empty() ? "" : refusals.front()});
@@ -235,12 +243,34 @@ class SchemaWalk {
     return "text";
   }
 
+  static bool is_object_schema(const json& s) { return s.value("type", "") == "object" || s.contains("properties"); }
+
+  // A base whose value at `ptr` has the keys of this object branch: its required ones, and no others.
+  const json* base_with_branch(const std::string& ptr, const json& branch) const {
+    const json::json_pointer p(ptr);
+    for (const auto& b : bases_) {
+      if (!b.contains(p) || !b.at(p).is_object()) continue;
+      const json& v = b.at(p);
+      bool fits = true;
+      for (const auto& r : branch.value("required", json::array())) fits = fits && v.contains(r.get<std::string>());
+      const json props = branch.value("properties", json::object());
+      for (const auto& [key, value] : v.items()) fits = fits && props.contains(key);
+      if (fits) return &b;
+    }
+    return nullptr;
+  }
+
   // One property: every check its schema allows, at the instance `ptr` of `base`.
   void check_value(const json& base, const std::string& ptr, const std::string& pattern, const json& schema) {
     const json& s = resolve(schema);
     // A oneOf of value shapes (not an object's oneOf of required fields, which the engine checks by itself).
     if (s.contains("oneOf") && !s.contains("type") && !s.contains("properties")) {
       for (const auto& branch : s.at("oneOf")) {
+        if (is_object_schema(resolve(branch))) {  // walked on an instance of that shape, from any base
+          if (const auto* holder = base_with_branch(ptr, resolve(branch))) check_object(*holder, ptr, pattern, resolve(branch));
+          else uncovered_.push_back(pattern + " (a oneOf branch with " + resolve(branch).value("required", json::array()).dump() + ")");
+          continue;
+        }
         json start = base;
         start[json::json_pointer(ptr)] = sample(branch);
         if (!schema_accepts(start)) {
