@@ -12,5 +12,6 @@ add_library(millkin_study STATIC
   slurm_job_settings.cpp
   study_spec.cpp
   study_process.cpp
+  study_result.cpp
   study_runner.cpp)
 target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage Threads::Threads)

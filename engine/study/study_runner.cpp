@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "breakage/energy_accounting_spec.hpp"
 #include "study/dem_scene.hpp"
 
 namespace millkin::study {
@@ -13,30 +12,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-nlohmann::json estimate_json(const breakage::Estimate& e) {
-  if (!std::isfinite(e.mean)) return nullptr;
-  return {{"mean", e.mean}, {"se", std::isfinite(e.se) ? nlohmann::json(e.se) : nlohmann::json(nullptr)}};
-}
-
-// ln F ± se_F / F (delta method): F multiplies the rate, so its effects add on this scale (method.md §4.1).
-nlohmann::json log_estimate_json(const breakage::Estimate& e) {
-  if (!std::isfinite(e.mean) || !(e.mean > 0.0)) return nullptr;
-  const double se = e.se / e.mean;
-  return {{"mean", std::log(e.mean)}, {"se", std::isfinite(se) ? nlohmann::json(se) : nlohmann::json(nullptr)}};
-}
-
-nlohmann::json stats_json(const std::vector<breakage::RunningStats>& s) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const auto& v : s) a.push_back(v.count() ? estimate_json(v.estimate()) : nlohmann::json(nullptr));
-  return a;
-}
-
-nlohmann::json nan_as_null(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
-  return a;
 }
 
 std::vector<EffectivenessForm> forms_to_fit(FitFormChoice choice) {
@@ -50,23 +25,7 @@ std::vector<EffectivenessForm> forms_to_fit(FitFormChoice choice) {
   return {EffectivenessForm::PowerLaw};
 }
 
-nlohmann::json parameter_json(const pbm::FittedParameter& p) {
-  const double se = p.standard_error;
-  return {{"value", p.value}, {"se", std::isfinite(se) ? nlohmann::json(se) : nlohmann::json(nullptr)},
-          {"at_bound", p.at_bound}};
-}
-
-nlohmann::json form_fit_json(const FormFit& f) {
-  nlohmann::json parameters;
-  for (const auto& p : f.report.parameters) parameters[p.name] = parameter_json(p);
-  return {{"form", to_string(f.model.form)}, {"parameters", parameters}, {"rmse", f.report.rmse},
-          {"r_squared", f.report.r_squared}, {"chi2", 2.0 * f.report.final_cost}, {"aic", f.aic},
-          {"aicc", std::isfinite(f.aicc) ? nlohmann::json(f.aicc) : nlohmann::json(nullptr)},
-          {"leave_one_out", {{"rmse", f.loo.rmse}, {"max_abs_error", f.loo.max_abs_error}, {"points", f.loo.points}}},
-          {"points", f.report.residual_count}, {"converged", f.report.converged}, {"message", f.report.message},
-          {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
-                          {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}};
-}
+}  // namespace
 
 // Smallest and largest F_i the fitted form gives on the PBM grid along a solution m(i, t), over the classes that
 // hold mass (> 1e-12): the extrapolation of a form fitted on the DEM classes to the PBM's wider size range.
@@ -85,8 +44,6 @@ std::pair<double, double> F_range_along(const FittedForm& model, const std::vect
   }
   return {lo, hi};
 }
-
-}  // namespace
 
 StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -132,152 +89,6 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
   out.spec = std::move(spec);
   out.total_seconds = seconds_since(t0);
   return out;
-}
-
-ProcessResult study_result(const StudyOutcome& o) {
-  const StudySpec& s = o.spec;
-  const std::size_t nc = s.class_diameters.size(), nb = s.beds.size();
-  ProcessResult res;
-  nlohmann::json& j = res.summary;
-  j["classes"] = s.class_diameters;
-  j["settings"] = {
-      {"fidelity", s.dem.fidelity.name},
-      {"youngs_modulus_scale", s.dem.fidelity.youngs_modulus_scale},
-      {"dt_fraction", s.dem.fidelity.dt_fraction},
-      {"lateral_size", s.dem.lateral_size * s.dem.fidelity.lateral_scale},
-      {"reference", s.dem.target == BedTarget::SameMass ? "same_mass" : "same_height"},
-      {"energy", breakage::to_json(s.breakage.energy)},
-      {"impacts_per_packing", s.dem.fidelity.impacts_per_packing},
-      {"rate_form", breakage::to_string(s.breakage.form)},
-      {"contacts", s.breakage.contacts.names()},
-      {"replicates", {{"target_se_relative", s.replicates.target_se_relative},
-                      {"target_se_absolute", s.replicates.target_se_absolute},
-                      {"min", s.replicates.min_replicates},
-                      {"max", s.replicates.max_replicates}}},
-  };
-  nlohmann::json beds = nlohmann::json::array();
-  std::vector<double> F_mean(nb * nc), F_se(nb * nc), k_mean(nb * nc), k_se(nb * nc), hist;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto& bed = s.beds[b];
-    const auto& r = o.beds[b];
-    const auto k_stats = r.k.per_class();  // computed from the packing means: a value, held for the loop
-    nlohmann::json F = nlohmann::json::array(), ln_F = nlohmann::json::array();
-    for (std::size_t i = 0; i < nc; ++i) {
-      F.push_back(estimate_json(r.F[i]));
-      ln_F.push_back(log_estimate_json(r.F[i]));
-      F_mean[b * nc + i] = r.F[i].mean, F_se[b * nc + i] = r.F[i].se;
-      const auto& ks = k_stats[i];
-      const bool has = bed.mass_fractions[i] > 0.0;
-      k_mean[b * nc + i] = has ? ks.mean() : NAN, k_se[b * nc + i] = has ? ks.standard_error() : NAN;
-    }
-    nlohmann::json k = stats_json(k_stats);
-    for (std::size_t i = 0; i < nc; ++i)
-      if (!(bed.mass_fractions[i] > 0.0) || r.fewest_particles[i] == 0) k[i] = nullptr;  // no particle: no rate
-    const auto h = r.analysis.force_histogram_per_impact();
-    hist.insert(hist.end(), h.begin(), h.end());
-    nlohmann::json entry = {
-        {"name", bed.name},
-        {"family", to_string(bed.family)},
-        {"mass_fractions", bed.mass_fractions},
-        {"replicates", r.replicates()},
-        {"impacts", r.replicates()},
-        {"packings", r.packings()},
-        {"fewest_particles", r.fewest_particles},
-        {"stop", breakage::to_string(r.stop)},
-        {"k", k},
-        {"F", F},
-        {"ln_F", ln_F},
-        {"energy_balance", breakage::to_json(r.energy_balance.mean())},
-        {"analysis",
-         {{"collisions_per_impact", r.analysis.collisions_per_impact()},
-          {"energy_per_impact_J", stats_json(r.analysis.energy())},
-          {"specific_energy_J_per_kg", stats_json(r.analysis.specific_energy())},
-          {"energy_rate_W", stats_json(r.analysis.energy_rate())},
-          {"dissipated_per_impact_J", r.analysis.dissipated_per_impact()},
-          {"dissipated_fraction_of_ball_energy", r.analysis.dissipated_fraction_of_ball_energy()}}},
-    };
-    if (bed.family == BedFamily::Binary) entry["fines_fraction"] = bed.fines_fraction;
-    if (bed.from_pbm_time) entry["from_pbm_time"] = *bed.from_pbm_time;
-    beds.push_back(entry);
-  }
-  j["beds"] = beds;
-  if (o.fit) {
-    // The chosen form's kappa / omega at the top (what the PBM ran with), every fitted form under "forms".
-    const FormFit& f = o.chosen_fit();
-    nlohmann::json forms = nlohmann::json::array();
-    for (std::size_t k = 0; k < o.fit->fits.size(); ++k) {
-      forms.push_back(form_fit_json(o.fit->fits[k]));
-      if (k < o.pbm_by_form.size())
-        forms.back()["pbm_nonlinear"] = {{"x50", nan_as_null(o.pbm_by_form[k].x50)},
-                                         {"x90", nan_as_null(o.pbm_by_form[k].x90)}};
-      if (k < o.F_range_by_form.size()) {
-        forms.back()["pbm_nonlinear"]["F_min"] = o.F_range_by_form[k].first;
-        forms.back()["pbm_nonlinear"]["F_max"] = o.F_range_by_form[k].second;
-      }
-    }
-    j["fit"] = {{"form", to_string(f.model.form)},
-                {"selected_by", o.fit->fits.size() > 1 ? "lowest AICc" : "spec"},
-                {"rmse", f.report.rmse}, {"r_squared", f.report.r_squared}, {"points", f.report.residual_count},
-                {"converged", f.report.converged}, {"message", f.report.message}, {"forms", forms}};
-    // kappa and omega (split power law: omega_a, omega_d), not the products kappa_omega*.
-    for (const auto& p : f.report.parameters) {
-      if (p.name.rfind("kappa_omega", 0) == 0) continue;
-      j["fit"][p.name] = p.value;
-      j["fit"][p.name + "_se"] = parameter_json(p)["se"];
-      j["fit"][p.name + "_at_bound"] = p.at_bound;
-    }
-    const PredictionSummary& pred = f.prediction;
-    nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : pred.points)
-      pts.push_back({{"bed", p.bed}, {"class", p.class_index}, {"F_dem", p.F_dem}, {"se_dem", p.se_dem}, {"F_model", p.F_model}});
-    j["prediction"] = {{"form", to_string(f.model.form)}, {"rmse", pred.rmse}, {"max_abs_error", pred.max_abs_error},
-                       {"within_2se", pred.within_2se}, {"points", pts}};
-  } else {
-    j["fit"] = {{"note", o.fit_note}};
-  }
-  if (o.pbm) {
-    const auto& c = *o.pbm;
-    j["pbm"] = {{"form", to_string(c.model.form)}, {"kappa", c.model.kappa}, {"omega", c.model.omega}, {"times", c.ltinv.times},
-                {"ltinv", {{"x10", nan_as_null(c.ltinv_measures.x10)}, {"x50", nan_as_null(c.ltinv_measures.x50)},
-                           {"x90", nan_as_null(c.ltinv_measures.x90)}, {"method", c.ltinv.stats.method}}},
-                {"nonlinear", {{"x10", nan_as_null(c.nonlinear_measures.x10)}, {"x50", nan_as_null(c.nonlinear_measures.x50)},
-                               {"x90", nan_as_null(c.nonlinear_measures.x90)}, {"method", c.nonlinear.stats.method},
-                               {"floor_hit", c.nonlinear.floor_hit},
-                               {"mass_balance_error", c.nonlinear.mass_balance_error}}}};
-    if (c.model.form == EffectivenessForm::SplitPowerLaw) j["pbm"]["omega_d"] = c.model.omega_d;
-    const auto [F_min, F_max] = F_range_along(c.model, s.pbm->problem.grid.representative_sizes(), c.nonlinear.m);
-    j["pbm"]["nonlinear"]["F_min"] = F_min;
-    j["pbm"]["nonlinear"]["F_max"] = F_max;
-    j["pbm"]["bounded"] = bounded_json(c);
-    const auto to_vec = [](const Eigen::MatrixXd& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
-    // Eigen is column-major: m(i, t) stored with i fastest, i.e. row-major [time][class].
-    const std::size_t n = static_cast<std::size_t>(c.ltinv.m.rows()), nt = c.ltinv.times.size();
-    res.arrays.push_back({"pbm/times", {nt}, c.ltinv.times, "time unit of the pbm rates", "output times of the PBM solves"});
-    res.arrays.push_back({"pbm/sizes", {n}, s.pbm->problem.grid.representative_sizes(), "m", "representative sizes"});
-    res.arrays.push_back({"pbm/ltinv_mass_fraction", {nt, n}, to_vec(c.ltinv.m), "1", "m_i(t), LTINV, [time][class]"});
-    res.arrays.push_back({"pbm/nonlinear_mass_fraction", {nt, n}, to_vec(c.nonlinear.m), "1",
-                          "m_i(t), non-linear with the fitted F (chosen form), [time][class]"});
-    if (c.bounds)
-      res.arrays.push_back({"pbm/bounded_mass_fraction", {nt, n}, to_vec(c.bounded.m), "1",
-                            "m_i(t), non-linear with the fitted F clipped to pbm.bounded.bounds, [time][class]"});
-  } else if (!o.pbm_note.empty()) {
-    j["pbm"] = {{"note", o.pbm_note}};
-  }
-  j["performance"] = {{"impacts", o.impacts}, {"sweep_s", o.sweep_seconds}, {"total_s", o.total_seconds},
-                      {"per_impact_s", o.impacts ? o.sweep_seconds / o.impacts : 0.0}};
-
-  res.arrays.push_back({"study/F_mean", {nb, nc}, F_mean, "1", "mechanistic F per bed and class, [bed][class]"});
-  res.arrays.push_back({"study/F_se", {nb, nc}, F_se, "1", "standard error of F, [bed][class]"});
-  res.arrays.push_back({"study/k_mean", {nb, nc}, k_mean, "1", "specific breakage rate per ball impact, [bed][class]"});
-  res.arrays.push_back({"study/k_se", {nb, nc}, k_se, "1", "standard error of k, [bed][class]"});
-  res.arrays.push_back({"study/class_diameters", {nc}, s.class_diameters, "m", "class diameters"});
-  const std::size_t nbins = ForceHistogram::kBins;
-  res.arrays.push_back({"study/force_histogram", {nb, nc, nbins}, hist, "1",
-                        "events per impact by class and max normal force bin, [bed][class][bin]"});
-  std::vector<double> edges;
-  for (std::size_t k = 0; k <= nbins; ++k) edges.push_back(ForceHistogram::lower_edge(static_cast<int>(k)));
-  res.arrays.push_back({"study/force_bin_edges", {nbins + 1}, edges, "N", "log-spaced bin edges of the force histogram"});
-  return res;
 }
 
 }  // namespace millkin::study

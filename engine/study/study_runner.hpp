@@ -34,7 +34,12 @@ struct StudyOutcome {
 
 StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx);
 
-// JSON summary and result arrays of an outcome (the server writes the arrays to HDF5).
+// JSON summary and result arrays of an outcome (the server writes the arrays to HDF5); in study_result.cpp.
 ProcessResult study_result(const StudyOutcome& outcome);
+
+// Smallest and largest F_i the fitted form gives on the PBM grid along a solution m(i, t), over the classes that
+// hold mass (> 1e-12).
+std::pair<double, double> F_range_along(const FittedForm& model, const std::vector<double>& sizes,
+                                        const Eigen::MatrixXd& m);
 
 }  // namespace millkin::study
