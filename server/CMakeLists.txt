@@ -1,6 +1,9 @@
 # The job service (issue 5). Depends on engine/, never the other way.
+# The checksum of result files alone: the client checks downloads with it and needs nothing else of the server.
+add_library(millkin_checksum STATIC checksum.cpp)
+target_include_directories(millkin_checksum PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(millkin_server STATIC
-  checksum.cpp
   clock.cpp
   sqlite_db.cpp
   job_store.cpp
@@ -18,7 +21,7 @@ target_include_directories(millkin_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(millkin_server PRIVATE MILLKIN_DEFAULT_API_DIR="${PROJECT_SOURCE_DIR}/api")
 # The server takes the process registry as a parameter, so the library needs only the engine's shared
 # types (millkin_common, processes.hpp); the executable brings the real engine.
-target_link_libraries(millkin_server PUBLIC millkin_common PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
+target_link_libraries(millkin_server PUBLIC millkin_checksum millkin_common PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
 
 add_executable(millkin-server main.cpp)
 target_link_libraries(millkin-server PRIVATE millkin_server millkin_engine)
