@@ -10,8 +10,8 @@ add_library(millkin_study STATIC
   pbm_comparison.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp
-  spec_reader.cpp
   study_spec.cpp
   study_process.cpp
+  study_result.cpp
   study_runner.cpp)
 target_link_libraries(millkin_study PUBLIC millkin_common millkin_pbm millkin_dem millkin_breakage Threads::Threads)
