@@ -30,8 +30,15 @@ class Server:
     def start(self):
         args = [self.binary, "--port", str(self.port or 0), "--data-dir", self.data_dir, "--token", TOKEN,
                 "--workers", "2", "--max-attempts", "100"]
-        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        line = self.proc.stdout.readline()
+        # Output to a file, not a pipe nobody drains (a full pipe would stall the server).
+        log = os.path.join(self.data_dir, "server-%d.log" % self.starts)
+        self.proc = subprocess.Popen(args, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+        deadline, line = time.time() + 60, ""
+        while time.time() < deadline and "http://127.0.0.1:" not in line:
+            time.sleep(0.05)
+            line = open(log).read()
+            if self.proc.poll() is not None:
+                break
         if "http://127.0.0.1:" not in line:
             raise RuntimeError("server did not start: %r" % line)
         self.port = int(line.split("http://127.0.0.1:")[1].split()[0])
