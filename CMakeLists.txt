@@ -10,7 +10,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(MILLKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ON: AddressSanitizer + UndefinedBehaviorSanitizer; "thread": ThreadSanitizer (build-tsan/, docs/server.md).
+option(MILLKIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (or \"thread\")" OFF)
+# The libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh builds them in build-fuzz/).
+option(MILLKIN_FUZZ "Build the libFuzzer targets, everything instrumented with ASan/UBSan (clang)" OFF)
 option(MILLKIN_BUILD_TESTS "Build the unit and integration tests" ON)
 option(MILLKIN_BUILD_BENCH "Build the benchmarks" ON)
 # Empty: the portable x86-64 baseline (what CI, the Docker image and Debian's peers are built for).
@@ -23,7 +26,16 @@ if(MILLKIN_ARCH)
   add_compile_options(-march=${MILLKIN_ARCH})
   add_compile_definitions(MILLKIN_ARCH_SET)  # no run-time dispatch of hot loops (dem/hot_loop.hpp)
 endif()
-if(MILLKIN_SANITIZE)
+if(MILLKIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MILLKIN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(MILLKIN_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(MILLKIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++ <regex> (used by valijson) only
   # when instrumented; the Release build keeps the warning.
