@@ -164,6 +164,12 @@ long long integer_param(const httplib::Request& req, const char* name, long long
                                                        std::to_string(hi) + "]"}});
 }
 
+// httplib cuts whatever body it sends to the request's Range and keeps the status it was given: a 404
+// problem or a 200 job came back as an 8-byte fragment with Content-Range (found by the HTTP fuzzer).
+// Only the result file is served in parts (206); every other answer ignores Range, as RFC 9110 14.2
+// allows. The Request is httplib's own mutable object, handed to handlers as const.
+void ignore_range(const httplib::Request& req) { const_cast<httplib::Request&>(req).ranges.clear(); }
+
 }  // namespace
 
 HttpApi::HttpApi(const ServerConfig& config, const std::vector<ProcessInfo>& registry,
@@ -192,6 +198,7 @@ httplib::Server::Handler HttpApi::route(Access access, Handler handler) {
       res.status = r.status;
       for (const auto& [k, v] : r.headers) res.set_header(k, v);
       if (!r.file.empty()) {
+        if (r.status == 200 && !req.ranges.empty()) res.status = 206;
         auto in = std::make_shared<std::ifstream>(r.file, std::ios::binary);
         if (!*in) throw HttpError(500, problem::kResultMissing, "Result file unreadable", "the result file cannot be read");
         const auto size = std::filesystem::file_size(r.file);
@@ -205,9 +212,11 @@ httplib::Server::Handler HttpApi::route(Access access, Handler handler) {
           return true;
         });
       } else {
+        ignore_range(req);
         res.set_content(r.body, r.content_type.c_str());
       }
     } catch (...) {
+      ignore_range(req);
       write_problem(res, to_http_error(std::current_exception()), req.path);
     }
     metrics_.request(res.status, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -239,6 +248,7 @@ void HttpApi::install(httplib::Server& http) {
                             " bytes); chunked request bodies are not accepted");
       return httplib::Server::HandlerResponse::Unhandled;
     } catch (...) {
+      ignore_range(req);
       write_problem(res, to_http_error(std::current_exception()), req.path);
       res.set_header("Connection", "close");  // the unread body must not be taken for the next request
       metrics_.request(res.status, 0.0);
@@ -248,6 +258,7 @@ void HttpApi::install(httplib::Server& http) {
 
   // What the router or the HTTP layer refused before any handler (unknown path, oversize body, bad request).
   http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+    ignore_range(req);
     if (!res.body.empty()) return;
     HttpError e = res.status == 413
                       ? HttpError(413, problem::kPayloadTooLarge, "Payload too large",
@@ -260,6 +271,7 @@ void HttpApi::install(httplib::Server& http) {
     metrics_.request(res.status, 0.0);
   });
   http.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    ignore_range(req);
     write_problem(res, to_http_error(ep), req.path);
   });
 }

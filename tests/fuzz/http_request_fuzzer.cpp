@@ -5,7 +5,8 @@
 // each state; jobs it accepts are stored but never run.
 //
 // Checked for every input, beyond what ASan/UBSan see: no exception leaves the server; every answer is a
-// complete HTTP response; a JSON answer (problem+json included) parses as JSON, so as valid UTF-8; and no
+// complete HTTP response; a JSON answer (problem+json included) parses as JSON, so as valid UTF-8; only a
+// 206 carries part of a body; and no
 // answer is a 5xx other than "result file missing" (the one the fixtures can reach honestly) -- a 500
 // means an exception nobody mapped, and no request may cause one.
 #include <cstdint>
@@ -173,7 +174,10 @@ void check_response(const std::string& out) {
   const bool json = head.find("Content-Type: application/json") != std::string::npos ||
                     head.find("Content-Type: application/problem+json") != std::string::npos;
   const bool has_body = head.find("Content-Length: 0\r") == std::string::npos && !body.empty();
-  if (json && has_body && nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false).is_discarded())
+  // Part of a body goes with 206 only (RFC 9110 15.3.7): a 200 or a problem cut to a Range is a broken answer.
+  const bool partial = head.find("\r\nContent-Range: ") != std::string::npos;
+  if (partial && status != 206) fail("a Content-Range on an answer that is not 206", out);
+  if (json && has_body && !partial && nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false).is_discarded())
     fail("a JSON response that does not parse (invalid UTF-8 or truncated)", out);
   if (status >= 500 && body.find(millkin::server::problem::kResultMissing) == std::string::npos)
     fail("a 5xx answer", out);
