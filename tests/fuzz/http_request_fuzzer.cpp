@@ -67,7 +67,7 @@ class ParkingExecutor : public Executor {
  public:
   bool try_reserve() override { return true; }
   void release_reservation() override {}
-  void submit(const std::string&) override {}
+  void submit(const std::string&) override { ++submitted; }
   void resume(const std::string&) override {}
   void cancel(const std::string&) override {}
   std::size_t queued() const override { return 0; }
@@ -75,6 +75,7 @@ class ParkingExecutor : public Executor {
   std::size_t capacity() const override { return 1000; }
   std::size_t workers() const override { return 1; }
   void stop() override {}
+  std::size_t submitted = 0;
 };
 
 class FuzzedServer : public httplib::Server {
@@ -101,59 +102,91 @@ JobRecord fixture_job(const std::string& id, const char* state) {
 }
 
 // Everything the API needs, built once per process. The job ids are fixed so the seed corpus can name them.
-struct Fixture {
-  std::filesystem::path dir;
-  ServerConfig config;
-  std::map<std::string, SchemaValidator> schemas;
-  Metrics metrics;
-  std::unique_ptr<JobStore> store;
-  ParkingExecutor executor;
-  std::unique_ptr<HttpApi> api;
-  FuzzedServer http;
+// The store starts afresh after kJobsPerStore accepted jobs: every list and count would otherwise slow
+// down as it grows (the first 1e6-run campaign fell from 760 to 110 exec/s).
+class Fixture {
+ public:
+  static constexpr std::size_t kJobsPerStore = 200;
   const bool verbose = std::getenv("MILLKIN_FUZZ_VERBOSE") != nullptr;  // prints each response's status line
 
   Fixture() {
     const std::filesystem::path shm = "/dev/shm";
-    dir = (std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path()) /
-          ("millkin-fuzz-http-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir / "results");
-    config.data_dir = dir;
-    config.api_dir = MILLKIN_API_DIR;
-    config.schema_dir = config.api_dir / "schemas";
-    config.token = "fuzz-token";
+    const auto base = std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
+    remove_stale_dirs(base);
+    dir_ = base / ("millkin-fuzz-http-" + std::to_string(::getpid()));
+    config_.data_dir = dir_;
+    config_.api_dir = MILLKIN_API_DIR;
+    config_.schema_dir = config_.api_dir / "schemas";
+    config_.token = "fuzz-token";
     for (const auto& p : millkin::processes())
-      schemas.emplace(p.id, SchemaValidator::from_file(config.schema_dir / p.schema_file));
-    store = std::make_unique<JobStore>(dir / "jobs.sqlite");
-
-    store->insert(fixture_job("00000000000000000000000000000001", status::kAccepted));
-    store->insert(fixture_job("00000000000000000000000000000002", status::kRunning));
-    store->insert(fixture_job("00000000000000000000000000000004", status::kFailed));
-    store->insert(fixture_job("00000000000000000000000000000005", status::kDismissed));
-    // A successful job with a real summary (the engine's own, from the linear PBM example) and its file.
-    JobRecord done = fixture_job("00000000000000000000000000000003", status::kSuccessful);
+      schemas_.emplace(p.id, SchemaValidator::from_file(config_.schema_dir / p.schema_file));
+    // A real summary for the successful job: the engine's own, from the linear PBM example.
     std::ifstream example(std::string(MILLKIN_EXAMPLES_DIR) + "/pbm-linear.json");
-    done.summary = millkin::find_process("pbm")->run(nlohmann::json::parse(example), {}).summary.dump();
+    summary_ = millkin::find_process("pbm")->run(nlohmann::json::parse(example), {}).summary.dump();
+    fresh_store();
+  }
+  ~Fixture() { remove_dir(); }
+
+  FuzzedServer& http() {
+    if (executor_.submitted >= kJobsPerStore) fresh_store();
+    return *http_;
+  }
+
+ private:
+  void fresh_store() {
+    http_.reset();
+    api_.reset();
+    store_.reset();
+    remove_dir();
+    executor_.submitted = 0;
+    std::filesystem::create_directories(dir_ / "results");
+    store_ = std::make_unique<JobStore>(dir_ / "jobs.sqlite");
+    store_->insert(fixture_job("00000000000000000000000000000001", status::kAccepted));
+    store_->insert(fixture_job("00000000000000000000000000000002", status::kRunning));
+    store_->insert(fixture_job("00000000000000000000000000000004", status::kFailed));
+    store_->insert(fixture_job("00000000000000000000000000000005", status::kDismissed));
+    JobRecord done = fixture_job("00000000000000000000000000000003", status::kSuccessful);
+    done.summary = summary_;
     done.arrays = "[]";
     done.result_path = "results/" + done.id + ".h5";
     done.result_checksum = "fnv1a64:0";
-    std::ofstream(dir / *done.result_path) << "not really HDF5, but bytes to stream";
-    store->insert(done);
+    std::ofstream(dir_ / *done.result_path) << "not really HDF5, but bytes to stream";
+    store_->insert(done);
     // One the store says succeeded but whose file is gone: the honest 500 the checks allow.
-    JobRecord lost = fixture_job("00000000000000000000000000000006", status::kSuccessful);
-    lost.summary = done.summary;
-    lost.arrays = "[]";
+    JobRecord lost = done;
+    lost.id = "00000000000000000000000000000006";
     lost.result_path = "results/" + lost.id + ".h5";
-    store->insert(lost);
+    store_->insert(lost);
 
-    api = std::make_unique<HttpApi>(config, millkin::processes(), schemas, *store, executor, metrics);
-    http.set_payload_max_length(config.max_body_bytes);
-    api->install(http);
+    api_ = std::make_unique<HttpApi>(config_, millkin::processes(), schemas_, *store_, executor_, metrics_);
+    http_ = std::make_unique<FuzzedServer>();
+    http_->set_payload_max_length(config_.max_body_bytes);
+    api_->install(*http_);
   }
-  ~Fixture() {
+  void remove_dir() {
     std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
+    std::filesystem::remove_all(dir_, ec);
   }
+  // libFuzzer ends a process without running static destructors: folders of processes gone are removed here.
+  static void remove_stale_dirs(const std::filesystem::path& base) {
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(base, ec)) {
+      const std::string name = e.path().filename().string();
+      const std::string prefix = "millkin-fuzz-http-";
+      if (name.rfind(prefix, 0) == 0 && !std::filesystem::exists("/proc/" + name.substr(prefix.size())))
+        std::filesystem::remove_all(e.path(), ec);
+    }
+  }
+
+  std::filesystem::path dir_;
+  ServerConfig config_;
+  std::map<std::string, SchemaValidator> schemas_;
+  std::string summary_;
+  Metrics metrics_;
+  ParkingExecutor executor_;
+  std::unique_ptr<JobStore> store_;
+  std::unique_ptr<HttpApi> api_;
+  std::unique_ptr<FuzzedServer> http_;
 };
 
 [[noreturn]] void fail(const char* what, const std::string& response) {
@@ -193,7 +226,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     stream.out.clear();
     bool more = false;
     try {
-      more = fixture.http.serve_one(stream);
+      more = fixture.http().serve_one(stream);
     } catch (const std::exception& e) {
       fail(e.what(), stream.out);
     }

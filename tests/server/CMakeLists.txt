@@ -51,3 +51,13 @@ else()
   message(FATAL_ERROR "node and npm are needed for the contract test (bash scripts/install-deps.sh installs them); "
                       "-DMILLKIN_ALLOW_NO_CONTRACT_TEST=ON builds without it")
 endif()
+
+# ThreadSanitizer (-DMILLKIN_SANITIZE=thread, build-tsan/): the HTTP, worker-pool, crash-recovery and client
+# tests over the test processes, without the engine (whose OpenMP runtime TSan cannot see into).
+if(MILLKIN_SANITIZE STREQUAL "thread")
+  add_executable(test_server_tsan api_test.cpp crash_recovery_test.cpp client_test.cpp hostile_request_test.cpp)
+  target_link_libraries(test_server_tsan PRIVATE millkin_server_testing GTest::gtest_main)
+  target_compile_definitions(test_server_tsan PRIVATE ${server_test_definitions} MILLKIN_CLIENT_BIN="$<TARGET_FILE:millkin>")
+  add_dependencies(test_server_tsan millkin-test-server millkin)
+  gtest_discover_tests(test_server_tsan TEST_SUFFIX .tsan PROPERTIES LABELS tsan)
+endif()
