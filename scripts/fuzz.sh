@@ -23,6 +23,7 @@ shift $((OPTIND - 1))
 targets=("$@")
 ((${#targets[@]})) || targets=(pbm_spec dem_impact_spec study_spec http_request)
 
+MILLKIN_FUZZ_DEPS=1 bash scripts/install-deps.sh
 if command -v ccache >/dev/null 2>&1; then
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
 fi

@@ -23,11 +23,14 @@ packages=(
 )
 # Peers for the benchmarks only; not needed for the tests.
 bench_packages=(lammps liggghts wrk hyperfine)
+# The libFuzzer build (scripts/fuzz.sh) only: clang and its runtime libraries (libclang_rt.fuzzer).
+fuzz_packages=(clang libclang-rt-14-dev)
 
 want=("${packages[@]}")
 # Node.js (contract tests with ajv): the machine may ship its own; take Debian's only when none is there.
 command -v node >/dev/null 2>&1 || want+=(nodejs npm)
 if [[ "${MILLKIN_BENCH_DEPS:-0}" == 1 ]]; then want+=("${bench_packages[@]}"); fi
+if [[ "${MILLKIN_FUZZ_DEPS:-0}" == 1 ]]; then want+=("${fuzz_packages[@]}"); fi
 
 missing=()
 for p in "${want[@]}"; do
