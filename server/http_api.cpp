@@ -433,7 +433,12 @@ HttpApi::Reply HttpApi::execute(const httplib::Request& req) {
   if (json_depth(req.body) > kMaxJsonDepth)
     throw HttpError(400, problem::kMalformedJson, "Malformed JSON",
                     "the body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-  const nlohmann::json spec = nlohmann::json::parse(req.body);
+  nlohmann::json spec;
+  try {
+    spec = nlohmann::json::parse(req.body);
+  } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double (1e999): not a parse_error
+    throw HttpError(400, problem::kMalformedJson, "Malformed JSON", std::string("the body is not JSON this server can read: ") + e.what());
+  }
   const bool allow_reuse = query(req, "reuse").value_or("true") != "false";
 
   const std::string key = req.get_header_value("Idempotency-Key");

@@ -210,7 +210,8 @@ void check_response(const std::string& out) {
   // Part of a body goes with 206 only (RFC 9110 15.3.7): a 200 or a problem cut to a Range is a broken answer.
   const bool partial = head.find("\r\nContent-Range: ") != std::string::npos;
   if (partial && status != 206) fail("a Content-Range on an answer that is not 206", out);
-  if (json && has_body && !partial && nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false).is_discarded())
+  const bool compressed = head.find("\r\nContent-Encoding: ") != std::string::npos;  // gzip/brotli if asked
+  if (json && has_body && !partial && !compressed && nlohmann::json::parse(body, nullptr, /*allow_exceptions=*/false).is_discarded())
     fail("a JSON response that does not parse (invalid UTF-8 or truncated)", out);
   if (status >= 500 && body.find(millkin::server::problem::kResultMissing) == std::string::npos)
     fail("a 5xx answer", out);
