@@ -1,6 +1,12 @@
 // PBM benchmarks (not part of CI); bench/pbm/run.sh runs them all and prints markdown tables.
 //   pbm-bench scaling OUT_DIR N1,N2,...   writes OUT_DIR/problem_N.json (the exact problem, for the scipy
 //                                         peer) and OUT_DIR/millkin_N.json (answer, median times)
+//   pbm-bench tight OUT_DIR N1,N2,...     issue 12's case: rtol 1e-8, atol 1e-12, 61 output times (t = 0..60);
+//                                         writes OUT_DIR/tight_problem_N.json and OUT_DIR/tight_millkin_N.json
+//                                         (median CPU and wall times of the general-b path and of the O(N)
+//                                         geometric-b path, m at every output, a rtol 1e-12 reference)
+//   pbm-bench profile N general|geometric REPEATS
+//                                         only the tight case's solves, for perf / callgrind
 //   pbm-bench accuracy                    prints the accuracy-versus-cost table
 //   pbm-bench split N1,N2,...             cost of the split power law's dense Newton solve: the same F
 //                                         (omega_a = omega_d = 1, so the same steps) as the power law with its
@@ -10,9 +16,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +68,95 @@ std::pair<double, Solution> timed_solve(const Problem& p, const SolverOptions& o
 }
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The problem as JSON for the scipy peer (b dense, row-major).
+json problem_json(const Problem& p, const SolverOptions& o, const std::vector<double>& times) {
+  json problem = {{"N", p.size()}, {"kappa", 1.0}, {"omega", 1.0}, {"rtol", o.rtol}, {"atol", o.atol}, {"times", times},
+                  {"x", p.grid.representative_sizes()}, {"S", to_vector(p.S)}, {"m0", to_vector(p.m0)}};
+  json b = json::array();
+  for (Eigen::Index i = 0; i < p.b.rows(); ++i) b.push_back(to_vector(p.b.row(i).transpose()));
+  problem["b"] = b;
+  return problem;
+}
+
+json m_json(const Solution& s) {
+  json m = json::array();
+  for (Eigen::Index t = 0; t < s.m.cols(); ++t) m.push_back(to_vector(s.m.col(t)));
+  return m;
+}
+
+// Median CPU and wall seconds of `repeats` solves, with the last solution's statistics and m.
+json timed_json(const Problem& p, const std::vector<double>& times, const SolverOptions& o, int repeats) {
+  std::vector<double> cpu, wall;
+  Solution sol;
+  for (int r = 0; r < repeats; ++r) {
+    const double c0 = cpu_seconds();
+    const auto w0 = std::chrono::steady_clock::now();
+    sol = solve(p, times, o);
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
+    cpu.push_back(cpu_seconds() - c0);
+  }
+  return {{"cpu_s", median(cpu)},         {"wall_s", median(wall)},
+          {"steps", sol.stats.steps},     {"rhs_evals", sol.stats.rhs_evals},
+          {"jacobian_evals", sol.stats.jacobian_evals}, {"linear_setups", sol.stats.linear_setups},
+          {"linear_solver", sol.stats.linear_solver},   {"m", m_json(sol)}};
+}
+
+// Issue 12's case: the bench problem at rtol 1e-8 with 61 outputs, by the general-b path (the recurrence
+// structure removed from the problem) and by the O(N) geometric-b path, and a tight reference.
+std::vector<double> tight_times() {
+  std::vector<double> times;
+  for (int t = 0; t <= 60; ++t) times.push_back(t);
+  return times;
+}
+
+SolverOptions tight_options() {
+  SolverOptions o;
+  o.rtol = 1e-8;
+  o.atol = 1e-12;
+  return o;
+}
+
+int profile(std::size_t n, const std::string& path, int repeats) {
+  Problem p = bench_problem(n);
+  if (path == "general") p.b_recurrence.reset();
+  long steps = 0;
+  for (int r = 0; r < repeats; ++r) steps = solve(p, tight_times(), tight_options()).stats.steps;
+  std::printf("N = %zu, %s b, %d solves of %ld steps\n", n, path.c_str(), repeats, steps);
+  return 0;
+}
+
+int tight(const std::string& out_dir, const std::string& list) {
+  const std::vector<double> times = tight_times();
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto n = static_cast<std::size_t>(std::stoul(item));
+    const Problem geometric = bench_problem(n);
+    if (!geometric.b_recurrence) throw std::runtime_error("the bench problem's b was not detected as geometric");
+    Problem general = geometric;
+    general.b_recurrence.reset();
+    const SolverOptions o = tight_options();
+    std::ofstream(out_dir + "/tight_problem_" + item + ".json") << problem_json(geometric, o, times).dump();
+    const int repeats = n <= 60 ? 21 : n <= 240 ? 9 : 5;
+    json result = {{"N", n}};
+    result["general"] = timed_json(general, times, o, repeats);
+    result["geometric"] = timed_json(geometric, times, o, repeats);
+    SolverOptions tight_o;
+    tight_o.rtol = 1e-12;
+    tight_o.atol = 1e-16;
+    result["reference"] = m_json(solve(general, times, tight_o));
+    std::ofstream(out_dir + "/tight_millkin_" + item + ".json") << result.dump();
+    std::fprintf(stderr, "millkin tight N=%zu done\n", n);
+  }
+  return 0;
+}
 
 int scaling(const std::string& out_dir, const std::string& list) {
   std::stringstream ss(list);
@@ -169,8 +266,10 @@ int split(const std::string& list) {
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "scaling" && argc == 4) return scaling(argv[2], argv[3]);
+  if (mode == "tight" && argc == 4) return tight(argv[2], argv[3]);
+  if (mode == "profile" && argc == 5) return profile(std::stoul(argv[2]), argv[3], std::stoi(argv[4]));
   if (mode == "accuracy") return accuracy();
   if (mode == "split" && argc == 3) return split(argv[2]);
-  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench accuracy | pbm-bench split N1,N2,...\n");
+  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench tight OUT_DIR N1,N2,... | pbm-bench accuracy | pbm-bench split N1,N2,...\n");
   return 2;
 }

@@ -45,10 +45,10 @@ std::vector<std::string> breakage_matrix_problems(const Eigen::MatrixXd& b) {
     double sum = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double v = b(i, j);
-      std::ostringstream where;
-      where << "b[" << i << "][" << j << "]";
-      if (!std::isfinite(v) || v < 0.0) problems.push_back(where.str() + " must be finite and >= 0");
-      else if (i <= j && v != 0.0) problems.push_back(where.str() + " must be 0 (nothing breaks into a coarser or the same class)");
+      // The entry's name is built only for a problem (a stream per entry was most of make_problem's cost).
+      auto where = [&] { return "b[" + std::to_string(i) + "][" + std::to_string(j) + "]"; };
+      if (!std::isfinite(v) || v < 0.0) problems.push_back(where() + " must be finite and >= 0");
+      else if (i <= j && v != 0.0) problems.push_back(where() + " must be 0 (nothing breaks into a coarser or the same class)");
       if (i > j) sum += v;
     }
     if (j + 1 < n && std::isfinite(sum) && std::abs(sum - 1.0) > kColumnSumTolerance) {

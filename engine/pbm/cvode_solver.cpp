@@ -17,6 +17,7 @@
 #include "pbm/eigen_linear_solver.hpp"
 #include "pbm/kinetics.hpp"
 #include "pbm/structured_linear_solver.hpp"
+#include "pbm/vectorised_serial_ops.hpp"
 
 namespace millkin::pbm {
 
@@ -25,6 +26,7 @@ namespace {
 struct CallbackData {
   const Problem* problem;
   StructuredJacobian structured;  // filled instead of the dense matrix when the structured solver is used
+  long structured_evaluations = 0;
   bool floor_hit = false;
   std::string callback_error;  // an exception caught inside a callback (C code cannot carry it)
   std::string cvode_message;   // the last message of CVODE's error handler
@@ -82,16 +84,22 @@ int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N
   return 0;
 }
 
-// The Jacobian for the structured linear solver: its pieces only; the dense matrix stays zero.
-int structured_jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix, void* user_data, N_Vector, N_Vector,
-                                 N_Vector) {
+// The linear system for the structured linear solver (CVodeSetLinSysFn): the Jacobian's pieces, evaluated
+// when CVODE says the saved ones are stale (jok false); the SUNMatrix stays untouched (see
+// structured_linear_solver.hpp) and gamma is read by the solver's setup.
+int structured_linear_system(sunrealtype, N_Vector y, N_Vector, SUNMatrix, sunbooleantype jok, sunbooleantype* jcur,
+                             sunrealtype, void* user_data, N_Vector, N_Vector, N_Vector) {
   auto* data = static_cast<CallbackData*>(user_data);
+  *jcur = SUNFALSE;
+  if (jok && data->structured.k.size() > 0) return 0;
   try {
     const Eigen::VectorXd m = as_eigen(y);
     if (!evaluate_structured_jacobian(*data->problem, m, data->structured)) {
       data->callback_error = "the effectiveness factor's Jacobian is not rank one here";
       return -1;
     }
+    ++data->structured_evaluations;
+    *jcur = SUNTRUE;
     const bool finite = data->structured.k.allFinite() &&
                         (!data->structured.rank_one || (data->structured.w.allFinite() && data->structured.c.allFinite()));
     return finite ? 0 : 1;
@@ -150,6 +158,7 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   CvodeSession s;
   check(SUNContext_Create(nullptr, &s.context), "SUNContext_Create", data);
   s.y = check_created(N_VNew_Serial(n, s.context), "N_VNew_Serial");
+  use_vectorised_serial_ops(s.y);  // before CVodeInit, which clones its work vectors from y
   as_eigen(s.y) = p.m0;
   const double t0 = 0.0;
   s.cvode = check_created(CVodeCreate(CV_BDF, s.context), "CVodeCreate");
@@ -176,7 +185,7 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
     s.linear_solver = check_created(make_structured_linear_solver(s.context, p, s.cvode, &data.structured),
                                     "make_structured_linear_solver");
     check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
-    check(CVodeSetJacFn(s.cvode, structured_jacobian_callback), "CVodeSetJacFn", data);
+    check(CVodeSetLinSysFn(s.cvode, structured_linear_system), "CVodeSetLinSysFn", data);
   } else {
     s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
     if (options.linear_solver == LinearSolver::EigenLU)
@@ -212,7 +221,7 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   check(CVodeGetNumLinRhsEvals(s.cvode, &dq_rhs), "CVodeGetNumLinRhsEvals", data);
   sol.stats.rhs_evals = value + dq_rhs;
   check(CVodeGetNumJacEvals(s.cvode, &value), "CVodeGetNumJacEvals", data);
-  sol.stats.jacobian_evals = value;
+  sol.stats.jacobian_evals = structured ? data.structured_evaluations : value;
   check(CVodeGetNumLinSolvSetups(s.cvode, &value), "CVodeGetNumLinSolvSetups", data);
   sol.stats.linear_setups = value;
   check(CVodeGetNumErrTestFails(s.cvode, &value), "CVodeGetNumErrTestFails", data);

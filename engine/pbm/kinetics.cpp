@@ -2,14 +2,13 @@
 
 namespace millkin::pbm {
 
-namespace {
-// (b - I) v with b strictly lower triangular.
-Eigen::VectorXd apply_b_minus_identity(const Eigen::MatrixXd& b, const Eigen::VectorXd& v) {
-  Eigen::VectorXd out = b.triangularView<Eigen::StrictlyLower>() * v;
+Eigen::VectorXd apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v) {
+  Eigen::VectorXd out(v.size());
+  if (p.b_recurrence) p.b_recurrence->multiply(v.data(), out.data());
+  else out.noalias() = p.b.triangularView<Eigen::StrictlyLower>() * v;
   out -= v;
   return out;
 }
-}  // namespace
 
 bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& k, Eigen::VectorXd& F) {
   bool floor_hit = false;
@@ -22,7 +21,7 @@ bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd&
 bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt) {
   Eigen::VectorXd k, F;
   const bool floor_hit = breakage_rates(p, m, k, F);
-  dmdt = apply_b_minus_identity(p.b, k.cwiseProduct(m));
+  dmdt = apply_b_minus_identity(p, k.cwiseProduct(m));
   return floor_hit;
 }
 
@@ -40,7 +39,7 @@ void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J
   const Eigen::VectorXd mS = m.cwiseProduct(p.S);
   Eigen::VectorXd a, c;
   if (p.F->rank_one_jacobian(m, a, c)) {
-    J += apply_b_minus_identity(p.b, mS.cwiseProduct(a)) * c.transpose();
+    J += apply_b_minus_identity(p, mS.cwiseProduct(a)) * c.transpose();
     return;
   }
   Eigen::MatrixXd G;

@@ -10,6 +10,9 @@ namespace millkin::pbm {
 // k_i = S_i F_i(m); F receives the effectiveness factors. Returns true when F's floor guard was active.
 bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& k, Eigen::VectorXd& F);
 
+// (b - I) v: O(N) when b is a geometric recurrence (problem.b_recurrence), O(N^2) otherwise.
+Eigen::VectorXd apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v);
+
 // dm/dt at m. Returns true when F's floor guard was active.
 bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt);
 

@@ -29,11 +29,13 @@ Problem make_problem(SizeGrid grid, Eigen::VectorXd S, Eigen::MatrixXd b, std::s
     msg << "problem: m0 sums to " << sum << ", must be 1 within " << kMassRenormaliseTolerance;
     throw std::invalid_argument(msg.str());
   }
-  Problem p{std::move(grid), std::move(S), std::move(b), std::move(F), std::move(m0)};
+  Problem p{std::move(grid), std::move(S), std::move(b), std::move(F), std::nullopt, std::move(m0)};
   p.m0_sum_as_given = sum;
   p.m0_renormalised = sum != 1.0;
   p.m0 /= sum;
   for (Eigen::Index j = 0; j + 1 < n; ++j) p.b.col(j) /= p.b.col(j).sum();
+  p.b_recurrence = GeometricBreakage::detect(p.b);
+  if (p.b_recurrence) p.b = p.b_recurrence->matrix();  // the dense and the O(N) paths then share one b
   return p;
 }
 

@@ -17,7 +17,7 @@ struct Content {
   const Problem* problem;
   void* cvode;
   const StructuredJacobian* jacobian;
-  Eigen::MatrixXd L;  // I - gamma (b - I) diag(k), lower triangular
+  double gamma = 0.0;  // of the last setup: L = I - gamma (b - I) diag(k)
   Eigen::VectorXd v;  // L^-1 u
   double denominator = 1.0;  // 1 + c.v
   sunindextype last_flag = 0;
@@ -33,14 +33,10 @@ int setup(SUNLinearSolver S, SUNMatrix) {
   if (CVodeGetCurrentGamma(c.cvode, &gamma) < 0) return -1;
   const auto n = static_cast<Eigen::Index>(p.size());
   if (J.k.size() != n) return -1;  // the Jacobian callback has not run
-  // L = I - gamma (b - I) diag(k): column q is -gamma k_q b(:, q) below the diagonal, 1 + gamma k_q on it.
-  c.L = p.b.triangularView<Eigen::StrictlyLower>();
-  for (Eigen::Index q = 0; q < n; ++q) {
-    c.L.col(q) *= -gamma * J.k[q];
-    c.L(q, q) = 1.0 + gamma * J.k[q];
-  }
+  c.gamma = gamma;
   if (J.rank_one) {
-    c.v = c.L.triangularView<Eigen::Lower>().solve(-gamma * J.w);
+    c.v = -gamma * J.w;
+    solve_newton_lower(p, gamma, J.k, c.v);
     c.denominator = 1.0 + J.c.dot(c.v);
     if (!std::isfinite(c.denominator) || std::abs(c.denominator) < 1e-12) {
       c.last_flag = 1;
@@ -54,13 +50,28 @@ int setup(SUNLinearSolver S, SUNMatrix) {
 int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   Content& c = content(S);
   const auto n = static_cast<Eigen::Index>(N_VGetLength(b));
-  Eigen::VectorXd z = c.L.triangularView<Eigen::Lower>().solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+  Eigen::Map<Eigen::VectorXd> z(N_VGetArrayPointer(x), n);
+  z = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n);
+  solve_newton_lower(*c.problem, c.gamma, c.jacobian->k, z);
   if (c.jacobian->rank_one) z -= c.v * (c.jacobian->c.dot(z) / c.denominator);
-  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) = z;
   return SUNLS_SUCCESS;
 }
 
 }  // namespace
+
+void solve_newton_lower(const Problem& p, double gamma, const Eigen::VectorXd& k, Eigen::Ref<Eigen::VectorXd> z) {
+  if (p.b_recurrence) {
+    p.b_recurrence->solve_lower(gamma, k.data(), z.data(), z.data());
+    return;
+  }
+  // Column-oriented forward substitution on b itself (no L formed): z_j is final once the columns left of it
+  // are subtracted; then column j's contribution gamma k_j z_j b(:, j) goes to the rows below.
+  const Eigen::Index n = z.size();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    z[j] /= 1.0 + gamma * k[j];
+    if (j + 1 < n) z.tail(n - 1 - j) += (gamma * k[j] * z[j]) * p.b.col(j).tail(n - 1 - j);
+  }
+}
 
 bool has_rank_one_structure(const Problem& p) {
   if (p.is_linear()) return true;
@@ -75,9 +86,7 @@ bool evaluate_structured_jacobian(const Problem& p, const Eigen::VectorXd& m, St
   if (p.is_linear()) return true;
   if (!p.F->rank_one_jacobian(m, a, J.c)) return false;
   // w = (b - I)(m o S o a)   (kinetics.hpp)
-  const Eigen::VectorXd mSa = m.cwiseProduct(p.S).cwiseProduct(a);
-  J.w = p.b.triangularView<Eigen::StrictlyLower>() * mSa;
-  J.w -= mSa;
+  J.w = apply_b_minus_identity(p, m.cwiseProduct(p.S).cwiseProduct(a));
   J.rank_one = true;
   return true;
 }
@@ -85,7 +94,7 @@ bool evaluate_structured_jacobian(const Problem& p, const Eigen::VectorXd& m, St
 SUNLinearSolver make_structured_linear_solver(SUNContext context, const Problem& problem, void* cvode_mem,
                                               const StructuredJacobian* jacobian) {
   return make_direct_linear_solver(context, {setup, solve},
-                                   Content{&problem, cvode_mem, jacobian, {}, {}, 1.0, 0});
+                                   Content{&problem, cvode_mem, jacobian, 0.0, {}, 1.0, 0});
 }
 
 }  // namespace millkin::pbm
