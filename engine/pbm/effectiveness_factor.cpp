@@ -40,7 +40,9 @@ Eigen::VectorXd coarser_weighted_sums(const Eigen::VectorXd& step, const Eigen::
   return C;
 }
 
-// F_i = max(s_i, floor)^kappa; true when the floor was active for some class.
+// F_i = max(s_i, floor)^kappa; true when the floor was active for some class. The power is taken as
+// exp(kappa ln s) by Eigen's vectorised exp and log (agrees with std::pow to a few ulp): one pow per class per
+// right-hand side was the largest single cost of a step on the O(N) path (callgrind, docs/pbm.md).
 bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::VectorXd& F) {
   F.resize(s.size());
   bool floor_hit = false;
@@ -50,8 +52,9 @@ bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::
       si = floor;
       floor_hit = true;
     }
-    F[i] = std::pow(si, kappa);
+    F[i] = si;
   }
+  F.array() = (kappa * F.array().log()).exp();
   return floor_hit;
 }
 

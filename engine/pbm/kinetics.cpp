@@ -5,7 +5,16 @@ namespace millkin::pbm {
 Eigen::VectorXd apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v) {
   Eigen::VectorXd out(v.size());
   if (p.b_recurrence) p.b_recurrence->multiply(v.data(), out.data());
-  else out.noalias() = p.b.triangularView<Eigen::StrictlyLower>() * v;
+  else {
+    // Column by column (b is column-major): out += v_j b(:, j) below the diagonal.
+    const Eigen::Index n = v.size();
+    out.setZero();
+    for (Eigen::Index j = 0; j + 1 < n; ++j) {
+      const double vj = v[j];
+      const double* column = p.b.col(j).data();
+      for (Eigen::Index i = j + 1; i < n; ++i) out[i] += vj * column[i];
+    }
+  }
   out -= v;
   return out;
 }

@@ -66,10 +66,14 @@ void solve_newton_lower(const Problem& p, double gamma, const Eigen::VectorXd& k
   }
   // Column-oriented forward substitution on b itself (no L formed): z_j is final once the columns left of it
   // are subtracted; then column j's contribution gamma k_j z_j b(:, j) goes to the rows below.
+  // Plain loops: at N = 30 Eigen's per-column expression set-up cost more than the arithmetic (callgrind).
   const Eigen::Index n = z.size();
+  double* zd = z.data();
   for (Eigen::Index j = 0; j < n; ++j) {
-    z[j] /= 1.0 + gamma * k[j];
-    if (j + 1 < n) z.tail(n - 1 - j) += (gamma * k[j] * z[j]) * p.b.col(j).tail(n - 1 - j);
+    zd[j] /= 1.0 + gamma * k[j];
+    const double carried = gamma * k[j] * zd[j];
+    const double* column = p.b.col(j).data();
+    for (Eigen::Index i = j + 1; i < n; ++i) zd[i] += carried * column[i];
   }
 }
 

@@ -257,7 +257,7 @@ TEST(SplitPowerLaw, FloorGuardWithNegativeKappa) {
   Eigen::VectorXd m = Eigen::VectorXd::Zero(6), F;
   m[5] = 1.0;  // class 0 sees only the finest: s_0 = (x_5/x_0)^3 = 2^-7.5 < 1e-2
   EXPECT_TRUE(split.evaluate(m, F));
-  EXPECT_DOUBLE_EQ(F[0], std::pow(1e-2, -2.0));
+  EXPECT_NEAR(F[0], std::pow(1e-2, -2.0), 1e-14 * std::pow(1e-2, -2.0));  // F = exp(kappa ln s): a few ulp
   EXPECT_FALSE(split.evaluate(testing::feed_in_class(6, 2), F));
   Eigen::MatrixXd dF;
   split.jacobian(m, dF);
