@@ -27,6 +27,7 @@ struct CallbackData {
   const Problem* problem;
   StructuredJacobian structured;  // filled instead of the dense matrix when the structured solver is used
   long structured_evaluations = 0;
+  RhsWorkspace rhs;  // reused by every right-hand side
   bool floor_hit = false;
   std::string callback_error;  // an exception caught inside a callback (C code cannot carry it)
   std::string cvode_message;   // the last message of CVODE's error handler
@@ -39,11 +40,9 @@ Eigen::Map<Eigen::VectorXd> as_eigen(N_Vector v) {
 int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* user_data) {
   auto* data = static_cast<CallbackData*>(user_data);
   try {
-    const Eigen::VectorXd m = as_eigen(y);
-    Eigen::VectorXd dmdt;
-    data->floor_hit |= pbm_rhs(*data->problem, m, dmdt);
-    if (!dmdt.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
-    as_eigen(ydot) = dmdt;
+    data->rhs.m = as_eigen(y);
+    data->floor_hit |= pbm_rhs(*data->problem, data->rhs.m, N_VGetArrayPointer(ydot), data->rhs);
+    if (!as_eigen(ydot).allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
     return 0;
   } catch (const std::exception& e) {
     data->callback_error = e.what();

@@ -32,27 +32,33 @@ Eigen::VectorXd finer_weighted_sums(const Eigen::VectorXd& step, const Eigen::Ve
   return D;
 }
 
-// C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i: O(N), never overflows.
-Eigen::VectorXd coarser_weighted_sums(const Eigen::VectorXd& step, const Eigen::VectorXd& m) {
+// s_i = C_i + D_i written straight into s (no temporaries: this runs at every right-hand side), D as above with
+// the finer weights and C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i with the
+// coarser ones: O(N), never overflows.
+void weighted_sums_into(const Eigen::VectorXd& step_coarser, const Eigen::VectorXd& step_finer, const Eigen::VectorXd& m,
+                        Eigen::VectorXd& s) {
   const Eigen::Index n = m.size();
-  Eigen::VectorXd C(n);
-  for (Eigen::Index i = 0; i < n; ++i) C[i] = (i == 0 ? 0.0 : C[i - 1] / step[i - 1]) + m[i];
-  return C;
+  s.resize(n);
+  s[n - 1] = 0.0;
+  for (Eigen::Index i = n - 2; i >= 0; --i) s[i] = (s[i + 1] + m[i + 1]) * step_finer[i];
+  double C = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    C = (i == 0 ? 0.0 : C / step_coarser[i - 1]) + m[i];
+    s[i] += C;
+  }
 }
 
 // F_i = max(s_i, floor)^kappa; true when the floor was active for some class. The power is taken as
 // exp(kappa ln s) by Eigen's vectorised exp and log (agrees with std::pow to a few ulp): one pow per class per
 // right-hand side was the largest single cost of a step on the O(N) path (callgrind, docs/pbm.md).
-bool floored_power(const Eigen::VectorXd& s, double kappa, double floor, Eigen::VectorXd& F) {
-  F.resize(s.size());
+// F holds s on entry (in place: no temporary).
+bool floored_power_in_place(double kappa, double floor, Eigen::VectorXd& F) {
   bool floor_hit = false;
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    double si = s[i];
-    if (!(si >= floor)) {
-      si = floor;
+  for (Eigen::Index i = 0; i < F.size(); ++i) {
+    if (!(F[i] >= floor)) {
+      F[i] = floor;
       floor_hit = true;
     }
-    F[i] = si;
   }
   F.array() = (kappa * F.array().log()).exp();
   return floor_hit;
@@ -90,11 +96,14 @@ PowerLawEffectiveness::PowerLawEffectiveness(std::vector<double> representative_
 }
 
 Eigen::VectorXd PowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
-  return coarser_weighted_sums(step_, m) + finer_weighted_sums(step_, m);
+  Eigen::VectorXd s;
+  weighted_sums_into(step_, step_, m, s);
+  return s;
 }
 
 bool PowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
-  return floored_power(weighted_sums(m), kappa_, floor_, F);
+  weighted_sums_into(step_, step_, m, F);
+  return floored_power_in_place(kappa_, floor_, F);
 }
 
 bool PowerLawEffectiveness::rank_one_jacobian(const Eigen::VectorXd& m, Eigen::VectorXd& a, Eigen::VectorXd& c) const {
@@ -125,11 +134,14 @@ SplitPowerLawEffectiveness::SplitPowerLawEffectiveness(std::vector<double> repre
 }
 
 Eigen::VectorXd SplitPowerLawEffectiveness::weighted_sums(const Eigen::VectorXd& m) const {
-  return coarser_weighted_sums(step_a_, m) + finer_weighted_sums(step_d_, m);
+  Eigen::VectorXd s;
+  weighted_sums_into(step_a_, step_d_, m, s);
+  return s;
 }
 
 bool SplitPowerLawEffectiveness::evaluate(const Eigen::VectorXd& m, Eigen::VectorXd& F) const {
-  return floored_power(weighted_sums(m), kappa_, floor_, F);
+  weighted_sums_into(step_a_, step_d_, m, F);
+  return floored_power_in_place(kappa_, floor_, F);
 }
 
 void SplitPowerLawEffectiveness::jacobian(const Eigen::VectorXd& m, Eigen::MatrixXd& dF) const {

@@ -1,21 +1,27 @@
 #include "pbm/kinetics.hpp"
 
+#include <algorithm>
+
+#include "pbm/axpy.hpp"
+
 namespace millkin::pbm {
+
+void apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v, double* out) {
+  const Eigen::Index n = v.size();
+  if (p.b_recurrence) {
+    p.b_recurrence->multiply(v.data(), out);
+  } else {
+    // Column by column (b is column-major): out += v_j b(:, j) below the diagonal. Plain loops: at N = 30
+    // Eigen's triangular product cost more in set-up than in arithmetic (callgrind).
+    std::fill(out, out + n, 0.0);
+    for (Eigen::Index j = 0; j + 1 < n; ++j) axpy(n - 1 - j, v[j], p.b.col(j).data() + j + 1, out + j + 1);
+  }
+  for (Eigen::Index i = 0; i < n; ++i) out[i] -= v[i];
+}
 
 Eigen::VectorXd apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v) {
   Eigen::VectorXd out(v.size());
-  if (p.b_recurrence) p.b_recurrence->multiply(v.data(), out.data());
-  else {
-    // Column by column (b is column-major): out += v_j b(:, j) below the diagonal.
-    const Eigen::Index n = v.size();
-    out.setZero();
-    for (Eigen::Index j = 0; j + 1 < n; ++j) {
-      const double vj = v[j];
-      const double* column = p.b.col(j).data();
-      for (Eigen::Index i = j + 1; i < n; ++i) out[i] += vj * column[i];
-    }
-  }
-  out -= v;
+  apply_b_minus_identity(p, v, out.data());
   return out;
 }
 
@@ -27,11 +33,17 @@ bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd&
   return floor_hit;
 }
 
-bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt) {
-  Eigen::VectorXd k, F;
-  const bool floor_hit = breakage_rates(p, m, k, F);
-  dmdt = apply_b_minus_identity(p, k.cwiseProduct(m));
+bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, double* dmdt, RhsWorkspace& w) {
+  const bool floor_hit = breakage_rates(p, m, w.k, w.F);
+  w.km = w.k.cwiseProduct(m);
+  apply_b_minus_identity(p, w.km, dmdt);
   return floor_hit;
+}
+
+bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt) {
+  RhsWorkspace w;
+  dmdt.resize(m.size());
+  return pbm_rhs(p, m, dmdt.data(), w);
 }
 
 void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J) {

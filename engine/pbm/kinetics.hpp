@@ -10,11 +10,20 @@ namespace millkin::pbm {
 // k_i = S_i F_i(m); F receives the effectiveness factors. Returns true when F's floor guard was active.
 bool breakage_rates(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& k, Eigen::VectorXd& F);
 
-// (b - I) v: O(N) when b is a geometric recurrence (problem.b_recurrence), O(N^2) otherwise.
+// out = (b - I) v: O(N) when b is a geometric recurrence (problem.b_recurrence), O(N^2) otherwise.
+// out may not alias v.
+void apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v, double* out);
 Eigen::VectorXd apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v);
+
+// Buffers one solve reuses across right-hand sides (none allocated per call once sized).
+struct RhsWorkspace {
+  Eigen::VectorXd m, k, F, km;
+};
 
 // dm/dt at m. Returns true when F's floor guard was active.
 bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, Eigen::VectorXd& dmdt);
+// The same into dmdt (length N), reusing w's buffers.
+bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, double* dmdt, RhsWorkspace& w);
 
 // J(i, q) = d(dm_i/dt)/dm_q = [(b - I)(diag(k) + diag(m o S) dF)](i, q)   (method.md §2.2, regrouped).
 // O(N^2) when F's Jacobian is rank one, O(N^3) otherwise.

@@ -6,6 +6,7 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 
+#include "pbm/axpy.hpp"
 #include "pbm/kinetics.hpp"
 #include "pbm/sundials_linear_solver_adapter.hpp"
 
@@ -71,9 +72,7 @@ void solve_newton_lower(const Problem& p, double gamma, const Eigen::VectorXd& k
   double* zd = z.data();
   for (Eigen::Index j = 0; j < n; ++j) {
     zd[j] /= 1.0 + gamma * k[j];
-    const double carried = gamma * k[j] * zd[j];
-    const double* column = p.b.col(j).data();
-    for (Eigen::Index i = j + 1; i < n; ++i) zd[i] += carried * column[i];
+    axpy(n - 1 - j, gamma * k[j] * zd[j], p.b.col(j).data() + j + 1, zd + j + 1);
   }
 }
 
