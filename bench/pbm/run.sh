@@ -14,7 +14,13 @@ sizes="${PBM_BENCH_SIZES:-30,60,120,240,480}"
 echo "## millkin vs scipy solve_ivp(BDF), non-linear PBM (kappa 1, omega 1), rtol 1e-6, atol 1e-10"
 echo
 "$build/bench/pbm/pbm-bench" scaling "$out" "$sizes"
-/usr/bin/python3 "$here/scipy_peer.py" "$out" "$sizes"
+OPENBLAS_NUM_THREADS=1 /usr/bin/python3 "$here/scipy_peer.py" "$out" "$sizes"
+echo
+echo "## Issue 12's case: rtol 1e-8, atol 1e-12, 61 outputs (t = 0..60), general b and O(N) geometric b"
+echo "(CPU-time medians, one thread each side; max |Δm| over every output against millkin at rtol 1e-12)"
+echo
+"$build/bench/pbm/pbm-bench" tight "$out" "$sizes"
+OPENBLAS_NUM_THREADS=1 /usr/bin/python3 "$here/scipy_peer.py" tight "$out" "$sizes"
 echo
 echo "## Accuracy versus cost (millkin CVODE, analytic Jacobian, default linear solver)"
 echo

@@ -10,7 +10,7 @@ namespace {
 
 using Vector = Eigen::Map<Eigen::ArrayXd>;
 
-Vector array(N_Vector v) { return {N_VGetArrayPointer_Serial(v), static_cast<Eigen::Index>(NV_LENGTH_S(v))}; }
+Vector array(N_Vector v) { return {NV_DATA_S(v), static_cast<Eigen::Index>(NV_LENGTH_S(v))}; }  // macros: no library call
 
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
   array(z) = a * array(x) + b * array(y);
