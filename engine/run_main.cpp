@@ -1,6 +1,7 @@
 // millkin-run: runs one spec offline through the process registry, without the server.
-//   millkin-run PROCESS SPEC.json [--json OUT.json | --json -] [--quiet] [--slurm-* ...]
-// Prints the process's readable table; writes the full JSON summary where asked. The --slurm-* flags are
+//   millkin-run PROCESS SPEC.json [--json OUT.json | --json -] [--result OUT.json] [--quiet] [--slurm-* ...]
+// Prints the process's readable table; writes the full JSON summary where asked, and with --result the
+// summary and every bulk array (common/process_result_json.hpp: what the server's Slurm executor collects). The --slurm-* flags are
 // this host's Slurm (common/host_config.hpp): a spec may choose "kind": "slurm" but never say what runs.
 #include <cstdio>
 #include <filesystem>
@@ -11,13 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "common/host_config.hpp"
+#include "common/process_result_json.hpp"
 #include "common/validation.hpp"
 #include "processes.hpp"
 
 namespace {
 
 int usage() {
-  std::cerr << "usage: millkin-run PROCESS SPEC.json [--json OUT.json|-] [--quiet]\n"
+  std::cerr << "usage: millkin-run PROCESS SPEC.json [--json OUT.json|-] [--result OUT.json] [--quiet]\n"
                "         [--slurm-sbatch PATH] [--slurm-squeue PATH] [--slurm-scancel PATH]\n"
                "         [--slurm-millkin-run PATH] [--slurm-work-root DIR] [--slurm-partition NAME]\n"
                "  the Slurm executor of a study (\"executor\": {\"kind\": \"slurm\"}) runs `PATH --parsable`, squeue and\n"
@@ -45,13 +47,14 @@ int main(int argc, char** argv) {
   if (argc < 3) return usage();
   const std::string process_id = argv[1];
   const std::string spec_path = argv[2];
-  std::string json_out;
+  std::string json_out, result_out;
   bool quiet = false;
   millkin::SlurmHost slurm = default_slurm_host();
   for (int a = 3; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
     if (arg == "--json" && has_value) json_out = argv[++a];
+    else if (arg == "--result" && has_value) result_out = argv[++a];
     else if (arg == "--quiet") quiet = true;
     else if (arg == "--slurm-sbatch" && has_value) slurm.submit = {argv[++a], "--parsable"};
     else if (arg == "--slurm-squeue" && has_value) slurm.queue = {argv[++a]};
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
       std::cout << process->text_report(result);
       if (!json_out.empty()) std::ofstream(json_out) << result.summary.dump(2) << "\n";
     }
+    if (!result_out.empty()) millkin::write_process_result_file(result_out, result);
   } catch (const millkin::ValidationError& e) {
     std::cerr << "millkin-run: invalid spec\n";
     for (const auto& f : e.errors()) std::cerr << "  " << f.pointer << ": " << f.reason << "\n";
