@@ -8,8 +8,10 @@ add_library(millkin_server STATIC
   result_storage.cpp
   schema_validator.cpp
   resource_limits.cpp
+  job_result.cpp
   job_runner.cpp
   local_executor.cpp
+  slurm_job_executor.cpp
   metrics.cpp
   problem.cpp
   elastic_thread_pool.cpp

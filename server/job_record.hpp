@@ -35,6 +35,7 @@ struct JobRecord {
   std::optional<std::string> result_path;      // relative to the data directory
   std::optional<std::string> result_checksum;  // "fnv1a64:<hex>" of the HDF5 file
   std::optional<std::string> reused_from;      // job whose stored results this one reuses
+  std::optional<std::string> slurm_job_id;     // set once the Slurm executor has submitted it (sbatch's id)
 };
 
 }  // namespace millkin::server

@@ -4,9 +4,7 @@
 #include <mutex>
 
 #include "common/validation.hpp"
-#include "server/checksum.hpp"
-#include "server/json_text.hpp"
-#include "server/result_file.hpp"
+#include "server/job_result.hpp"
 
 namespace millkin::server {
 
@@ -67,25 +65,9 @@ void JobRunner::run(const std::string& job_id, RunControl& control) {
   std::string end = "failed";
   try {
     const nlohmann::json spec = nlohmann::json::parse(job->spec);
-    ProcessResult result = process->run(spec, ctx);
-    const std::string relative = ResultStorage::relative_path(job_id);
-    try {
-      write_result_file(storage_.absolute(relative), result,
-                        {job_id, job->process, job->engine_version, job->input_hash, job->spec});
-    } catch (const std::exception& e) {  // a full disk, most likely: no half-written file stays behind
-      std::error_code ec;
-      std::filesystem::remove(storage_.absolute(relative), ec);
-      throw StorageRefused(std::string("the result could not be stored: ") + e.what());
-    }
-    storage_.admit(relative);  // over the per-file limit or the quota: removed, StorageRefused
-    const std::string checksum = file_checksum(storage_.absolute(relative));
-    if (store_.finish_successful(job_id, to_json_text(result.summary), to_json_text(describe_arrays(result)), relative, checksum))
-      end = "successful";
-    else {  // cancelled after the engine's last safe point: the user asked for no result
-      store_.finish_cancelled(job_id);
-      storage_.remove(relative);
-      end = "dismissed";
-    }
+    const ProcessResult result = process->run(spec, ctx);
+    // false: cancelled after the engine's last safe point (the user asked for no result)
+    end = store_job_result(store_, storage_, *job, result) ? "successful" : "dismissed";
   } catch (const Cancelled&) {
     switch (control.reason.load()) {
       case StopReason::kShutdown:

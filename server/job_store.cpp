@@ -32,7 +32,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   arrays TEXT,
   result_path TEXT,
   result_checksum TEXT,
-  reused_from TEXT
+  reused_from TEXT,
+  slurm_job_id TEXT
 );
 CREATE INDEX IF NOT EXISTS jobs_by_status ON jobs (status, seq);
 CREATE INDEX IF NOT EXISTS jobs_by_input ON jobs (input_hash);
@@ -46,7 +47,7 @@ CREATE TABLE IF NOT EXISTS idempotency_keys (
 
 constexpr const char* kColumns =
     "seq, id, process, status, progress, message, spec, input_hash, engine_version, created, started, "
-    "finished, updated, attempts, summary, arrays, result_path, result_checksum, reused_from";
+    "finished, updated, attempts, summary, arrays, result_path, result_checksum, reused_from, slurm_job_id";
 
 JobRecord read_job(const Statement& s) {
   JobRecord j;
@@ -69,7 +70,16 @@ JobRecord read_job(const Statement& s) {
   j.result_path = s.optional_text(16);
   j.result_checksum = s.optional_text(17);
   j.reused_from = s.optional_text(18);
+  j.slurm_job_id = s.optional_text(19);
   return j;
+}
+
+// Databases made before a column existed get it (NULL in every old row); CREATE TABLE IF NOT EXISTS
+// leaves an existing table as it was.
+void add_column_if_missing(Database& db, const std::string& column, const std::string& type) {
+  auto s = db.prepare("SELECT 1 FROM pragma_table_info('jobs') WHERE name = ?");
+  s.bind(1, column);
+  if (!s.step()) db.exec("ALTER TABLE jobs ADD COLUMN " + column + " " + type);
 }
 
 }  // namespace
@@ -78,6 +88,7 @@ JobStore::JobStore(const std::filesystem::path& db_file) : db_(db_file) {
   std::lock_guard lock(db_.mutex());
   WriteTransaction tx(db_);
   db_.exec(kSchema);
+  add_column_if_missing(db_, "slurm_job_id", "TEXT");
   tx.commit();
 }
 
@@ -243,13 +254,23 @@ std::optional<JobRecord> JobStore::find_reusable(const std::string& input_hash, 
   return read_job(s);
 }
 
-RecoveryReport JobStore::recover(int max_attempts) {
+RecoveryReport JobStore::recover(int max_attempts, bool keep_slurm_jobs) {
   std::lock_guard lock(db_.mutex());
   WriteTransaction tx(db_);
   RecoveryReport report;
   const std::string now = now_rfc3339();
+  if (keep_slurm_jobs) {
+    auto s = db_.prepare(
+        "SELECT id FROM jobs WHERE slurm_job_id IS NOT NULL AND (status IN ('accepted', 'running') OR "
+        "(status = 'dismissed' AND finished IS NULL)) ORDER BY seq");
+    while (s.step()) report.in_slurm.push_back(s.text(0));
+  } else {
+    db_.exec("UPDATE jobs SET slurm_job_id = NULL WHERE status IN ('accepted', 'running')");
+  }
+  // Below, "not in Slurm": in_slurm's jobs are left to the Slurm executor.
+  const std::string here = keep_slurm_jobs ? " AND slurm_job_id IS NULL" : "";
   {
-    auto s = db_.prepare("SELECT id, attempts FROM jobs WHERE status = 'running' ORDER BY seq");
+    auto s = db_.prepare("SELECT id, attempts FROM jobs WHERE status = 'running'" + here + " ORDER BY seq");
     std::vector<std::pair<std::string, int>> running;
     while (s.step()) running.emplace_back(s.text(0), static_cast<int>(s.integer(1)));
     for (const auto& [id, attempts] : running) {
@@ -269,12 +290,16 @@ RecoveryReport JobStore::recover(int max_attempts) {
   // Keys claimed by a request the crash interrupted never got a job: free them.
   db_.exec("DELETE FROM idempotency_keys WHERE job_id IS NULL");
   // A job whose running task was cancelled but never acknowledged gets its finish time now.
-  auto c = db_.prepare("UPDATE jobs SET finished = ?1, updated = ?1 WHERE status = 'dismissed' AND finished IS NULL");
+  auto c = db_.prepare("UPDATE jobs SET finished = ?1, updated = ?1 WHERE status = 'dismissed' AND finished IS NULL" + here);
   c.bind(1, now).run();
-  auto q = db_.prepare("SELECT id FROM jobs WHERE status = 'accepted' ORDER BY seq");
+  auto q = db_.prepare("SELECT id FROM jobs WHERE status = 'accepted'" + here + " ORDER BY seq");
   while (q.step()) report.queued.push_back(q.text(0));
   tx.commit();
   return report;
+}
+
+bool JobStore::set_slurm_job_id(const std::string& id, const std::string& slurm_job_id) {
+  return transition(id, "slurm_job_id = ?3", "slurm_job_id IS NULL", {slurm_job_id});
 }
 
 KeyClaim JobStore::claim_key(const std::string& key, const std::string& body_hash) {

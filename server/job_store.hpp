@@ -25,7 +25,10 @@ struct JobFilter {
 struct RecoveryReport {
   std::vector<std::string> requeued;  // were running when the server died; will run again
   std::vector<std::string> failed;    // were running and out of attempts
-  std::vector<std::string> queued;    // every job now accepted, oldest first
+  std::vector<std::string> queued;    // every job now accepted, oldest first (not yet given to Slurm)
+  // With keep_slurm_jobs: jobs already submitted to Slurm and not finished (accepted, running, or cancelled
+  // and not yet acknowledged), oldest first; the Slurm executor re-attaches to them.
+  std::vector<std::string> in_slurm;
 };
 
 enum class KeyOutcome { kClaimed, kReplay, kDifferentBody, kInProgress };
@@ -71,8 +74,14 @@ class JobStore {
                                          const std::string& engine_version);
 
   // At start-up, before any worker runs: jobs left running by a dead server run again (up to
-  // max_attempts starts in all) or fail with the reason.
-  RecoveryReport recover(int max_attempts);
+  // max_attempts starts in all) or fail with the reason. With keep_slurm_jobs (the server runs its jobs on
+  // Slurm), jobs that have a Slurm job id are left as they are: they went on running in Slurm and are
+  // listed in in_slurm. Without it, their Slurm job ids are forgotten and they run here like any other.
+  RecoveryReport recover(int max_attempts, bool keep_slurm_jobs = false);
+
+  // The Slurm job that runs `id` (sbatch's id); recorded once, whatever the job's state (a cancel that
+  // came while sbatch ran still needs the id to scancel it).
+  bool set_slurm_job_id(const std::string& id, const std::string& slurm_job_id);
 
   KeyClaim claim_key(const std::string& key, const std::string& body_hash);
   void release_key(const std::string& key);

@@ -17,6 +17,7 @@
 #include "server/job_runner.hpp"
 #include "server/job_store.hpp"
 #include "server/local_executor.hpp"
+#include "server/slurm_job_executor.hpp"
 #include "server/clock.hpp"
 #include "server/elastic_thread_pool.hpp"
 #include "server/metrics.hpp"
@@ -59,11 +60,13 @@ Server::Server(ServerConfig config, const std::vector<ProcessInfo>& registry)
   try {
     metrics_ = std::make_unique<Metrics>();
     store_ = std::make_unique<JobStore>(config_.data_dir / "jobs.sqlite");
-    const RecoveryReport report = store_->recover(config_.max_attempts);
-    recovered_queue_ = report.queued;
+    const RecoveryReport report = store_->recover(config_.max_attempts, config_.slurm_jobs.has_value());
+    recovered_queue_ = report.in_slurm;  // re-attached first: they were submitted first
+    recovered_queue_.insert(recovered_queue_.end(), report.queued.begin(), report.queued.end());
     recovery_summary_ = std::to_string(report.requeued.size()) + " interrupted job(s) queued again, " +
                         std::to_string(report.failed.size()) + " failed (out of attempts), " +
                         std::to_string(report.queued.size()) + " waiting";
+    if (config_.slurm_jobs) recovery_summary_ += ", " + std::to_string(report.in_slurm.size()) + " re-attached in Slurm";
 
     schemas_ = std::make_unique<std::map<std::string, SchemaValidator>>();
     for (const auto& p : registry_) {
@@ -89,7 +92,14 @@ Server::~Server() {
 }
 
 int Server::start() {
-  executor_ = std::make_unique<LocalExecutor>(*runner_, config_.workers, config_.queue_limit);
+  if (config_.slurm_jobs) {
+    SlurmJobConfig slurm = *config_.slurm_jobs;
+    if (slurm.work_root.empty()) slurm.work_root = config_.data_dir / "slurm";
+    executor_ = std::make_unique<SlurmJobExecutor>(*store_, *storage_, *metrics_, std::move(slurm), config_.data_dir,
+                                                   config_.queue_limit, config_.job_timeout);
+  } else {
+    executor_ = std::make_unique<LocalExecutor>(*runner_, config_.workers, config_.queue_limit);
+  }
   for (const auto& id : recovered_queue_) executor_->resume(id);
   api_ = std::make_unique<HttpApi>(config_, registry_, *schemas_, *store_, *storage_, *executor_, *metrics_);
   http_ = std::make_unique<httplib::Server>();

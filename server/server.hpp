@@ -20,7 +20,7 @@ namespace millkin::server {
 
 class JobStore;
 class JobRunner;
-class LocalExecutor;
+class Executor;
 class HttpApi;
 class Metrics;
 class ResultStorage;
@@ -54,7 +54,7 @@ class Server {
   std::unique_ptr<ResultStorage> storage_;
   std::unique_ptr<std::map<std::string, SchemaValidator>> schemas_;
   std::unique_ptr<JobRunner> runner_;
-  std::unique_ptr<LocalExecutor> executor_;
+  std::unique_ptr<Executor> executor_;  // LocalExecutor, or SlurmJobExecutor with config.slurm_jobs
   std::unique_ptr<HttpApi> api_;
   std::unique_ptr<httplib::Server> http_;
   std::vector<std::string> recovered_queue_;

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "server/resource_limits.hpp"
+#include "server/slurm_job_config.hpp"
 
 namespace millkin::server {
 
@@ -37,6 +39,8 @@ struct ServerConfig {
   int max_attempts = 2;                 // starts of one job across server crashes
   int retry_after_s = 5;                // advice on a 503
   std::vector<ResourceLimit> limits;
+  // Set (--executor slurm): every job runs as a Slurm job (server/slurm_job_executor.hpp); unset: local workers.
+  std::optional<SlurmJobConfig> slurm_jobs;
   // Test hook: called once a submitted job is stored, before the 201 is sent (the crash tests kill the
   // process here). Never set by millkin-server itself.
   std::function<void(const std::string& job_id)> after_job_stored;

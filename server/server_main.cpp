@@ -40,23 +40,38 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   // The host's Slurm (common/host_config.hpp): a study spec may only choose "kind": "slurm" when it is offered.
   bool slurm = false;
   SlurmHost slurm_host;
-  std::string sbatch = "sbatch", squeue = "squeue", scancel = "scancel", slurm_work_root;
-  auto* slurm_flag = app.add_flag("--slurm", slurm, "offer the Slurm executor to studies (\"executor\": {\"kind\": \"slurm\"})");
-  app.add_option("--slurm-sbatch", sbatch, "sbatch program; run as PATH --parsable SCRIPT")->needs(slurm_flag)->capture_default_str();
-  app.add_option("--slurm-squeue", squeue, "squeue program")->needs(slurm_flag)->capture_default_str();
-  app.add_option("--slurm-scancel", scancel, "scancel program")->needs(slurm_flag)->capture_default_str();
-  app.add_option("--slurm-millkin-run", slurm_host.millkin_run, "millkin-run as the compute nodes find it")->needs(slurm_flag)->capture_default_str();
-  app.add_option("--slurm-work-root", slurm_work_root, "directory shared with the nodes; a study's own directory is made in it (default: DATA/slurm)")->needs(slurm_flag);
-  app.add_option("--slurm-partition", slurm_host.default_partition, "partition of studies that name none (default: the cluster's)")
-      ->needs(slurm_flag)
+  std::string sbatch = "sbatch", squeue = "squeue", scancel = "scancel", sacct = "sacct", slurm_work_root;
+  std::string executor = "local";
+  SlurmJobConfig slurm_jobs;
+  double slurm_poll_seconds = 2.0;
+  app.add_option("--executor", executor, "where jobs run: local (this machine's workers) or slurm (one Slurm job each, through the --slurm-* programs)")
+      ->check(CLI::IsMember({"local", "slurm"}))->capture_default_str();
+  app.add_flag("--slurm", slurm, "offer the Slurm executor to studies (\"executor\": {\"kind\": \"slurm\"}); implied by --executor slurm");
+  // The --slurm-* options below need --slurm or --executor slurm (checked after parsing).
+  std::vector<CLI::Option*> slurm_options;
+  slurm_options.push_back(app.add_option("--slurm-sbatch", sbatch, "sbatch program; run as PATH --parsable SCRIPT")->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-squeue", squeue, "squeue program")->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-scancel", scancel, "scancel program")->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-sacct", sacct, "sacct program, asked how a job that left squeue ended (--executor slurm; \"\": never)")->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-millkin-run", slurm_host.millkin_run, "millkin-run as the compute nodes find it")->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-work-root", slurm_work_root, "directory shared with the nodes; a study's own directory and each Slurm job's are made in it (default: DATA/slurm)"));
+  slurm_options.push_back(app.add_option("--slurm-cpus-per-job", slurm_jobs.cpus_per_job, "CPUs each job asks Slurm for (--executor slurm)")->check(CLI::Range(1, 1024))->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-poll-seconds", slurm_poll_seconds, "how often squeue is asked about the jobs (--executor slurm)")->check(CLI::Range(0.05, 3600.0))->capture_default_str());
+  slurm_options.push_back(app.add_option("--slurm-partition", slurm_host.default_partition, "partition of jobs and studies that name none (default: the cluster's)")
       ->check([](const std::string& p) {  // it goes into the sbatch script: the study spec's alphabet
         const bool ok = !p.empty() && p.size() <= 64 &&
                         p.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") == std::string::npos;
         return ok ? std::string() : "a partition name is 1 to 64 of A-Z a-z 0-9 _ . -";
-      });
+      }));
   std::vector<std::string> limits;
   app.add_option("--limit", limits, "resource limit PROCESS:/JSON/POINTER=MAX (repeatable), e.g. dem-impact:/bed/particles=20000");
   CLI11_PARSE(app, argc, argv);
+  if (executor == "slurm") slurm = true;
+  for (const auto* o : slurm_options)
+    if (!slurm && o->count() > 0) {
+      std::cerr << "millkin-server: " << o->get_name() << " needs --slurm or --executor slurm\n";
+      return 2;
+    }
   c.data_dir = data_dir;
   // Engines that keep caches of their own (the DEM's settled beds) keep them under the server's data
   // directory, unless the operator chose another place.
@@ -69,6 +84,17 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
     slurm_host.cancel = {scancel};
     slurm_host.work_root = slurm_work_root.empty() ? std::filesystem::absolute(c.data_dir) / "slurm"
                                                    : std::filesystem::absolute(slurm_work_root);
+    if (executor == "slurm") {
+      slurm_jobs.submit = slurm_host.submit;
+      slurm_jobs.queue = slurm_host.queue;
+      slurm_jobs.cancel = slurm_host.cancel;
+      slurm_jobs.accounting = sacct.empty() ? std::vector<std::string>{} : std::vector<std::string>{sacct};
+      slurm_jobs.millkin_run = slurm_host.millkin_run;
+      slurm_jobs.work_root = slurm_host.work_root;
+      slurm_jobs.partition = slurm_host.default_partition;
+      slurm_jobs.poll_interval = std::chrono::milliseconds(static_cast<long>(slurm_poll_seconds * 1000));
+      c.slurm_jobs = slurm_jobs;
+    }
     host.slurm = std::move(slurm_host);
   }
   set_host_config(std::move(host));
@@ -98,8 +124,9 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
     Server server(c, registry);
     const int port = server.start();
     std::cout << "millkin-server " << kEngineVersion << " listening on http://" << c.host << ":" << port
-              << " (data " << server.config().data_dir.string() << ", " << server.config().workers
-              << " workers; recovery: " << server.recovery_summary() << ")" << std::endl;
+              << " (data " << server.config().data_dir.string() << ", "
+              << (c.slurm_jobs ? std::string("jobs on Slurm") : std::to_string(server.config().workers) + " workers")
+              << "; recovery: " << server.recovery_summary() << ")" << std::endl;
     if (c.token.empty())
       std::cerr << "millkin-server: warning: no --token (or MILLKIN_TOKEN) set: anyone who reaches " << c.host << ":"
                 << port << " can submit and cancel jobs" << std::endl;

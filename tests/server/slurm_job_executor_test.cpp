@@ -1,0 +1,334 @@
+// The Slurm executor against fake sbatch/squeue/scancel/millkin-run (shell scripts this test writes): the
+// fakes keep each Slurm job's state in a file; the test plays the cluster by running a job's batch script
+// itself. Covers submission, the state mapping, cancel, collection (success and failure), the store's
+// migration, and a restarted server re-attaching to its jobs. The real Slurm: scripts/slurm-service-check.sh.
+#include <sys/stat.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "harness.hpp"
+#include "server/clock.hpp"
+#include "server/job_store.hpp"
+#include "server/metrics.hpp"
+#include "server/result_storage.hpp"
+#include "server/slurm_job_executor.hpp"
+#include "server/sqlite_db.hpp"
+
+namespace millkin::server::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_program(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << "#!/bin/bash\n" << text;
+  ::chmod(file.c_str(), 0755);
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A pretend cluster: the programs, the state files (D/state.N) and a way to run a job.
+class FakeSlurm {
+ public:
+  explicit FakeSlurm(const fs::path& dir) : d_(dir / "fake-slurm") {
+    fs::create_directories(d_);
+    const std::string D = d_.string();
+    write_program(d_ / "sbatch",
+                  "n=$(( $(cat '" + D + "/next' 2>/dev/null || echo 100) + 1 ))\necho $n > '" + D + "/next'\n"
+                  "echo \"$n ${@: -1}\" >> '" + D + "/submitted'\necho PENDING > '" + D + "/state.'$n\necho $n\n");
+    // squeue -h -j IDS -o FORMAT: "ID STATE REASON" of each id it knows; one unknown id is an error, as in Slurm.
+    write_program(d_ / "squeue",
+                  "echo \"$*\" >> '" + D + "/squeue-calls'\nIFS=, read -ra ids <<< \"$3\"\n"
+                  "for i in \"${ids[@]}\"; do\n"
+                  "  if [[ -f '" + D + "/state.'$i ]]; then echo \"$i $(cat '" + D + "/state.'$i) None\";\n"
+                  "  elif (( ${#ids[@]} == 1 )); then echo 'slurm_load_jobs error: Invalid job id specified'; exit 1; fi\n"
+                  "done\n");
+    write_program(d_ / "scancel", "echo $1 >> '" + D + "/cancelled'\necho CANCELLED > '" + D + "/state.'$1\n");
+    // millkin-run PROCESS SPEC --result FILE ...: a spec holding "fail" fails as the real one does.
+    write_program(d_ / "millkin-run",
+                  "spec=$(cat \"$2\")\nif [[ $spec == *fail* ]]; then echo 'millkin-run: the bed would not settle' >&2; exit 1; fi\n"
+                  "printf '\\r[ 50.0%%] half way' >&2\n"
+                  "echo '{\"summary\":{\"process\":\"'$1'\",\"spec\":'\"$spec\"'},\"arrays\":[{\"name\":\"x\",\"shape\":[3],"
+                  "\"units\":\"m\",\"description\":\"d\",\"values\":[1,2.5,\"NaN\"]}]}' > \"$4\"\n");
+  }
+  SlurmJobConfig config(const fs::path& work_root) const {
+    SlurmJobConfig c;
+    c.submit = {(d_ / "sbatch").string(), "--parsable"};
+    c.queue = {(d_ / "squeue").string()};
+    c.cancel = {(d_ / "scancel").string()};
+    c.accounting = {};
+    c.millkin_run = (d_ / "millkin-run").string();
+    c.work_root = work_root;
+    c.poll_interval = std::chrono::milliseconds(20);
+    return c;
+  }
+  // The "N SCRIPT" lines sbatch was called with.
+  std::vector<std::pair<std::string, fs::path>> submitted() const {
+    std::vector<std::pair<std::string, fs::path>> out;
+    std::ifstream in(d_ / "submitted");
+    for (std::string n, script; in >> n >> script;) out.emplace_back(n, script);
+    return out;
+  }
+  void set_state(const std::string& n, const std::string& state) { std::ofstream(d_ / ("state." + n)) << state << "\n"; }
+  void purge(const std::string& n) { fs::remove(d_ / ("state." + n)); }  // slurmctld forgets it (MinJobAge)
+  // Runs job N's batch script as slurmd would (its output to the job's log, SLURM_JOB_ID set).
+  int run(const std::string& n, const fs::path& script) {
+    set_state(n, "RUNNING");
+    const fs::path log = script.parent_path() / ("slurm-" + n + ".log");
+    const std::string cmd = "SLURM_JOB_ID=" + n + " bash '" + script.string() + "' > '" + log.string() + "' 2>&1";
+    return std::system(cmd.c_str());
+  }
+  std::string cancelled() const { return read_text(d_ / "cancelled"); }
+
+ private:
+  fs::path d_;
+};
+
+JobRecord accepted_job(const std::string& id, const std::string& spec = R"({"n":1})") {
+  JobRecord j;
+  j.id = id;
+  j.process = "echo";
+  j.status = status::kAccepted;
+  j.spec = spec;
+  j.input_hash = "h-" + id;
+  j.engine_version = "0";
+  j.created = j.updated = now_rfc3339();
+  return j;
+}
+
+template <class F>
+bool eventually(F condition, std::chrono::milliseconds limit = std::chrono::milliseconds(10000)) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return condition();
+}
+
+struct Service {
+  Service(const fs::path& data, const FakeSlurm& slurm, bool recover = false)
+      : store(data / "jobs.sqlite"), storage(data, {}) {
+    if (recover) report = store.recover(2, /*keep_slurm_jobs=*/true);
+    executor = std::make_unique<SlurmJobExecutor>(store, storage, metrics, slurm.config(data / "slurm"), data, 10,
+                                                  std::chrono::seconds(600));
+  }
+  std::string status_of(const std::string& id) { return store.get(id)->status; }
+  JobStore store;
+  ResultStorage storage;
+  Metrics metrics;
+  RecoveryReport report;
+  std::unique_ptr<SlurmJobExecutor> executor;
+};
+
+TEST(SlurmJobExecutor, SubmitsRunsAndCollectsAJobLikeALocalOne) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  Service s(dir.path(), slurm);
+  s.store.insert(accepted_job("j1"));
+  ASSERT_TRUE(s.executor->try_reserve());
+  s.executor->submit("j1");
+  ASSERT_TRUE(eventually([&] { return slurm.submitted().size() == 1; }));
+  const auto [n, script] = slurm.submitted()[0];
+  EXPECT_EQ(script, dir.path() / "slurm" / "j1" / "job.sbatch");
+  EXPECT_EQ(read_text(dir.path() / "slurm" / "j1" / "spec.json"), "{\"n\":1}\n");
+  ASSERT_TRUE(eventually([&] { return s.store.get("j1")->slurm_job_id == n; }));
+  // PENDING in Slurm: still accepted, counted as queued.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(s.status_of("j1"), status::kAccepted);
+  EXPECT_EQ(s.executor->queued(), 1u);
+  EXPECT_EQ(s.executor->running(), 0u);
+  // RUNNING: running, with the progress the runner's log shows.
+  slurm.set_state(n, "RUNNING");
+  std::ofstream(dir.path() / "slurm" / "j1" / ("slurm-" + n + ".log")) << "\r[ 37.5%] impact 3 of 8";
+  ASSERT_TRUE(eventually([&] { return s.store.get("j1")->progress == 37; }));
+  EXPECT_EQ(s.status_of("j1"), status::kRunning);
+  EXPECT_EQ(s.store.get("j1")->message, "impact 3 of 8");
+  EXPECT_EQ(s.executor->running(), 1u);
+  // The script runs; COMPLETED: collected into the server's HDF5 file, checksummed, directory removed.
+  ASSERT_EQ(slurm.run(n, script), 0);
+  slurm.set_state(n, "COMPLETED");
+  ASSERT_TRUE(eventually([&] { return s.status_of("j1") == status::kSuccessful; }));
+  const auto j = s.store.get("j1");
+  EXPECT_EQ(j->result_path, "results/j1.h5");
+  EXPECT_TRUE(fs::exists(dir.path() / "results" / "j1.h5"));
+  EXPECT_TRUE(j->result_checksum->starts_with("fnv1a64:"));
+  EXPECT_EQ(nlohmann::json::parse(*j->summary)["spec"]["n"], 1);
+  EXPECT_EQ(nlohmann::json::parse(*j->arrays)[0]["name"], "x");
+  EXPECT_FALSE(fs::exists(dir.path() / "slurm" / "j1"));
+  EXPECT_EQ(s.executor->running(), 0u);
+  EXPECT_EQ(s.executor->queued(), 0u);
+}
+
+TEST(SlurmJobExecutor, ScriptRunsTheRunnerWithTheServersSlurmAndNoShellWordsFromTheSpec) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  SlurmJobConfig c = slurm.config(dir.path() / "slurm");
+  c.partition = "batch";
+  c.cpus_per_job = 4;
+  const std::string s = slurm_job_script(c, "abc123", "dem-impact", dir.path() / "slurm/abc123", dir.path(),
+                                         std::chrono::seconds(3601));
+  EXPECT_NE(s.find("#SBATCH --job-name=millkin-abc123\n"), std::string::npos);
+  EXPECT_NE(s.find("#SBATCH --cpus-per-task=4\n"), std::string::npos);
+  EXPECT_NE(s.find("#SBATCH --time=61\n"), std::string::npos);  // minutes, rounded up
+  EXPECT_NE(s.find("#SBATCH --partition=batch\n"), std::string::npos);
+  EXPECT_NE(s.find("' dem-impact spec.json --result \"result-${S}.json\""), std::string::npos);
+  EXPECT_NE(s.find("--slurm-partition batch"), std::string::npos);
+  EXPECT_THROW(slurm_job_script(c, "a;b", "echo", dir.path(), dir.path(), std::chrono::seconds(0)), std::invalid_argument);
+  EXPECT_THROW(slurm_job_script(c, "ab", "echo", dir.path() / "it's", dir.path(), std::chrono::seconds(0)),
+               std::invalid_argument);
+  EXPECT_EQ(slurm_job_script(c, "ab", "echo", dir.path(), dir.path(), std::chrono::seconds(0)).find("--time"),
+            std::string::npos);
+}
+
+TEST(SlurmJobExecutor, MapsSlurmStates) {
+  EXPECT_EQ(slurm_phase("PENDING"), SlurmPhase::kWaiting);
+  EXPECT_EQ(slurm_phase("REQUEUED"), SlurmPhase::kWaiting);
+  EXPECT_EQ(slurm_phase("RUNNING"), SlurmPhase::kRunning);
+  EXPECT_EQ(slurm_phase("CONFIGURING"), SlurmPhase::kRunning);
+  EXPECT_EQ(slurm_phase("COMPLETING"), SlurmPhase::kRunning);  // files may still be settling
+  EXPECT_EQ(slurm_phase("SUSPENDED"), SlurmPhase::kRunning);
+  for (const char* ended : {"COMPLETED", "FAILED", "CANCELLED", "TIMEOUT", "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED"})
+    EXPECT_EQ(slurm_phase(ended), SlurmPhase::kEnded) << ended;
+  EXPECT_TRUE(slurm_never_starts("PartitionTimeLimit"));
+  EXPECT_FALSE(slurm_never_starts("Resources"));
+  EXPECT_FALSE(slurm_never_starts("Priority"));
+}
+
+TEST(SlurmJobExecutor, AFailedRunFailsTheJobWithTheRunnersMessage) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  Service s(dir.path(), slurm);
+  s.store.insert(accepted_job("bad", R"({"fail":true})"));
+  s.executor->submit("bad");
+  ASSERT_TRUE(eventually([&] { return s.store.get("bad")->slurm_job_id.has_value(); }));
+  const auto [n, script] = slurm.submitted()[0];
+  EXPECT_NE(slurm.run(n, script), 0);
+  slurm.purge(n);  // gone from squeue altogether: the files decide
+  ASSERT_TRUE(eventually([&] { return s.status_of("bad") == status::kFailed; }));
+  const std::string m = s.store.get("bad")->message;
+  EXPECT_TRUE(m.starts_with("engine error: the bed would not settle [log: ")) << m;
+  EXPECT_TRUE(fs::exists(dir.path() / "slurm" / "bad" / ("slurm-" + n + ".log")));  // kept for the user
+}
+
+TEST(SlurmJobExecutor, AJobKilledByTheClusterFailsWithItsState) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  Service s(dir.path(), slurm);
+  s.store.insert(accepted_job("t"));
+  s.executor->submit("t");
+  ASSERT_TRUE(eventually([&] { return s.store.get("t")->slurm_job_id.has_value(); }));
+  const std::string n = *s.store.get("t")->slurm_job_id;
+  slurm.set_state(n, "RUNNING");
+  ASSERT_TRUE(eventually([&] { return s.status_of("t") == status::kRunning; }));
+  slurm.set_state(n, "TIMEOUT");  // no exit file, no result
+  ASSERT_TRUE(eventually([&] { return s.status_of("t") == status::kFailed; }));
+  EXPECT_TRUE(s.store.get("t")->message.starts_with("stopped: exceeded the server's job time limit of 600 s (Slurm job " + n))
+      << s.store.get("t")->message;
+}
+
+TEST(SlurmJobExecutor, CancelScancelsTheSlurmJob) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  Service s(dir.path(), slurm);
+  s.store.insert(accepted_job("c"));
+  s.executor->submit("c");
+  ASSERT_TRUE(eventually([&] { return s.store.get("c")->slurm_job_id.has_value(); }));
+  const std::string n = *s.store.get("c")->slurm_job_id;
+  slurm.set_state(n, "RUNNING");
+  ASSERT_TRUE(eventually([&] { return s.status_of("c") == status::kRunning; }));
+  ASSERT_EQ(s.store.dismiss("c"), status::kRunning);
+  EXPECT_FALSE(s.store.get("c")->finished.has_value());
+  s.executor->cancel("c");
+  ASSERT_TRUE(eventually([&] { return s.store.get("c")->finished.has_value(); }));  // acknowledged once Slurm ended it
+  EXPECT_EQ(slurm.cancelled(), n + "\n");
+  EXPECT_EQ(s.store.get("c")->message, "cancelled while running");
+  EXPECT_EQ(s.executor->running(), 0u);
+}
+
+TEST(SlurmJobExecutor, ARestartedServerReattachesAndCollectsWhatFinishedWhileItWasDown) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  std::string n_done, n_running;
+  {
+    Service s(dir.path(), slurm);
+    for (const char* id : {"done", "running", "waiting"}) {
+      s.store.insert(accepted_job(id));
+      s.executor->submit(id);
+    }
+    ASSERT_TRUE(eventually([&] { return slurm.submitted().size() == 3; }));
+    ASSERT_TRUE(eventually([&] { return s.store.get("waiting")->slurm_job_id.has_value(); }));
+    n_done = *s.store.get("done")->slurm_job_id;
+    n_running = *s.store.get("running")->slurm_job_id;
+    slurm.set_state(n_done, "RUNNING");
+    slurm.set_state(n_running, "RUNNING");
+    ASSERT_TRUE(eventually([&] { return s.status_of("done") == status::kRunning && s.status_of("running") == status::kRunning; }));
+    s.executor->stop();  // the server goes away; Slurm does not
+  }
+  // While no server watches: one job finishes and is purged from squeue.
+  ASSERT_EQ(slurm.run(n_done, slurm.submitted()[0].second), 0);
+  slurm.purge(n_done);
+  Service s(dir.path(), slurm, /*recover=*/true);
+  EXPECT_EQ(s.report.in_slurm, (std::vector<std::string>{"done", "running", "waiting"}));
+  EXPECT_TRUE(s.report.requeued.empty());  // nothing runs twice
+  EXPECT_TRUE(s.report.queued.empty());
+  for (const auto& id : s.report.in_slurm) s.executor->resume(id);
+  ASSERT_TRUE(eventually([&] { return s.status_of("done") == status::kSuccessful; }));
+  EXPECT_TRUE(fs::exists(dir.path() / "results" / "done.h5"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(s.status_of("running"), status::kRunning);
+  EXPECT_EQ(s.status_of("waiting"), status::kAccepted);
+  EXPECT_EQ(slurm.submitted().size(), 3u);  // re-attached, not submitted again
+  EXPECT_EQ(s.executor->running(), 1u);
+  EXPECT_EQ(s.executor->queued(), 1u);
+  ASSERT_EQ(slurm.run(n_running, slurm.submitted()[1].second), 0);
+  slurm.set_state(n_running, "COMPLETED");
+  ASSERT_TRUE(eventually([&] { return s.status_of("running") == status::kSuccessful; }));
+}
+
+TEST(SlurmJobExecutor, ALocalRestartForgetsSlurmJobIdsAndRunsTheJobsItself) {
+  TempDir dir;
+  {
+    JobStore store(dir.path() / "jobs.sqlite");
+    store.insert(accepted_job("a"));
+    ASSERT_TRUE(store.set_slurm_job_id("a", "7"));
+    EXPECT_FALSE(store.set_slurm_job_id("a", "8"));  // recorded once
+    ASSERT_TRUE(store.start("a"));
+  }
+  JobStore store(dir.path() / "jobs.sqlite");
+  const RecoveryReport r = store.recover(2, /*keep_slurm_jobs=*/false);
+  EXPECT_EQ(r.requeued, std::vector<std::string>{"a"});
+  EXPECT_TRUE(r.in_slurm.empty());
+  EXPECT_FALSE(store.get("a")->slurm_job_id.has_value());
+}
+
+TEST(JobStoreMigration, ADatabaseWithoutTheSlurmColumnGetsIt) {
+  TempDir dir;
+  {
+    Database db(dir.path() / "jobs.sqlite");  // the schema before the Slurm executor
+    db.exec(R"sql(CREATE TABLE jobs (seq INTEGER PRIMARY KEY AUTOINCREMENT, id TEXT NOT NULL UNIQUE,
+      process TEXT NOT NULL, status TEXT NOT NULL, progress INTEGER NOT NULL DEFAULT 0, message TEXT NOT NULL DEFAULT '',
+      spec TEXT NOT NULL, input_hash TEXT NOT NULL, engine_version TEXT NOT NULL, created TEXT NOT NULL, started TEXT,
+      finished TEXT, updated TEXT NOT NULL, attempts INTEGER NOT NULL DEFAULT 0, summary TEXT, arrays TEXT,
+      result_path TEXT, result_checksum TEXT, reused_from TEXT);
+      INSERT INTO jobs (id, process, status, spec, input_hash, engine_version, created, updated)
+        VALUES ('old', 'echo', 'accepted', '{}', 'h', '0', 't', 't');)sql");
+  }
+  JobStore store(dir.path() / "jobs.sqlite");
+  const auto old = store.get("old");
+  ASSERT_TRUE(old.has_value());
+  EXPECT_FALSE(old->slurm_job_id.has_value());
+  EXPECT_TRUE(store.set_slurm_job_id("old", "42"));
+  EXPECT_EQ(store.get("old")->slurm_job_id, "42");
+  JobStore again(dir.path() / "jobs.sqlite");  // a second open finds the column and adds nothing
+  EXPECT_EQ(again.get("old")->slurm_job_id, "42");
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
