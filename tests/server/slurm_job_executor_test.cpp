@@ -161,9 +161,9 @@ TEST(SlurmJobExecutor, SubmitsRunsAndCollectsAJobLikeALocalOne) {
   EXPECT_TRUE(j->result_checksum->starts_with("fnv1a64:"));
   EXPECT_EQ(nlohmann::json::parse(*j->summary)["spec"]["n"], 1);
   EXPECT_EQ(nlohmann::json::parse(*j->arrays)[0]["name"], "x");
-  EXPECT_FALSE(fs::exists(dir.path() / "slurm" / "j1"));
-  EXPECT_EQ(s.executor->running(), 0u);
-  EXPECT_EQ(s.executor->queued(), 0u);
+  // The directory and the gauges follow just after the store's write.
+  EXPECT_TRUE(eventually([&] { return !fs::exists(dir.path() / "slurm" / "j1"); }));
+  EXPECT_TRUE(eventually([&] { return s.executor->running() == 0 && s.executor->queued() == 0; }));
 }
 
 TEST(SlurmJobExecutor, ScriptRunsTheRunnerWithTheServersSlurmAndNoShellWordsFromTheSpec) {
@@ -249,7 +249,7 @@ TEST(SlurmJobExecutor, CancelScancelsTheSlurmJob) {
   ASSERT_TRUE(eventually([&] { return s.store.get("c")->finished.has_value(); }));  // acknowledged once Slurm ended it
   EXPECT_EQ(slurm.cancelled(), n + "\n");
   EXPECT_EQ(s.store.get("c")->message, "cancelled while running");
-  EXPECT_EQ(s.executor->running(), 0u);
+  EXPECT_TRUE(eventually([&] { return s.executor->running() == 0; }));
 }
 
 TEST(SlurmJobExecutor, ARestartedServerReattachesAndCollectsWhatFinishedWhileItWasDown) {
@@ -285,8 +285,7 @@ TEST(SlurmJobExecutor, ARestartedServerReattachesAndCollectsWhatFinishedWhileItW
   EXPECT_EQ(s.status_of("running"), status::kRunning);
   EXPECT_EQ(s.status_of("waiting"), status::kAccepted);
   EXPECT_EQ(slurm.submitted().size(), 3u);  // re-attached, not submitted again
-  EXPECT_EQ(s.executor->running(), 1u);
-  EXPECT_EQ(s.executor->queued(), 1u);
+  EXPECT_TRUE(eventually([&] { return s.executor->running() == 1 && s.executor->queued() == 1; }));
   ASSERT_EQ(slurm.run(n_running, slurm.submitted()[1].second), 0);
   slurm.set_state(n_running, "COMPLETED");
   ASSERT_TRUE(eventually([&] { return s.status_of("running") == status::kSuccessful; }));
