@@ -5,11 +5,14 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "common/process_result_json.hpp"
 #include "harness.hpp"
 #include "server/clock.hpp"
 #include "server/job_store.hpp"
@@ -305,6 +308,33 @@ TEST(SlurmJobExecutor, ALocalRestartForgetsSlurmJobIdsAndRunsTheJobsItself) {
   EXPECT_EQ(r.requeued, std::vector<std::string>{"a"});
   EXPECT_TRUE(r.in_slurm.empty());
   EXPECT_FALSE(store.get("a")->slurm_job_id.has_value());
+}
+
+// What millkin-run --result writes is what the server stores: every double exactly, NaN and infinities too.
+TEST(ProcessResultJson, RoundTripsEveryValueExactly) {
+  ProcessResult r;
+  r.summary = {{"F", 0.1 + 0.2}};
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  r.arrays.push_back({"a/b", {2, 3}, {0.1 + 0.2, 1e-308, -0.0, nan, inf, -inf}, "m", "d"});
+  TempDir dir;
+  write_process_result_file(dir.path() / "r.json", r);
+  EXPECT_FALSE(fs::exists(dir.path() / "r.json.part"));
+  const ProcessResult back = process_result_from_json(nlohmann::json::parse(read_text(dir.path() / "r.json")));
+  EXPECT_EQ(back.summary, r.summary);
+  ASSERT_EQ(back.arrays.size(), 1u);
+  const auto& a = back.arrays[0];
+  EXPECT_EQ(a.name, "a/b");
+  EXPECT_EQ(a.shape, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(a.units, "m");
+  EXPECT_EQ(a.description, "d");
+  ASSERT_EQ(a.values.size(), 6u);
+  EXPECT_EQ(a.values[0], 0.1 + 0.2);
+  EXPECT_EQ(a.values[1], 1e-308);
+  EXPECT_TRUE(std::signbit(a.values[2]));
+  EXPECT_TRUE(std::isnan(a.values[3]));
+  EXPECT_EQ(a.values[4], inf);
+  EXPECT_EQ(a.values[5], -inf);
+  EXPECT_THROW(process_result_from_json({{"summary", {}}, {"arrays", {{{"name", "x"}}}}}), std::invalid_argument);
 }
 
 TEST(JobStoreMigration, ADatabaseWithoutTheSlurmColumnGetsIt) {
