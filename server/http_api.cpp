@@ -464,11 +464,8 @@ JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spe
       return j;
     }
   }
-  if (storage_.full())
-    throw HttpError(507, problem::kStorageFull, "Result storage full",
-                    "the stored results hold " + std::to_string(storage_.used_bytes()) + " bytes, the server's quota of " +
-                        std::to_string(storage_.limits().quota_bytes) +
-                        " bytes (--result-quota-bytes); dismiss finished jobs (DELETE /jobs/{id}) to free space");
+  if (const std::string full = storage_.full_reason(); !full.empty())
+    throw HttpError(507, problem::kStorageFull, "Result storage full", full);
   if (!executor_.try_reserve()) {
     metrics_.queue_rejected();
     throw HttpError(503, problem::kQueueFull, "Queue full",

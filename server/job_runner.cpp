@@ -1,6 +1,7 @@
 #include "server/job_runner.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <mutex>
 
 #include "common/validation.hpp"
@@ -25,7 +26,10 @@ class ProgressThrottle {
     last_percent_ = percent;
     last_message_ = std::string(message);
     last_write_ = now;
-    store_.set_progress(id_, percent, last_message_);
+    try {
+      store_.set_progress(id_, percent, last_message_);
+    } catch (const DatabaseError&) {  // progress is best effort: a full disk must not stop the job
+    }
   }
 
  private:
@@ -49,7 +53,23 @@ const ProcessInfo* JobRunner::find(const std::string& id) const {
   return nullptr;
 }
 
+// A store that cannot be written (disk full) must not end the worker thread, and so the server: the job is
+// failed if the store takes that write, and otherwise left running for the next start's recovery.
 void JobRunner::run(const std::string& job_id, RunControl& control) {
+  try {
+    run_unguarded(job_id, control);
+  } catch (const std::exception& e) {
+    std::cerr << "millkin-server: job " << job_id << ": the job store could not record its end: " << e.what() << "\n";
+    try {
+      store_.finish_failed(job_id, std::string("the job store could not record this job's end (") + e.what() +
+                                       "); its result was not stored");
+    } catch (const std::exception&) {
+      std::cerr << "millkin-server: job " << job_id << " stays running in the store until the next start\n";
+    }
+  }
+}
+
+void JobRunner::run_unguarded(const std::string& job_id, RunControl& control) {
   if (!store_.start(job_id)) return;  // cancelled while queued
   const auto t0 = std::chrono::steady_clock::now();
   const auto job = store_.get(job_id);

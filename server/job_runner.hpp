@@ -23,6 +23,7 @@ class JobRunner {
 
  private:
   const ProcessInfo* find(const std::string& id) const;
+  void run_unguarded(const std::string& job_id, RunControl& control);
   JobStore& store_;
   const std::vector<ProcessInfo>& registry_;
   ResultStorage& storage_;

@@ -1,6 +1,7 @@
 #include "server/result_storage.hpp"
 
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 
 #include <set>
 #include <utility>
@@ -57,7 +58,19 @@ void ResultStorage::admit(const std::string& relative) {
                          std::to_string(limits_.quota_bytes) +
                          " bytes (--result-quota-bytes); dismiss finished jobs to free space");
   }
+  if (limits_.min_free_bytes > 0 && free_bytes() < limits_.min_free_bytes) {
+    std::filesystem::remove(file);
+    throw StorageRefused("storing the " + std::to_string(f.bytes) + "-byte result would leave " +
+                         std::to_string(free_bytes()) + " bytes free on the data directory's disk, below the server's reserve of " +
+                         std::to_string(limits_.min_free_bytes) + " bytes (--min-free-bytes)");
+  }
   used_ += f.bytes;
+}
+
+std::uint64_t ResultStorage::free_bytes() const {
+  struct statvfs fs {};
+  if (::statvfs(data_dir_.c_str(), &fs) != 0) return UINT64_MAX;
+  return static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
 }
 
 bool ResultStorage::link(const std::string& from_relative, const std::string& to_relative) {
@@ -76,9 +89,15 @@ void ResultStorage::remove(const std::string& relative) {
   used_ = used_ > f.bytes ? used_ - f.bytes : 0;
 }
 
-bool ResultStorage::full() const {
+std::string ResultStorage::full_reason() const {
+  if (limits_.min_free_bytes > 0 && free_bytes() < limits_.min_free_bytes)
+    return "the data directory's disk has " + std::to_string(free_bytes()) + " bytes free, below the server's reserve of " +
+           std::to_string(limits_.min_free_bytes) + " bytes (--min-free-bytes); dismiss finished jobs (DELETE /jobs/{id}) or free disk space";
   std::lock_guard lock(mutex_);
-  return limits_.quota_bytes > 0 && used_ >= limits_.quota_bytes;
+  if (limits_.quota_bytes > 0 && used_ >= limits_.quota_bytes)
+    return "the stored results hold " + std::to_string(used_) + " bytes, the server's quota of " +
+           std::to_string(limits_.quota_bytes) + " bytes (--result-quota-bytes); dismiss finished jobs (DELETE /jobs/{id}) to free space";
+  return "";
 }
 
 std::uint64_t ResultStorage::used_bytes() const {

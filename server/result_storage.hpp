@@ -19,6 +19,9 @@ class StorageRefused : public std::runtime_error {
 struct StorageLimits {
   std::uint64_t max_file_bytes = 0;  // 0: no limit
   std::uint64_t quota_bytes = 0;     // 0: no limit
+  // Free space the file system must keep after a result is stored: room for the job store to record job
+  // ends and to recover at the next start (SQLite cannot commit on a full disk). 0: none.
+  std::uint64_t min_free_bytes = 0;
 };
 
 class ResultStorage {
@@ -36,9 +39,10 @@ class ResultStorage {
   bool link(const std::string& from_relative, const std::string& to_relative);
   // Removes the name; the space is freed when it was the file's last one.
   void remove(const std::string& relative);
-  // At or over the quota: new jobs are refused until results are dismissed.
-  bool full() const;
+  // At or over the quota, or below the free-space reserve: why new jobs are refused ("" when they are not).
+  std::string full_reason() const;
   std::uint64_t used_bytes() const;
+  std::uint64_t free_bytes() const;  // on the data directory's file system
   // Recounts from the directory (at start and after each retention sweep).
   void recount();
   const StorageLimits& limits() const { return limits_; }

@@ -78,7 +78,7 @@ Server::Server(ServerConfig config, const std::vector<ProcessInfo>& registry)
                   << "'; its specs are checked by the engine only\n";
     }
     storage_ = std::make_unique<ResultStorage>(
-        config_.data_dir, StorageLimits{config_.max_result_bytes, config_.result_quota_bytes});
+        config_.data_dir, StorageLimits{config_.max_result_bytes, config_.result_quota_bytes, config_.min_free_bytes});
     runner_ = std::make_unique<JobRunner>(*store_, registry_, *storage_, *metrics_, config_.job_timeout);
   } catch (...) {
     ::close(lock_fd_);

@@ -32,6 +32,7 @@ struct ServerConfig {
   // Result files: per job and in all (0: no limit). A 2-core server's jobs write MBs; these stop a runaway.
   std::uint64_t max_result_bytes = std::uint64_t{1} << 30;
   std::uint64_t result_quota_bytes = std::uint64_t{20} << 30;
+  std::uint64_t min_free_bytes = std::uint64_t{256} << 20;  // disk kept free for the job store
   // Finished jobs older than this are dismissed and their files removed (0: kept for ever); the sweep
   // runs at start and every gc_interval.
   std::chrono::seconds retention{30 * 24 * 3600};

@@ -35,6 +35,7 @@ int server_main(int argc, char** argv, const std::vector<ProcessInfo>& registry,
   long retention_days = c.retention.count() / 86400;
   app.add_option("--max-result-bytes", c.max_result_bytes, "largest result file one job may store (0: no limit)")->capture_default_str();
   app.add_option("--result-quota-bytes", c.result_quota_bytes, "all result files together; at the quota new jobs get 507 (0: no limit)")->capture_default_str();
+  app.add_option("--min-free-bytes", c.min_free_bytes, "free disk kept for the job store; below it results are refused and new jobs get 507 (0: none)")->capture_default_str();
   app.add_option("--retention-days", retention_days, "finished jobs older than this are dismissed and their files removed (0: kept)")->check(CLI::Range(0L, 36500L))->capture_default_str();
   app.add_option("--max-attempts", c.max_attempts, "starts of one job across server crashes before it fails")->check(CLI::Range(1, 100))->capture_default_str();
   // The host's Slurm (common/host_config.hpp): a study spec may only choose "kind": "slurm" when it is offered.
