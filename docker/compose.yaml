@@ -1,4 +1,4 @@
-# docker compose -f docker/compose.yaml up --build
+# docker compose -f docker/compose.yaml up --build    (or podman-compose, see docs/server.md "Container")
 # Then: MILLKIN_TOKEN=... millkin --server http://127.0.0.1:8080 submit pbm examples/pbm-nonlinear.json --wait
 services:
   millkin:
@@ -14,7 +14,8 @@ services:
     volumes:
       - millkin-data:/data
     healthcheck:
-      test: ["CMD", "curl", "-sf", "http://127.0.0.1:8080/health"]
+      # exec form, with the image's own client (the runtime image has no curl)
+      test: ["CMD", "millkin", "--server", "http://127.0.0.1:8080", "health"]
       interval: 10s
       timeout: 3s
       retries: 3
