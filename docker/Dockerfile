@@ -10,7 +10,11 @@ WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN MILLKIN_DEPS_BUILD_ONLY=1 bash scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMILLKIN_BUILD_TESTS=OFF -DMILLKIN_BUILD_BENCH=OFF \
+# npm fetches the page's libraries over TLS; behind an intercepting proxy the builder passes its CA
+# bundle as the secret ca_bundle (scripts/container-check.sh does), never stored in a layer.
+RUN --mount=type=secret,id=ca_bundle \
+    if [ -f /run/secrets/ca_bundle ]; then export NODE_EXTRA_CA_CERTS=/run/secrets/ca_bundle; fi \
+ && cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMILLKIN_BUILD_TESTS=OFF -DMILLKIN_BUILD_BENCH=OFF \
  && cmake --build build -j"$(nproc)" --target millkin-server millkin millkin-run \
  && mkdir -p /out/bin /out/share \
  && install -m 0755 build/server/millkin-server build/client/millkin build/engine/millkin-run /out/bin/ \
@@ -21,7 +25,7 @@ FROM docker.io/library/debian:12 AS runtime
 RUN apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
       libstdc++6 libgomp1 libsundials-cvode6 libhdf5-103-1 libsqlite3-0 libcpp-httplib0.11 \
-      libgoogle-glog0v6 libgflags2.2 libcholmod3 libcxsparse3 libmetis5 \
+      libgoogle-glog0v6 libgflags2.2 libcholmod3 libcxsparse3 libmetis5 libopenblas0 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /usr/local/bin/
 COPY --from=build /out/share/ /usr/local/share/millkin/

@@ -56,8 +56,11 @@ fi
 [[ ${1:-} == base ]] && exit 0
 
 # Build: the layers are cached, so a second run without changes only checks them.
+# The host's CA bundle (it may hold a TLS proxy's CA) reaches npm in the build as a secret, not a layer.
+ca=${MILLKIN_CA_BUNDLE:-/etc/ssl/certs/ca-certificates.crt}
+secret=(); [[ -f $ca ]] && secret=(--secret "id=ca_bundle,src=$ca")
 t0=$(date +%s)
-nice -n 19 podman build --pull=never --network=host -f docker/Dockerfile -t "$image" . >"$work/build.log" 2>&1 \
+nice -n 19 podman build --pull=never --network=host "${secret[@]}" -f docker/Dockerfile -t "$image" . >"$work/build.log" 2>&1 \
   || { tail -40 "$work/build.log" >&2; say "build failed (whole log: $work/build.log)"; exit 1; }
 build_s=$(elapsed "$t0")
 size=$(podman image inspect --format '{{.Size}}' "$image")
