@@ -17,7 +17,8 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
 
 if [[ "${MILLKIN_SKIP_SANITIZE:-0}" != 1 ]]; then
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMILLKIN_SANITIZE=ON -DMILLKIN_BUILD_BENCH=OFF >/dev/null
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMILLKIN_SANITIZE=ON -DMILLKIN_BUILD_BENCH=OFF \
+    -DMILLKIN_WEB=OFF -DMILLKIN_WEB_TEST=OFF >/dev/null  # only unit tests run there: no page, no browser
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs" --timeout 900
