@@ -1,5 +1,6 @@
 #include "server/http_api.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -404,18 +405,50 @@ namespace {
 
 // Where the engine refuses a field the schema refused too, its reason says more ("is server configuration"
 // rather than "unknown field"); which fields are refused is still the schema's decision.
-void prefer_engine_reasons(const ProcessInfo& process, const nlohmann::json& spec, std::vector<FieldError>& errors) {
+bool under(const std::string& pointer, const std::string& prefix) {
+  return pointer == prefix || pointer.rfind(prefix + "/", 0) == 0;
+}
+
+// The schema's errors made as clear as the engine's. A failed oneOf (an Austin or a tabulated breakage
+// rate, say) gives one error per branch tried plus a summary; the engine's reader knows the branch the spec
+// chose (its "form"), so where the engine names errors inside a failed oneOf they replace all of the
+// schema's there. Elsewhere the engine's reason replaces the schema's at the same pointer. Repeats go.
+void clarify_with_engine(const ProcessInfo& process, const nlohmann::json& spec, std::vector<FieldError>& errors) {
+  std::vector<FieldError> engine;
   try {
     process.validate(spec);
   } catch (const ValidationError& e) {
-    for (auto& schema_error : errors)
-      for (const auto& engine_error : e.errors())
-        if (engine_error.pointer == schema_error.pointer) {
-          schema_error.reason = engine_error.reason;
-          break;
-        }
+    engine = e.errors();
   } catch (const std::exception&) {
     // An ill-typed spec may trip the engine's reader: the schema's reasons stand.
+  }
+  std::vector<std::string> failed_one_of;
+  for (const auto& e : errors)
+    if (e.reason.rfind("Failed to validate against any child schemas allowed by oneOf", 0) == 0)
+      failed_one_of.push_back(e.pointer);
+  std::vector<FieldError> out;
+  for (const auto& p : failed_one_of) {
+    bool engine_knows = false;
+    for (const auto& e : engine) engine_knows |= under(e.pointer, p);
+    if (!engine_knows) continue;
+    std::erase_if(errors, [&](const FieldError& e) { return under(e.pointer, p); });
+    for (const auto& e : engine)
+      if (under(e.pointer, p)) out.push_back(e);
+  }
+  for (auto schema_error : errors) {
+    for (const auto& e : engine)
+      if (e.pointer == schema_error.pointer) {
+        schema_error.reason = e.reason;
+        break;
+      }
+    out.push_back(schema_error);
+  }
+  errors.clear();
+  for (auto& e : out) {
+    const bool repeat = std::any_of(errors.begin(), errors.end(), [&](const FieldError& x) {
+      return x.pointer == e.pointer && x.reason == e.reason;
+    });
+    if (!repeat) errors.push_back(std::move(e));
   }
 }
 
@@ -425,7 +458,7 @@ void HttpApi::validate_spec(const ProcessInfo& process, const nlohmann::json& sp
   if (const auto it = schemas_.find(process.id); it != schemas_.end()) {
     auto errors = it->second.validate(spec);
     if (!errors.empty()) {  // the engine only runs well-typed specs
-      prefer_engine_reasons(process, spec, errors);
+      clarify_with_engine(process, spec, errors);
       throw ValidationError(std::move(errors));
     }
   }

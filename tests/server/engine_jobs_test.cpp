@@ -157,3 +157,27 @@ TEST(EngineJobs, DemImpactEstimateMatchesTheRunItEstimates) {
 
 }  // namespace
 }  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// Issue 11, finding 9: a bad field inside a oneOf (the breakage rate's Austin branch) is reported once, at
+// its pointer with its limit, not once per branch tried plus a summary.
+TEST(EngineJobs, AFieldInsideAOneOfIsReportedOnceForTheBranchTheSpecChose) {
+  TempDir dir;
+  auto cfg = test_config(dir.path());
+  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+  InProcessServer server(cfg, millkin::processes());
+  auto c = server.client();
+  json spec = read_example("pbm-nonlinear.json");
+  spec["breakage_rate"]["A"] = -1;
+  auto r = c.Post("/processes/pbm/execution", spec.dump(), "application/json");
+  ASSERT_EQ(r->status, 400) << r->body;
+  const json errors = json::parse(r->body).at("errors");
+  ASSERT_EQ(errors.size(), 1u) << errors.dump();
+  EXPECT_EQ(errors[0].at("pointer"), "/breakage_rate/A");
+  EXPECT_NE(errors[0].at("reason").get<std::string>().find("-1"), std::string::npos) << errors.dump();
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
