@@ -38,14 +38,23 @@ std::vector<double> read_dataset(const std::filesystem::path& file, const std::s
   return v;
 }
 
-void expect_service_matches_engine(const std::string& process, const std::string& example) {
+// The real server with the real engine processes on a fresh data directory, which also holds the engines'
+// caches, as millkin-server's main sets it (MILLKIN_DATA_DIR, an absolute path; unset again at the end).
+struct EngineServer {
   TempDir dir;
-  auto cfg = test_config(dir.path());
-  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
-  // As millkin-server's main sets it: the engines' caches under the data directory, an absolute path.
-  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
-  InProcessServer server(cfg, millkin::processes());
-  auto c = server.client();
+  ServerConfig config = [this] {
+    auto c = test_config(dir.path());
+    c.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
+    ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
+    return c;
+  }();
+  InProcessServer server{config, millkin::processes()};
+  ~EngineServer() { ::unsetenv("MILLKIN_DATA_DIR"); }
+};
+
+void expect_service_matches_engine(const std::string& process, const std::string& example) {
+  EngineServer s;
+  auto c = s.server.client();
   const json spec = read_example(example);
   const json job = post_job(c, process, spec);
   const json end = wait_job(c, job.at("jobID"), is_finished, std::chrono::minutes(5));
@@ -73,10 +82,9 @@ void expect_service_matches_engine(const std::string& process, const std::string
 
   auto h5 = c.Get(("/jobs/" + id + "/results.h5").c_str());
   ASSERT_EQ(h5->status, 200);
-  const auto file = dir.path() / "download.h5";
+  const auto file = s.dir.path() / "download.h5";
   std::ofstream(file, std::ios::binary) << h5->body;
   for (const auto& a : direct.arrays) EXPECT_EQ(read_dataset(file, a.name), a.values) << a.name;
-  ::unsetenv("MILLKIN_DATA_DIR");
 }
 
 TEST(EngineJobs, SmallPbmThroughTheServiceMatchesTheEngine) { expect_service_matches_engine("pbm", "pbm-linear.json"); }
@@ -95,12 +103,8 @@ namespace {
 // particles takes seconds per 200 settling steps (the block between two rest checks, where the engine
 // used to look for a cancel); the cancel must end the job within 1 s of the request.
 TEST(EngineJobs, CancelDuringSettlingEndsTheJobWithinOneSecond) {
-  TempDir dir;
-  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
-  auto cfg = test_config(dir.path());
-  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
-  InProcessServer server(cfg, millkin::processes());
-  auto c = server.client();
+  EngineServer s;
+  auto c = s.server.client();
   json spec = read_example("dem-impact-small.json");
   spec["classes"][0]["diameter"] = 0.00025;
   spec["bed"]["seed"] = 1234567;  // not in any cache
@@ -115,7 +119,6 @@ TEST(EngineJobs, CancelDuringSettlingEndsTheJobWithinOneSecond) {
   EXPECT_EQ(end.at("status"), "dismissed");
   EXPECT_EQ(end.at("message"), "cancelled while running");
   EXPECT_LT(seconds, 1.0);
-  ::unsetenv("MILLKIN_DATA_DIR");
 }
 
 }  // namespace
@@ -127,12 +130,8 @@ namespace {
 // The validate-only estimate of a real dem-impact, then the job itself: the particles and the time step
 // it estimated are the run's, and the run's impact steps lie in the estimated range.
 TEST(EngineJobs, DemImpactEstimateMatchesTheRunItEstimates) {
-  TempDir dir;
-  ::setenv("MILLKIN_DATA_DIR", std::filesystem::absolute(dir.path()).c_str(), 1);
-  auto cfg = test_config(dir.path());
-  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
-  InProcessServer server(cfg, millkin::processes());
-  auto c = server.client();
+  EngineServer s;
+  auto c = s.server.client();
   const json spec = read_example("dem-impact-small.json");
   auto r = c.Post("/processes/dem-impact/estimate", spec.dump(), "application/json");
   ASSERT_EQ(r->status, 200) << r->body;
@@ -152,7 +151,6 @@ TEST(EngineJobs, DemImpactEstimateMatchesTheRunItEstimates) {
   const auto steps = summary.at("performance").at("steps").get<std::int64_t>();
   EXPECT_GE(steps, est.at("impact_steps").at("at_least").get<std::int64_t>());
   EXPECT_LE(steps, est.at("impact_steps").at("at_most").get<std::int64_t>());
-  ::unsetenv("MILLKIN_DATA_DIR");
 }
 
 }  // namespace
@@ -164,11 +162,8 @@ namespace {
 // Issue 11, finding 9: a bad field inside a oneOf (the breakage rate's Austin branch) is reported once, at
 // its pointer with its limit, not once per branch tried plus a summary.
 TEST(EngineJobs, AFieldInsideAOneOfIsReportedOnceForTheBranchTheSpecChose) {
-  TempDir dir;
-  auto cfg = test_config(dir.path());
-  cfg.schema_dir = std::string(MILLKIN_API_DIR) + "/schemas";
-  InProcessServer server(cfg, millkin::processes());
-  auto c = server.client();
+  EngineServer s;
+  auto c = s.server.client();
   json spec = read_example("pbm-nonlinear.json");
   spec["breakage_rate"]["A"] = -1;
   auto r = c.Post("/processes/pbm/execution", spec.dump(), "application/json");
