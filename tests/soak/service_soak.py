@@ -9,7 +9,7 @@ file must match its checksum, and every failed job must say why.
   tests/soak/service_soak.py SERVER_BIN EXAMPLES_DIR [--duration 600] [--kill-every 30] [--clients 4]
 
 Exit 0 when all checks hold; prints the counts either way. Standard library only."""
-import argparse, hashlib, json, os, random, shutil, signal, subprocess, sys, tempfile, threading, time
+import argparse, hashlib, http.client, json, os, random, shutil, signal, subprocess, sys, tempfile, threading, time
 import urllib.error, urllib.request
 
 TOKEN = "soak-token"
@@ -61,7 +61,8 @@ def request(port, method, path, body=None, headers=None, timeout=10):
             return r.status, r.read(), dict(r.headers)
     except urllib.error.HTTPError as e:
         return e.code, e.read(), dict(e.headers)
-    except (urllib.error.URLError, ConnectionError, TimeoutError, OSError):
+    except (urllib.error.URLError, http.client.HTTPException, ConnectionError, TimeoutError, OSError):
+        # a kill cuts answers short (IncompleteRead, RemoteDisconnected): the client retries
         return None, b"", {}
 
 
