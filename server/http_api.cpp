@@ -260,6 +260,15 @@ const std::vector<HttpApi::Route>& HttpApi::routes() {
   return table;
 }
 
+namespace {
+
+HttpError method_not_allowed(const httplib::Request& req, const std::string& allow) {
+  return HttpError(405, problem::kMethodNotAllowed, "Method not allowed",
+                   req.method + " is not allowed on " + req.path + "; allowed: " + allow, {}, {{"Allow", allow}});
+}
+
+}  // namespace
+
 std::string HttpApi::allowed_methods(const std::string& path) {
   static const std::vector<std::pair<std::regex, std::string>> patterns = [] {
     std::vector<std::pair<std::regex, std::string>> out;
@@ -288,8 +297,7 @@ void HttpApi::install(httplib::Server& http) {
         // A known path with another method: 405 on the headers alone (httplib would first want a body).
         const std::string allow = allowed_methods(req.path);
         if (!allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos)
-          throw HttpError(405, problem::kMethodNotAllowed, "Method not allowed",
-                          req.method + " is not allowed on " + req.path + "; allowed: " + allow, {}, {{"Allow", allow}});
+          throw method_not_allowed(req, allow);
       }
       if (req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS") check_token(req);
       if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos)
@@ -310,14 +318,12 @@ void HttpApi::install(httplib::Server& http) {
   http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     ignore_range(req);
     if (!res.body.empty()) return;
+    const std::string allow = res.status == 404 ? allowed_methods(req.path) : std::string();
     HttpError e = res.status == 413
                       ? HttpError(413, problem::kPayloadTooLarge, "Payload too large",
                                   "the request body exceeds this server's limit of " +
                                       std::to_string(config_.max_body_bytes) + " bytes")
-                  : res.status == 404 && !allowed_methods(req.path).empty()
-                      ? HttpError(405, problem::kMethodNotAllowed, "Method not allowed",
-                                  req.method + " is not allowed on " + req.path + "; allowed: " + allowed_methods(req.path),
-                                  {}, {{"Allow", allowed_methods(req.path)}})
+                  : !allow.empty() ? method_not_allowed(req, allow)
                   : res.status == 404 ? HttpError(404, problem::kNotFound, "Not found", "no resource at " + req.path)
                                       : HttpError(res.status, problem::kInternal, "HTTP " + std::to_string(res.status),
                                                   "the request could not be handled");
