@@ -344,7 +344,7 @@ std::string bed_definition(const Scene& s, double dt) {
   d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed, s.bed.settle.insertion_solid_fraction,
                  s.bed.settle.stiffness_scale};
   d["skin"] = s.skin_fraction;
-  d["format"] = 2;  // 2: insertion density and softened settling + relaxation
+  d["format"] = 3;  // 2: insertion density and softened settling + relaxation; 3: force sums fixed by the list
   return d.dump();
 }
 

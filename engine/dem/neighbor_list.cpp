@@ -125,10 +125,21 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     }
   row_start.swap(new_start);
   j.swap(new_j);
+  build_transpose(n);
   image.swap(new_image);
   touching.swap(new_touching);
   xi.swap(new_xi);
   track.swap(new_track);
+}
+
+// A counting sort of the slots by partner; slots are visited in order, so each partner's run ascends.
+void NeighborList::build_transpose(std::int32_t n) {
+  in_start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const std::int32_t jj : j) ++in_start[static_cast<std::size_t>(jj) + 1];
+  for (std::int32_t p = 0; p < n; ++p) in_start[p + 1] += in_start[p];
+  transposed.resize(j.size());
+  std::vector<std::int32_t> next(in_start.begin(), in_start.end() - 1);
+  for (std::size_t s = 0; s < j.size(); ++s) transposed[s] = next[static_cast<std::size_t>(j[s])]++;
 }
 
 void NeighborList::near_sphere(const Particles& p, const double c[3], double r, double margin,
@@ -168,6 +179,7 @@ void NeighborList::near_sphere(const Particles& p, const double c[3], double r, 
 
 std::size_t NeighborList::bytes() const {
   std::size_t b = row_start.capacity() * 4 + j.capacity() * 4 + touching.capacity() + image.capacity() +
+                  (in_start.capacity() + transposed.capacity()) * 4 +
                   (xi.capacity() + r_star.capacity() + m_star.capacity()) * 8 +
                   track.capacity() * sizeof(ContactTrack);
   return b;

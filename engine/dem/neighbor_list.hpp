@@ -38,8 +38,15 @@ class NeighborList {
   std::vector<double> r_star, m_star;   // R* and m* of the pair, so a touching pair divides only once per step
   std::vector<double> xi;               // tangential spring, 3 per slot (when friction)
   std::vector<ContactTrack> track;      // open contact events, per slot (when recording)
+  // The transpose, by partner: position q in [in_start[p], in_start[p + 1]) holds, in ascending slot order,
+  // a slot whose partner is p; transposed[s] is slot s's position q. A particle's force is gathered
+  // through it in an order fixed by the list alone, whatever the thread count.
+  std::vector<std::int32_t> in_start;    // N + 1
+  std::vector<std::int32_t> transposed;  // by slot
 
  private:
+  void build_transpose(std::int32_t n);
+
   Box box_;
   double skin_ = 0.0;
   std::vector<CellGrid> grids_;

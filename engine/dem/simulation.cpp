@@ -51,10 +51,9 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   // the work (badly so on a loaded machine). Deterministic: depends only on N and OMP_NUM_THREADS.
   threads_ = cfg_.threads > 0 ? cfg_.threads
                               : static_cast<int>(std::clamp<std::size_t>(n / 2000, 1, static_cast<std::size_t>(omp_get_max_threads())));
-  // Sized by construction: GCC 12's vector::resize path trips a false UBSan "unreachable" report.
-  thread_force_ = std::vector<std::vector<double>>(static_cast<std::size_t>(threads_), std::vector<double>(6 * n, 0.0));
-  thread_events_ = std::vector<std::vector<ContactEvent>>(thread_force_.size());
-  top_moves_.assign(2 * thread_force_.size(), 0.0);
+  pair_stride_ = friction_ || rolling ? 6 : 3;
+  thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
+  top_moves_.assign(2 * static_cast<std::size_t>(threads_), 0.0);
   boundary_touch_.assign(n, 0);
   if (friction_) boundary_xi_.assign(3 * kBoundaries * n, 0.0);
   if (rec) boundary_track_.assign(kBoundaries * n, ContactTrack{});
@@ -151,6 +150,8 @@ void Simulation::rebuild() {
   ref_y_ = p_.y;
   ref_z_ = p_.z;
   list_.build(p_, cfg_.box, levels_, cfg_.skin, friction_, cfg_.record_events, threads_);
+  // Zero for every pair; the pair loop writes the touching ones before the gather reads them.
+  pair_force_.assign(static_cast<std::size_t>(pair_stride_) * list_.pairs(), 0.0);
   rebuild_ball_list();
   ++rebuilds_;
 }
@@ -201,8 +202,8 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
 void Simulation::compute_forces() {
   const auto n = static_cast<std::int32_t>(p_.size());
-  const int threads = static_cast<int>(thread_force_.size());
-  // Static row ranges: the same partition for a given thread count, so the same bits.
+  const int threads = threads_;
+  // Static row ranges; the sums do not depend on them (see simulation.hpp).
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -215,11 +216,10 @@ void Simulation::compute_forces() {
   ball_contacts<kModel, kFriction, kRolling, kRecord>();
 }
 
-// Particle-particle contacts of rows [lo, hi) into thread t's force buffer.
+// Particle-particle contacts of rows [lo, hi): the row's own sum into the particle's force, the partner's
+// share into the pair's slot.
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
 MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t hi) {
-  const auto n = static_cast<std::int32_t>(p_.size());
-
   const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly, dt = cfg_.dt;
   const bool clip = cfg_.table.clip_normal_force();
   const ContactTable& table = cfg_.table;
@@ -245,8 +245,9 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
   const double* __restrict m_star = list_.m_star.data();
   ContactTrack* tracks = list_.track.data();
 
-  double* __restrict buf = thread_force_[static_cast<std::size_t>(t)].data();
-  std::fill(buf, buf + 6 * static_cast<std::size_t>(n), 0.0);
+  double* __restrict share = pair_force_.data();
+  const std::int32_t* __restrict transposed = list_.transposed.data();
+  constexpr std::size_t stride = kFriction || kRolling ? 6 : 3;
   auto& events = thread_events_[static_cast<std::size_t>(t)];
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = x[i], yi_ = y[i], zi_ = z[i], ri = rad[i];
@@ -257,8 +258,10 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
         const double rs = ri + rad[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
-          if (touching[s]) {  // separation: end the spring and the event
+          if (touching[s]) {  // separation: end the spring and the event, clear the partner's share
             touching[s] = 0;
+            double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
+            for (std::size_t k = 0; k < stride; ++k) sj[k] = 0.0;
             if constexpr (kFriction) {
               double* h = hist + 3 * static_cast<std::size_t>(s);
               h[0] = h[1] = h[2] = 0.0;
@@ -303,31 +306,32 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
         double* h = kFriction ? hist + 3 * static_cast<std::size_t>(s) : dummy;
         ContactOutput out;
         evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(mat[i], mat[j]), in, dt, clip, h, out);
-        double* bj = buf + 6 * static_cast<std::size_t>(j);
+        double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
         for (int k = 0; k < 3; ++k) {
           fi[k] += out.f[k];
-          bj[k] -= out.f[k];
+          sj[k] = -out.f[k];
         }
         if constexpr (kFriction || kRolling) {
           for (int k = 0; k < 3; ++k) {
             ti[k] += out.t_i[k];
-            bj[3 + k] += out.t_j[k];
+            sj[3 + k] = out.t_j[k];
           }
         }
         if constexpr (kRecord) track_contact(tracks[s], time_, in.m_star, out, in.delta, dt);
       }
-      double* bi = buf + 6 * static_cast<std::size_t>(i);
-      for (int k = 0; k < 3; ++k) {
-        bi[k] += fi[k];
-        bi[3 + k] += ti[k];
-      }
+      p_.fx[i] = fi[0];
+      p_.fy[i] = fi[1];
+      p_.fz[i] = fi[2];
+      p_.tx[i] = ti[0];
+      p_.ty[i] = ti[1];
+      p_.tz[i] = ti[2];
     }
 }
 
-// Rows [lo, hi): the thread buffers summed in thread order, then the plate and walls of each particle.
+// Rows [lo, hi): each particle's own row sum plus the shares its partners stored (ascending slot), then the
+// plate and walls of each particle.
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
 MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int32_t hi) {
-  const int threads = static_cast<int>(thread_force_.size());
   const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -335,15 +339,16 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
   const double* __restrict rad = p_.radius.data();
   const bool walls = !cfg_.box.periodic;
   auto& events = thread_events_[static_cast<std::size_t>(t)];
-    // Sum the thread buffers in thread order, then add the fixed boundaries of each particle.
-    const double* __restrict buf0 = thread_force_[0].data();
+  const double* __restrict share = pair_force_.data();
+  const std::int32_t* __restrict in_start = list_.in_start.data();
+  constexpr std::size_t stride = kFriction || kRolling ? 6 : 3;
     for (std::int32_t i = lo; i < hi; ++i) {
-      const std::size_t o = 6 * static_cast<std::size_t>(i);
-      double f[6] = {buf0[o], buf0[o + 1], buf0[o + 2], buf0[o + 3], buf0[o + 4], buf0[o + 5]};
-      for (int u = 1; u < threads; ++u) {
-        const double* b = thread_force_[static_cast<std::size_t>(u)].data() + o;
-        for (int k = 0; k < 6; ++k) f[k] += b[k];
-      }
+      double f[6] = {p_.fx[i], p_.fy[i], p_.fz[i], p_.tx[i], p_.ty[i], p_.tz[i]};
+      // The partners' shares, zero for pairs not touching (adding +0.0 leaves a sum as it is).
+      const double* sh = share + stride * static_cast<std::size_t>(in_start[i]);
+      const double* sh_end = share + stride * static_cast<std::size_t>(in_start[i + 1]);
+      for (; sh < sh_end; sh += stride)
+        for (std::size_t k = 0; k < stride; ++k) f[k] += sh[k];
       p_.fx[i] = f[0];
       p_.fy[i] = f[1];
       p_.fz[i] = f[2];
@@ -516,7 +521,7 @@ std::size_t Simulation::bytes() const {
   std::size_t b = 0;
   b += 19 * p_.x.capacity() * sizeof(double) + 2 * p_.klass.capacity() * sizeof(std::int32_t);
   b += 3 * ref_x_.capacity() * sizeof(double);
-  for (const auto& t : thread_force_) b += t.capacity() * sizeof(double);
+  b += pair_force_.capacity() * sizeof(double);
   b += boundary_xi_.capacity() * sizeof(double) + boundary_track_.capacity() * sizeof(ContactTrack) +
        boundary_touch_.capacity();
   b += list_.bytes();

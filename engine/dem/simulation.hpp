@@ -3,8 +3,12 @@
 // the neighbour list (particle-particle), the plate at z = 0, optional side walls, and the ball checked
 // against the particle cells its bounding box covers.
 //
-// Determinism: with T threads every thread sums its pair forces into its own buffer, and the buffers
-// are added in thread order; the partition of rows is static. Same input and T give the same bits.
+// Determinism, whatever the thread count: a pair's force on the particle of its row is summed in that row,
+// in slot order; its reaction on the partner is stored at the pair's place in the list's transpose and, after
+// a barrier, each particle adds its stored reactions in that (ascending slot) order; then the plate, walls
+// and ball in a fixed order. Every particle's force is so summed in one order that the neighbour list alone
+// fixes (LAMMPS's newton-off and GPU DEM codes get the same by computing each pair twice; here it is
+// computed once and stored).
 #include <cstdint>
 #include <vector>
 
@@ -107,8 +111,11 @@ class Simulation {
   std::vector<std::int8_t> ball_sx_, ball_sy_;
   int ball_contacts_ = 0;
 
-  // Per-thread force/torque buffers, 6 doubles per particle.
-  std::vector<std::vector<double>> thread_force_;
+  // The partner's share of each pair, -F and its torque, in transpose order (pair_stride_ doubles per slot;
+  // 3 when neither friction nor rolling can make a torque): zero while the pair does not touch, so the
+  // gather reads each particle's run straight through.
+  std::vector<double> pair_force_;
+  int pair_stride_ = 6;
   // Boundary springs and open events, per particle: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball.
   static constexpr int kBoundaries = 6;
   std::vector<double> boundary_xi_;            // 3 * kBoundaries per particle

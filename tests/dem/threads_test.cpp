@@ -1,17 +1,13 @@
 // One thread against two on a ball impact with many contacts (issue 10 §6): final positions and every
 // field of every recorded contact event.
 //
-// What holds (measured): NOT the same bits. Each thread sums its rows' pair forces into its own buffer and
-// the buffers are added in thread order, so a particle's force is summed in another order with 2 threads
-// than with 1; the round-off (1e-16) is amplified by the contacts over the run. After 1,500 steps: 9,314 of
-// 9,600 coordinates differ, by at most 2.1e-12 relative; of the event fields, kind, bodies, classes,
-// t_first, duration and m_eff are identical, v_n, f_n_max, overlap_max, elastic_work_max and
-// energy_dissipated differ by at most 7.8e-7 relative (2.4e-10, 7.8e-8, 3.1e-7, 7.8e-7, 7.8e-8; the largest
-// for grazing contacts, whose small values round-off moves most).
-// Bit-identical results hold per thread count (Determinism.TwoThreadsGiveTheSameBitsEveryRun).
-// Checked here: the discrete fields exactly, positions within 1e-10 and the continuous event fields within
-// 1e-5 relative (> 10x the measured), so a race or a lost contribution fails (a lost thread buffer changes
-// the number of events: checked).
+// What holds: the same bits. A particle's force is summed in one order that the neighbour list alone fixes
+// (its row in slot order, then its partners' stored shares in ascending slot, then plate, walls, ball;
+// simulation.hpp), so the thread count cannot change it. Before that order was fixed (each thread summed
+// into its own buffer, buffers added in thread order) this test measured 9,314 of 9,600 coordinates
+// different (2.1e-12 relative) and event fields up to 7.8e-7 apart; it asserted 1e-10 and 1e-5 then.
+// Checked here: every coordinate and every event field exactly equal (a stricter form of the issue's
+// 1e-12 relative), so any change of summation order, a race or a lost contribution fails.
 //
 // A lattice bed of 3,200 spheres (radii spread 3 %, so the
 // contacts are not symmetric) overlapping their neighbours by up to 1 % of a diameter, a steel ball at
@@ -116,8 +112,8 @@ TEST(Threads, OneAndTwoThreadsAgreeOnPositionsAndEveryEventField) {
               worst_field[0], worst_field[1], worst_field[2], worst_field[3], worst_field[4], worst_field[5],
               worst_field[6], worst_field[7]);
   EXPECT_GT(ball_events, 20u) << "the ball must hit the bed for the test to mean anything";
-  EXPECT_LE(worst_x, 1e-10);
-  EXPECT_LE(worst_e, 1e-5);
+  EXPECT_EQ(differ_x, 0u) << "worst " << worst_x << " relative";
+  EXPECT_EQ(differ_e, 0u) << "worst " << worst_e << " relative";
 }
 
 }  // namespace
