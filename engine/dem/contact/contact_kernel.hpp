@@ -1,13 +1,17 @@
 #pragma once
 // One contact evaluated from its geometry: the normal law first (it sets |F_n|), then the tangential spring
-// reads it, then rolling resistance (MercuryDPM's order, written down once here). The modes are template
+// reads it, then rolling resistance (MercuryDPM's order, written down once here). Each law is its own small
+// function (hertz_normal, linear_normal, viscous_damping, mindlin_tangential, rolling_resistance); this file
+// only composes them. The modes are template
 // flags so the pair loop of a scene without friction or rolling carries none of their code.
 #include <cmath>
 
 #include "dem/contact/contact_table.hpp"
 #include "dem/contact/hertz_normal.hpp"
+#include "dem/contact/linear_normal.hpp"
 #include "dem/contact/mindlin_tangential.hpp"
 #include "dem/contact/rolling_resistance.hpp"
+#include "dem/contact/viscous_damping.hpp"
 
 namespace millkin::dem {
 
@@ -40,23 +44,22 @@ template <NormalModel kModel, bool kFriction, bool kRolling, bool kEnergy = true
   const double approach = -vn;
   double f_el, c_n, S_t = 0.0, c_t = 0.0;
   if constexpr (kModel == NormalModel::Hertz) {
-    const double root = std::sqrt(in.R_star * in.delta);
-    const double S_n = 2.0 * c.E_star * root;            // S_n = 2 E* sqrt(R* delta)
-    f_el = (2.0 / 3.0) * S_n * in.delta;                 // (4/3) E* sqrt(R*) delta^{3/2}
-    const double d = -2.0 * std::sqrt(5.0 / 6.0) * c.beta;  // -2 sqrt(5/6) beta
-    c_n = d * std::sqrt(S_n * in.m_star);
-    if constexpr (kEnergy) out.elastic_energy = 0.4 * f_el * in.delta;  // (8/15) E* sqrt(R*) delta^{5/2}
+    const double a = hertz_contact_radius(in.R_star, in.delta);
+    const double S_n = hertz_normal_stiffness(c.E_star, a);
+    f_el = hertz_normal_force_from_stiffness(S_n, in.delta);
+    c_n = hertz_damping_coefficient(c.beta, S_n, in.m_star);
+    if constexpr (kEnergy) out.elastic_energy = hertz_elastic_energy(f_el, in.delta);
     if constexpr (kFriction) {
-      S_t = 8.0 * c.G_star * root;                       // S_t = 8 G* sqrt(R* delta)
-      c_t = c_n * c.sqrt_St_over_Sn;                     // -2 sqrt(5/6) beta sqrt(S_t m*), one sqrt less
+      S_t = mindlin_tangential_stiffness(c.G_star, a);
+      c_t = damping_coefficient_at_scaled_stiffness(c_n, c.sqrt_St_over_Sn);
     }
   } else {
-    f_el = c.k_n * in.delta;
-    c_n = 2.0 * c.zeta * std::sqrt(c.k_n * in.m_star);   // c = 2 zeta sqrt(k m*)
-    if constexpr (kEnergy) out.elastic_energy = 0.5 * f_el * in.delta;
+    f_el = linear_normal_force(c.k_n, in.delta);
+    c_n = linear_damping_coefficient(c.zeta, c.k_n, in.m_star);
+    if constexpr (kEnergy) out.elastic_energy = linear_elastic_energy(f_el, in.delta);
     if constexpr (kFriction) {
       S_t = c.k_t;
-      c_t = 2.0 * c.zeta * std::sqrt(c.k_t * in.m_star);
+      c_t = linear_damping_coefficient(c.zeta, c.k_t, in.m_star);
     }
   }
   double f_n = f_el + c_n * approach;

@@ -8,6 +8,9 @@ namespace millkin::dem {
 // F_n = k delta
 inline double linear_normal_force(double k, double delta) { return k * delta; }
 
+// Elastic energy stored at overlap delta: W = (1/2) F_n delta = (1/2) k delta^2
+inline double linear_elastic_energy(double F_n, double delta) { return 0.5 * F_n * delta; }
+
 // Damping ratio giving restitution e: e = exp(-zeta pi / sqrt(1 - zeta^2))  =>  zeta = -ln e / sqrt(pi^2 + ln^2 e)
 inline double linear_damping_ratio(double e) {
   const double l = std::log(e);

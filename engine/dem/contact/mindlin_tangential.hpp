@@ -4,10 +4,8 @@
 
 namespace millkin::dem {
 
-// S_t = 8 G* sqrt(R* delta)
-inline double mindlin_tangential_stiffness(double G_star, double R_star, double delta) {
-  return 8.0 * G_star * std::sqrt(R_star * delta);
-}
+// S_t = 8 G* a, a = sqrt(R* delta) the Hertz contact radius (hertz_normal.hpp)
+inline double mindlin_tangential_stiffness(double G_star, double a) { return 8.0 * G_star * a; }
 
 // Projects the spring xi onto the tangent plane of normal n (removes the component along n). Without a
 // rescale to the old length, as LIGGGHTS does: the length lost is second order in the rotation per step,

@@ -16,4 +16,10 @@ inline double hertz_damping_coefficient(double beta, double stiffness, double m_
   return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness * m_star);
 }
 
+// The same law at another stiffness S' = r^2 S of the same pair: c' = c r. Hertz-Mindlin's S_t / S_n =
+// 4 G* / E* is constant per pair, so the tangential coefficient costs a multiply, not a square root.
+inline double damping_coefficient_at_scaled_stiffness(double c, double sqrt_stiffness_ratio) {
+  return c * sqrt_stiffness_ratio;
+}
+
 }  // namespace millkin::dem
