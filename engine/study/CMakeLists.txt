@@ -8,6 +8,7 @@ add_library(millkin_study STATIC
   fidelity.cpp
   local_executor.cpp
   pbm_comparison.cpp
+  packing_groups.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp
   study_spec.cpp

@@ -4,6 +4,11 @@
 // in a work directory; the study writes the task files and the sbatch script, submits it with
 // `sbatch --parsable` (no shell: an argument vector), polls `squeue -j ID` until no task of the array is left (cancelling the array with
 // `scancel ID` if the job is cancelled), then collects out_K.json in task order.
+// Packings shared by several impacts (study/packing_groups.hpp) are settled once: a settle array (task P
+// settles packing P into the work directory's bed cache: settle_P.json, its first impact cut to one step),
+// then one impact array per rank r (the r-th impact of every packing, array index = packing) submitted
+// with --dependency=aftercorr on the settle array, so packing P's impacts start as soon as P is settled and
+// all read the cached bed. Without shared packings it is the one array above.
 // Not `sbatch --wait`: on a real slurmctld it polls at 2, 8, then 32 s, so even a one-second array
 // takes ~42 s to be seen finished (measured, see docs/study.md).
 #include <filesystem>
@@ -57,6 +62,15 @@ nlohmann::json array_task_scene(const nlohmann::json& scene);
 // partition, time limit or job name outside their formats, or a path with a quote or newline: none of
 // them may change the script's meaning.
 std::string sbatch_script(const SlurmOptions& options, std::size_t n_tasks);
+// The scene of a packing's settle task: its first impact's scene cut to one step (the bed is prepared,
+// and cached, before the ball moves; the bed's hash does not depend on the end or record sections).
+nlohmann::json settle_task_scene(const nlohmann::json& scene);
+// The settle array's script: task P runs settle_P.json, P = 0 … n−1.
+std::string settle_script(const SlurmOptions& options, std::size_t n_packings);
+// The script of the impact array of rank `rank`: task_of_packing[P] is the task (K) its array task P runs,
+// after task P of the settle job `settle_job` (aftercorr).
+std::string rank_script(const SlurmOptions& options, std::size_t rank,
+                        const std::vector<std::pair<std::size_t, std::size_t>>& packing_and_task, unsigned long settle_job);
 // Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.
 std::filesystem::path write_array_job(const SlurmOptions& options, const std::vector<ImpactTask>& tasks);
 // Reads out_K.json, K = 0 … n−1, in order. Missing or unreadable ones throw one error that names every
@@ -72,6 +86,9 @@ class SlurmExecutor final : public ImpactExecutor {
   std::size_t parallelism() const override;
 
  private:
+  // Settle array, then one aftercorr-dependent impact array per rank; returns the job ids.
+  std::vector<unsigned long> submit_settle_then_impacts(const std::vector<ImpactTask>& tasks, const JobContext& ctx);
+
   SlurmOptions options_;
   ResultDecoder decode_;
 };

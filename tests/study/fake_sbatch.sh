@@ -15,11 +15,15 @@ for arg in "${@:1:$#-1}"; do
   esac
 done
 if ((run)); then
-  range=$(sed -n 's/^#SBATCH --array=\([0-9]*-[0-9]*\).*/\1/p' "$script")
-  first=${range%-*}
-  last=${range#*-}
-  for ((k = first; k <= last; k++)); do
-    SLURM_ARRAY_TASK_ID=$k SLURM_CPUS_PER_TASK=1 bash "$script"
+  # --array=A-B or a list A,B-C,D (a %limit after it ignored); a --dependency is met by running in order
+  spec=$(sed -n 's/^#SBATCH --array=\([0-9,-]*\).*/\1/p' "$script")
+  IFS=, read -ra parts <<<"$spec"
+  for part in "${parts[@]}"; do
+    first=${part%-*}
+    last=${part#*-}
+    for ((k = first; k <= last; k++)); do
+      SLURM_ARRAY_TASK_ID=$k SLURM_CPUS_PER_TASK=1 bash "$script"
+    done
   done
 fi
 [[ -z "$id" ]] || echo "Submitted batch job $id"

@@ -116,6 +116,45 @@ TEST(RealSlurm, RecordsFromArrayTasksEqualInProcessRuns) {
   fs::remove_all(o.work_dir);
 }
 
+// (b2) Impacts sharing packings (issue 12 §3): a settle array, then aftercorr impact arrays over a list of
+// indices with the %max throttle, under the real slurmctld. Each packing is prepared once (by its settle
+// task); every impact reads it from the cache; the records equal in-process runs; the timing is printed.
+TEST(RealSlurm, SharedPackingsSettleOnceThenTheirImpactsRunAfterThem) {
+  ::setenv("OMP_NUM_THREADS", "1", 1);
+  omp_set_num_threads(1);
+  SlurmOptions o = real_options("settle");
+  o.max_concurrent = 2;
+  fs::create_directories(o.work_dir);
+  std::vector<ImpactTask> tasks;
+  for (int p = 0; p < 3; ++p)
+    for (int r = 0; r < 2; ++r) {
+      nlohmann::json s = tiny_scene("unused", 4e-3 + 3e-3 * r, 7.5e-3);
+      s["bed"] = {{"size", {0.015, 0.015}}, {"plate_material", "steel"}, {"height", 0.002}, {"seed", 10 + p}};
+      tasks.push_back({"packing-" + std::to_string(p) + "/" + std::to_string(r), s});
+    }
+  const auto t0 = Clock::now();
+  const auto from_slurm = SlurmExecutor(o).run(tasks, JobContext());
+  const double slurm_s = seconds_since(t0);
+  ASSERT_EQ(from_slurm.size(), tasks.size());
+  auto summary = [&](const std::string& name) {
+    std::ifstream in(o.work_dir / name);
+    return nlohmann::json::parse(in);
+  };
+  for (int p = 0; p < 3; ++p) EXPECT_EQ(summary("settled_" + std::to_string(p) + ".json").at("bed").at("source"), "prepared") << p;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    EXPECT_EQ(summary("out_" + std::to_string(k) + ".json").at("bed").at("source"), "cache") << k;
+  const ImpactRunner in_process = dem_impact_runner();
+  ::setenv("MILLKIN_DATA_DIR", (o.work_dir / "in-process").c_str(), 1);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    SCOPED_TRACE(tasks[k].id);
+    expect_same_record(from_slurm[k], in_process(tasks[k].scene, JobContext()));
+  }
+  ::unsetenv("MILLKIN_DATA_DIR");
+  std::printf("[timing] 3 packings x 2 impacts on Slurm (settle array + 2 aftercorr impact arrays, %%2): %.2f s\n",
+              slurm_s);
+  fs::remove_all(o.work_dir);
+}
+
 // (c) A task whose scene is bad: the error names that task and its log, and the log says why.
 TEST(RealSlurm, FailedTaskIsNamedWithItsLog) {
   SlurmOptions o = real_options("bad");

@@ -6,10 +6,12 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <utility>
 
 #include <gtest/gtest.h>
 
 #include "dem/impact_record_json.hpp"
+#include "study/packing_groups.hpp"
 
 namespace millkin::study {
 namespace {
@@ -103,6 +105,87 @@ TEST(SlurmExecutor, GeneratedScriptRunsEndToEndUnderAFakeSbatch) {
   ASSERT_EQ(records.size(), 5u);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(records[k].events.at(0).v_n, 0.5 + k);
   EXPECT_FALSE(fs::exists(o.work_dir / "out_0.json.part"));
+  fs::remove_all(o.work_dir);
+}
+
+// Tasks on packings a a b b c (bed sections; the ball may differ): a settled, cached bed is shared, while an
+// inline, file or uncached bed is a packing of its own even when two scenes are equal.
+TEST(PackingGroups, SameBedAndClassesShareAPackingRankedInTaskOrder) {
+  auto t = tasks(8);
+  const char* seeds[] = {"a", "a", "b", "b", "c"};
+  for (int k = 0; k < 5; ++k) t[k].scene["bed"] = {{"size", {0.01, 0.01}}, {"seed", seeds[k]}};
+  t[1].scene["ball"] = {{"speed", 3.0}};
+  t[5].scene["bed"] = t[6].scene["bed"] = {{"size", {0.01, 0.01}}, {"from_file", "layer.txt"}};
+  t[7].scene["bed"] = {{"size", {0.01, 0.01}}, {"seed", "a"}, {"cache", false}};
+  const PackingGroups g = packing_groups(t);
+  EXPECT_EQ(g.packing, (std::vector<std::size_t>{0, 0, 1, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(g.rank, (std::vector<std::size_t>{0, 1, 0, 1, 0, 0, 0, 0}));
+  EXPECT_EQ(g.first, (std::vector<std::size_t>{0, 2, 4, 5, 6, 7}));
+  EXPECT_TRUE(g.any_shared());
+  EXPECT_FALSE(packing_groups(tasks(3)).any_shared());  // no bed section: nothing to share
+}
+
+// Two packings of two impacts and one of one (issue 12 §3): one settle array, one task per packing running
+// its first impact's scene cut to one step; then an impact array per rank (index = packing) after the
+// settle array (aftercorr); the records come back in task order and each task logs to log_K.txt.
+TEST(SlurmExecutor, SharedPackingsAreSettledOnceBeforeTheirImpacts) {
+  SlurmOptions o = options("settle-once");
+  o.poll_seconds = 0.01;
+  o.submit_command = {fake("fake_sbatch.sh"), "--print-id=5"};  // runs the array's tasks, then gives the id
+  const fs::path polls = o.work_dir / "polls";
+  o.queue_command = {fake("fake_squeue.sh"), polls.string(), "0", "-", "-"};
+  auto t = tasks(5);
+  const char* seeds[] = {"a", "a", "b", "b", "c"};
+  for (int k = 0; k < 5; ++k) t[k].scene["bed"] = {{"size", {0.01, 0.01}}, {"seed", seeds[k]}};
+  const auto records = SlurmExecutor(o).run(t, JobContext());
+  ASSERT_EQ(records.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(records[k].events.at(0).v_n, 0.5 + k) << k;
+
+  auto read = [&](const std::string& name) {
+    std::ifstream in(o.work_dir / name);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string settle = read("settle.sbatch"), r0 = read("rank_0.sbatch"), r1 = read("rank_1.sbatch");
+  EXPECT_NE(settle.find("#SBATCH --array=0-2\n"), std::string::npos) << settle;
+  EXPECT_EQ(settle.find("--dependency"), std::string::npos) << settle;
+  EXPECT_NE(r0.find("#SBATCH --array=0,1,2\n"), std::string::npos) << r0;
+  EXPECT_NE(r0.find("#SBATCH --dependency=aftercorr:5\n"), std::string::npos) << r0;
+  EXPECT_NE(r0.find("TASK_OF=( [0]=0 [1]=2 [2]=4 )"), std::string::npos) << r0;
+  EXPECT_NE(r1.find("#SBATCH --array=0,1\n"), std::string::npos) << r1;
+  EXPECT_NE(r1.find("TASK_OF=( [0]=1 [1]=3 )"), std::string::npos) << r1;
+  EXPECT_FALSE(fs::exists(o.work_dir / "rank_2.sbatch"));
+  // Each packing settled from its first task's scene, cut to one step (the fake runner copies the scene).
+  for (const auto& [p, k] : std::vector<std::pair<int, int>>{{0, 0}, {1, 2}, {2, 4}}) {
+    const auto settled = nlohmann::json::parse(read("settled_" + std::to_string(p) + ".json"));
+    EXPECT_EQ(settled.at("bed"), t[k].scene.at("bed")) << p;
+    EXPECT_EQ(settled.at("end"), (nlohmann::json{{"max_steps", 1}})) << p;
+    EXPECT_FALSE(settled.contains("record")) << p;
+  }
+  EXPECT_FALSE(fs::exists(o.work_dir / "settled_3.json"));
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(fs::exists(o.work_dir / ("log_" + std::to_string(k) + ".txt"))) << k;
+  // One queue poll for all three jobs; all gone at once.
+  EXPECT_EQ(lines_of(polls), std::vector<std::string>{"-h -j 5,5,5 -o %i %T %r"});
+  fs::remove_all(o.work_dir);
+}
+
+// A settle task that fails leaves its impacts pending on a dependency that is never met: the executor
+// cancels every job of the batch and says why.
+TEST(SlurmExecutor, AFailedSettleTaskCancelsTheBatchWithTheReason) {
+  SlurmOptions o = options("settle-fails");
+  o.poll_seconds = 0.01;
+  o.submit_command = {fake("fake_sbatch.sh"), "--no-run", "--print-id=8"};
+  o.queue_command = {fake("fake_squeue.sh"), (o.work_dir / "polls").string(), "1000000",
+                     "8_[0-1] PENDING DependencyNeverSatisfied", "-"};
+  o.cancel_command = {fake("fake_scancel.sh"), (o.work_dir / "cancelled").string()};
+  auto t = tasks(2);
+  for (auto& task : t) task.scene["bed"] = {{"seed", 1}};
+  try {
+    SlurmExecutor(o).run(t, JobContext());
+    FAIL() << "a batch whose settle task failed must be reported";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a settle task it depends on failed"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(lines_of(o.work_dir / "cancelled"), (std::vector<std::string>{"8 8 8"}));
   fs::remove_all(o.work_dir);
 }
 
