@@ -3,7 +3,9 @@
 #   bash scripts/slurm-service-check.sh        MILLKIN_SLURM_JOBS=N (default 8), BUILD_DIR (default build)
 # 1. starts the local cluster (scripts/slurm-local-cluster.sh), 2. builds millkin-server and millkin-run,
 # 3. starts millkin-server --executor slurm and submits N jobs (half pbm, half dem-impact, each spec a
-# little different so none reuses another's result), 4. SIGKILLs the server while Slurm runs them, waits,
+# little different so none reuses another's result) and one study (examples/study-slurm-tiny.json, whose
+# impacts go out as the study's own Slurm array from inside its Slurm job; MILLKIN_SLURM_STUDY=0 leaves it
+# out), 4. SIGKILLs the server while Slurm runs them, waits,
 # starts it again on the same data directory, 5. waits until every job has finished and requires: all N
 # successful, each submitted to Slurm exactly once and started once (attempts 1), each result file matching
 # its checksum, and each summary equal to `millkin-run --json` of the same spec run here (its own bed cache;
@@ -15,6 +17,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 cluster="$root/scripts/slurm-local-cluster.sh"
 n="${MILLKIN_SLURM_JOBS:-8}"
+with_study="${MILLKIN_SLURM_STUDY:-1}"
 work="$(mktemp -d /var/tmp/millkin-slurm-service.XXXXXX)"
 server_pid=""
 
@@ -57,6 +60,7 @@ for k in range(n):
         spec = json.loads(json.dumps(dem)); spec["ball"]["speed"] = 2.0 + 0.1 * k; process = "dem-impact"
     json.dump(spec, open(f"{out}/{k:02d}.{process}.json", "w"))
 PY
+if [[ "$with_study" == 1 ]]; then cp "$root/examples/study-slurm-tiny.json" "$work/specs/99.study.json"; n=$((n + 1)); fi
 
 start_server
 t0=$(date +%s.%N)
@@ -104,7 +108,9 @@ while read -r id process spec; do
   curl -fs "$base/jobs/$id/results" >"$work/$id.results.json"
   curl -fs "$base/jobs/$id/results.h5" -o "$work/$id.h5"
   # Its own bed cache: the bed is settled here again, not read from the one the Slurm jobs settled.
-  MILLKIN_DATA_DIR="$work/local-data" "$build/engine/millkin-run" "$process" "$spec" --json "$work/$id.local.json" --quiet >/dev/null
+  # (a study here sends its impacts to the same cluster, from a work root of its own)
+  MILLKIN_DATA_DIR="$work/local-data" "$build/engine/millkin-run" "$process" "$spec" --json "$work/$id.local.json" --quiet \
+    --slurm-work-root "$work/local-study-slurm" >/dev/null
   python3 - "$work/$id.results.json" "$work/$id.h5" "$work/$id.local.json" "$(curl -fs "$base/jobs/$id" | jq -r .status)" <<'PY' || fails=$((fails + 1))
 import json, sys
 results, h5, local, status = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
