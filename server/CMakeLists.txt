@@ -16,7 +16,7 @@ add_library(millkin_server STATIC
   local_executor.cpp
   slurm_job_executor.cpp
   metrics.cpp
-  problem.cpp
+  problem_json.cpp
   elastic_thread_pool.cpp
   http_api.cpp
   server.cpp

@@ -13,7 +13,7 @@
 #include "server/clock.hpp"
 #include "server/job_runner.hpp"
 #include "server/json_text.hpp"
-#include "server/problem.hpp"
+#include "server/problem_json.hpp"
 #include "server/sqlite_db.hpp"
 
 namespace millkin::server {

@@ -6,7 +6,7 @@ add_library(millkin_study STATIC
   dem_scene.cpp
   effectiveness_fit.cpp
   fidelity.cpp
-  local_executor.cpp
+  local_impact_executor.cpp
   pbm_comparison.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // Runs a sweep of independent DEM impacts. The study only says *what* to run (one dem-impact scene
-// per task); an executor decides *where*: in this process (LocalExecutor) or as a Slurm job array
+// per task); an executor decides *where*: in this process (LocalImpactExecutor) or as a Slurm job array
 // (SlurmExecutor). Every executor returns the records in task order, whatever order they finished in,
 // so a study's result depends on its spec only, never on scheduling.
 #include <cstddef>

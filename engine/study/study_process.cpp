@@ -18,7 +18,7 @@
 #include "dem/scene.hpp"
 #include "study/dem_runner.hpp"
 #include "study/dem_scene.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study/pbm_comparison.hpp"
 #include "study/slurm_executor.hpp"
 #include "study/study_runner.hpp"
@@ -91,7 +91,7 @@ ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx
   const std::shared_ptr<const HostConfig> host = host_config();  // one configuration for the whole run
   check_host_offers(spec, *host);
   if (!spec.executor.slurm) {
-    LocalExecutor executor(dem_impact_runner(), spec.executor.workers);
+    LocalImpactExecutor executor(dem_impact_runner(), spec.executor.workers);
     return study_result(run_study(std::move(spec), executor, ctx));
   }
   const fs::path work_dir = new_work_dir(host->slurm->work_root);

@@ -28,7 +28,7 @@
 #include "server/http_api.hpp"
 #include "server/job_store.hpp"
 #include "server/metrics.hpp"
-#include "server/problem.hpp"
+#include "server/problem_json.hpp"
 #include "server/result_storage.hpp"
 #include "server/schema_validator.hpp"
 

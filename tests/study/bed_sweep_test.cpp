@@ -7,7 +7,7 @@
 
 #include "mock_dem.hpp"
 #include "study/dem_scene.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study_spec_example.hpp"
 
 namespace millkin::study {
@@ -22,7 +22,7 @@ Sweep sweep(std::size_t workers, double target = 0.05) {
   auto j = testing::small_study();
   j["replicates"]["target_se_relative"] = target;
   Sweep s{parse_study_spec(j), {}};
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, workers);
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, workers);
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(s.spec, s.spec.beds[b], b, r); };
   s.results = run_bed_sweep(s.spec, scene, exec, JobContext());
   return s;
@@ -68,7 +68,7 @@ TEST(BedSweep, AClassWithoutAParticleHasNoFNotAZeroF) {
   auto j = testing::small_study();
   j["beds"]["ternary"] = {{{"name", "trace"}, {"mass_fractions", {1e-4, 0.4999, 0.5}}}};
   const StudySpec spec = parse_study_spec(j);
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, 1);
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, 1);
   const SceneBuilder scene = [&](std::size_t b, std::size_t r) { return dem_scene_for(spec, spec.beds[b], b, r); };
   const auto results = run_bed_sweep(spec, scene, exec, JobContext());
   const auto trace = std::find_if(spec.beds.begin(), spec.beds.end(), [](const BedSpec& b) { return b.name == "trace"; });
@@ -98,7 +98,7 @@ class FixedWidth final : public ImpactExecutor {
   std::size_t parallelism() const override { return 4; }
 
  private:
-  LocalExecutor inner_;
+  LocalImpactExecutor inner_;
 };
 
 TEST(BedSweep, ResultsAreBitIdenticalWhateverTheThreadCount) {

@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "study/dem_runner.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study/study_runner.hpp"
 #include "study/study_spec.hpp"
 
@@ -51,7 +51,7 @@ class Recording final : public ImpactExecutor {
   std::map<std::string, dem::ImpactRecord> kept;
 
  private:
-  LocalExecutor inner_{dem_impact_runner(), 1};
+  LocalImpactExecutor inner_{dem_impact_runner(), 1};
 };
 
 class Replaying final : public ImpactExecutor {

@@ -5,7 +5,7 @@
 #include "common/validation.hpp"
 
 #include "mock_dem.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study/study_process.hpp"
 #include "study_spec_example.hpp"
 
@@ -27,7 +27,7 @@ nlohmann::json with_pbm() {
 
 // The whole chain on the mock DEM: sweep, fit, prediction, PBM against LTINV, summary, arrays, report.
 TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   const auto outcome = run_study(parse_study_spec(with_pbm()), exec, JobContext());
   ASSERT_TRUE(outcome.fit.has_value()) << outcome.fit_note;
   EXPECT_EQ(outcome.chosen_fit().prediction.points.size(), 6u);  // ternary 3 classes + PBM-derived bed 3 classes
@@ -82,7 +82,7 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
 
 // fit.form = auto: all three forms fitted and reported, the lower AIC chosen, the PBM run with each.
 TEST(StudyRunner, AutoFitReportsEveryFormAndRunsThePbmWithEach) {
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   auto j = with_pbm();
   j["fit"] = {{"form", "auto"}};
   const auto outcome = run_study(parse_study_spec(j), exec, JobContext());
@@ -129,7 +129,7 @@ TEST(StudyProcess, ValidateRefusesPbmEffectivenessSetByTheUser) {
 // A result stored by the server before issue 10 (energy a plain string; no packings, impacts, ln F or energy
 // balance per bed) must still print: GET /jobs/{id}/results?f=text serves old jobs too.
 TEST(StudyRunner, ReportsAResultStoredBeforeTheEnergyAccountingChanged) {
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   auto summary = study_result(run_study(parse_study_spec(testing::small_study()), exec, JobContext())).summary;
   summary["settings"]["energy"] = "normal_kinetic";
   summary["settings"].erase("impacts_per_packing");

@@ -1,4 +1,4 @@
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -29,9 +29,9 @@ std::vector<ImpactTask> tasks(int n) {
   return t;
 }
 
-TEST(LocalExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
+TEST(LocalImpactExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
   for (std::size_t workers : {1u, 2u, 5u}) {
-    LocalExecutor exec(slow_first, workers);
+    LocalImpactExecutor exec(slow_first, workers);
     EXPECT_EQ(exec.parallelism(), workers);
     const auto records = exec.run(tasks(16), JobContext());
     ASSERT_EQ(records.size(), 16u);
@@ -39,7 +39,7 @@ TEST(LocalExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
   }
 }
 
-TEST(LocalExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
+TEST(LocalImpactExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
   // Tasks a0 a1 a2 on packing A, b0 b1 on packing B, c0 on C (same bed section and classes = same packing).
   std::vector<ImpactTask> t;
   for (const auto& [id, seed, klass] : std::vector<std::tuple<std::string, int, int>>{
@@ -52,7 +52,7 @@ TEST(LocalExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
   EXPECT_EQ(schedule.packings, 3u);
 }
 
-TEST(LocalExecutor, RunsTasksOfASinglePackingInOneWorker) {
+TEST(LocalImpactExecutor, RunsTasksOfASinglePackingInOneWorker) {
   // Four impacts on one packing: a second worker would only wait for the settle, so one runs them all.
   std::atomic<int> running{0}, most{0};
   auto runner = [&](const nlohmann::json& scene, const JobContext& ctx) {
@@ -65,17 +65,17 @@ TEST(LocalExecutor, RunsTasksOfASinglePackingInOneWorker) {
   };
   auto t = tasks(4);
   for (auto& task : t) task.scene["bed"] = {{"seed", 7}};
-  LocalExecutor exec(runner, 2);
+  LocalImpactExecutor exec(runner, 2);
   const auto records = exec.run(t, JobContext());
   for (int k = 0; k < 4; ++k) EXPECT_EQ(records[k].ball_impact_speed, k);
   EXPECT_EQ(most.load(), 1);
 }
 
-TEST(LocalExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
+TEST(LocalImpactExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
   auto t = tasks(6);
   t[4].scene["fail"] = true;
   t[2].scene["fail"] = true;
-  LocalExecutor exec(slow_first, 3);
+  LocalImpactExecutor exec(slow_first, 3);
   try {
     exec.run(t, JobContext());
     FAIL() << "expected the failure to surface";
@@ -84,11 +84,11 @@ TEST(LocalExecutor, RethrowsTheFirstFailureInTaskOrderAfterAllTasksRan) {
   }
 }
 
-TEST(LocalExecutor, ReportsProgressAndHonoursCancel) {
+TEST(LocalImpactExecutor, ReportsProgressAndHonoursCancel) {
   std::vector<double> seen;
   std::atomic<bool> cancel{false};
   JobContext ctx([&](double f, std::string_view) { seen.push_back(f); }, &cancel);
-  LocalExecutor exec(slow_first, 1);
+  LocalImpactExecutor exec(slow_first, 1);
   exec.run(tasks(4), ctx);
   ASSERT_FALSE(seen.empty());
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);

@@ -1,4 +1,4 @@
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -30,12 +30,12 @@ PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks) {
   return s;
 }
 
-LocalExecutor::LocalExecutor(ImpactRunner runner, std::size_t workers)
+LocalImpactExecutor::LocalImpactExecutor(ImpactRunner runner, std::size_t workers)
     : runner_(std::move(runner)), workers_(workers == 0 ? 1 : workers) {
-  if (!runner_) throw std::invalid_argument("LocalExecutor: no impact runner");
+  if (!runner_) throw std::invalid_argument("LocalImpactExecutor: no impact runner");
 }
 
-std::vector<dem::ImpactRecord> LocalExecutor::run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) {
+std::vector<dem::ImpactRecord> LocalImpactExecutor::run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) {
   const std::size_t n = tasks.size();
   std::vector<dem::ImpactRecord> records(n);
   std::vector<std::exception_ptr> failures(n);

@@ -1,4 +1,4 @@
-#include "server/problem.hpp"
+#include "server/problem_json.hpp"
 
 namespace millkin::server {
 

@@ -15,9 +15,9 @@ struct PackingSchedule {
 };
 PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks);
 
-class LocalExecutor final : public ImpactExecutor {
+class LocalImpactExecutor final : public ImpactExecutor {
  public:
-  LocalExecutor(ImpactRunner runner, std::size_t workers = 1);
+  LocalImpactExecutor(ImpactRunner runner, std::size_t workers = 1);
   std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) override;
   std::size_t parallelism() const override { return workers_; }
 
