@@ -65,7 +65,7 @@ double median(std::vector<double> v) {
 int scaling(std::size_t max_particles, bool events) {
   Scene s = base_scene(5e8, 0.0);  // softened glass, as the peers' comparison scene
   s.record.events = s.record.aggregates = events;
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const PreparedBed tile_bed = prepare_bed(s, dt, {});
   std::printf("# scaling: tile of %zu particles (%s), Hertz-Mindlin with friction, ball 20 mm at 2 m/s, dt %.3g s, "
               "300 steps from first touch, events %s; median of 3\n",
@@ -132,13 +132,13 @@ int accuracy(bool with_real_E) {
   for (const double soft : {1.0, 10.0, 100.0, 1000.0}) {
     if (soft == 1.0 && !with_real_E) continue;
     const Scene settle_scene = bed_scene(E_real / soft);
-    const PreparedBed bed = prepare_bed(settle_scene, choose_time_step(settle_scene, time_step_limit(settle_scene)), {});
+    const PreparedBed bed = prepare_bed(settle_scene, choose_time_step(settle_scene, scene_time_step_limit(settle_scene)), {});
     for (const double frac : {0.05, 0.1, 0.2, 0.4}) {
       Scene s = bed_scene(E_real / soft);
       s.end.max_time = 0.004;
       s.time_step.rayleigh_fraction = frac;
       s.time_step.contact_fraction = 1.0;  // the Rayleigh fraction is the variable here
-      const TimeStepLimit L = time_step_limit(s);
+      const TimeStepLimit L = scene_time_step_limit(s);
       s.time_step.dt = frac * L.rayleigh_time;
       s.time_step.check = false;
       const ImpactResult r = run_impact(s, bed.bed, s.time_step.dt);

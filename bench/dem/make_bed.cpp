@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   try {
     std::ifstream in(argv[1]);
     const auto scene = millkin::dem::parse_scene(nlohmann::json::parse(in));
-    const double dt = millkin::dem::choose_time_step(scene, millkin::dem::time_step_limit(scene));
+    const double dt = millkin::dem::choose_time_step(scene, millkin::dem::scene_time_step_limit(scene));
     const auto bed = millkin::dem::prepare_bed(scene, dt, {});
     millkin::dem::save_bed_text(argv[2], bed.bed);
     std::cerr << bed.bed.size() << " particles (" << bed.source << ", settled " << (bed.at_rest ? "yes" : "no") << ") -> "

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
         scene_json["bed"]["settle"] = {{"insertion_solid_fraction", v.insertion_solid_fraction},
                                        {"stiffness_scale", v.stiffness_scale}};
         const dem::Scene scene = dem::parse_scene(scene_json);
-        const double dt = dem::choose_time_step(scene, dem::time_step_limit(scene));
+        const double dt = dem::choose_time_step(scene, dem::scene_time_step_limit(scene));
         double t0 = cpu_seconds();
         dem::BedParticles loose = dem::insert_random(scene);
         const double insert_s = (cpu_seconds() - t0);

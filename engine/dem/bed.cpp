@@ -251,7 +251,7 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
   // Phase 1: fall and come to rest, softened if asked, at the same fraction of the softened stability
   // limit as dt is of the scene's.
   const Scene first = soften ? softened_scene(scene, st.stiffness_scale) : scene;
-  const double dt_first = soften ? dt * time_step_limit(first).limit / time_step_limit(scene).limit : dt;
+  const double dt_first = soften ? rescaled_time_step(dt, scene, first) : dt;
   Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
   out.at_rest = run_to_rest(sim, fall_time, st.max_time, st.rest_speed, out.rms_speed, ctx);
   out.simulated_time = sim.time();

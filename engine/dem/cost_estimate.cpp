@@ -39,7 +39,7 @@ ImpactCost estimate_impact_cost(const Scene& scene) {
   const BedEstimate bed = estimate_bed(scene);
   c.particles = bed.particles;
   c.memory_bytes = bed.memory_bytes;
-  const TimeStepLimit limit = time_step_limit(scene);
+  const TimeStepLimit limit = scene_time_step_limit(scene);
   c.dt = choose_time_step(scene, limit);
   c.dt_governed_by = limit.governed_by;
   c.bed_is_given = !scene.bed.particles.empty() || !scene.bed.from_file.empty();
@@ -49,9 +49,8 @@ ImpactCost estimate_impact_cost(const Scene& scene) {
     // the loose insertion box's height, at most settle.max_time of simulated time; then (when softened) a
     // relaxation of at least 2000 steps at dt.
     const SettleSpec& st = scene.bed.settle;
-    const double dt_first = st.stiffness_scale < 1.0
-                                ? c.dt * time_step_limit(softened_scene(scene, st.stiffness_scale)).limit / limit.limit
-                                : c.dt;
+    const double dt_first =
+        st.stiffness_scale < 1.0 ? rescaled_time_step(c.dt, scene, softened_scene(scene, st.stiffness_scale)) : c.dt;
     double volume = 0.0;
     const auto counts = class_counts(scene);
     for (std::size_t k = 0; k < counts.size(); ++k)

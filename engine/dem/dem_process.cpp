@@ -86,7 +86,7 @@ void validate_spec(const nlohmann::json& spec) {
   FieldErrors size;
   check_bed_size(scene, size);
   size.throw_if_any();
-  choose_time_step(scene, time_step_limit(scene));
+  choose_time_step(scene, scene_time_step_limit(scene));
 }
 
 nlohmann::json estimate_cost(const nlohmann::json& spec) { return to_json(estimate_impact_cost(parse_scene(spec))); }

@@ -49,7 +49,7 @@ Ball place_ball(const Scene& s, const BedParticles& bed) {
 }
 
 ImpactResult run_impact(const Scene& scene, const JobContext& ctx) {
-  const TimeStepLimit limit = time_step_limit(scene);
+  const TimeStepLimit limit = scene_time_step_limit(scene);
   const double dt = choose_time_step(scene, limit);
   PreparedBed bed = prepare_bed(scene, dt, ctx.sub(0.0, 0.5));
   ImpactResult r = run_impact(scene, bed.bed, dt, ctx.sub(0.5, 1.0));
@@ -65,7 +65,7 @@ ImpactResult run_impact(const Scene& scene, const BedParticles& given_bed, doubl
   const BedParticles bed = spatially_sorted(given_bed, scene.min_diameter());
   double r_min = 0.0;
   if (bed.size()) r_min = *std::min_element(bed.radius.begin(), bed.radius.end());
-  r.limit = time_step_limit(scene, r_min);
+  r.limit = bed_time_step_limit(scene, r_min);
   r.dt = dt;
   const bool record = scene.record.events;
   Ball ball = place_ball(scene, bed);

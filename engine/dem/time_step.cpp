@@ -18,7 +18,10 @@ double rayleigh_time(double radius, const MaterialProps& m) {
   return std::numbers::pi * radius * std::sqrt(m.rho / G) / (0.1631 * m.nu + 0.8766);
 }
 
-TimeStepLimit time_step_limit(const Scene& scene, double r_min) {
+namespace {
+
+// r_min: smallest particle radius present (0: from the classes).
+TimeStepLimit limit_for_radius(const Scene& scene, double r_min) {
   TimeStepLimit L;
   const double v = std::max(scene.ball.speed, 1.0);  // settling and slow scenes: at least 1 m/s
   L.speed = v;
@@ -67,6 +70,16 @@ TimeStepLimit time_step_limit(const Scene& scene, double r_min) {
   L.limit = std::min(a, b);
   L.governed_by = a <= b ? "rayleigh" : "contact";
   return L;
+}
+
+}  // namespace
+
+TimeStepLimit scene_time_step_limit(const Scene& scene) { return limit_for_radius(scene, 0.0); }
+
+TimeStepLimit bed_time_step_limit(const Scene& scene, double r_min) { return limit_for_radius(scene, r_min); }
+
+double rescaled_time_step(double dt, const Scene& from, const Scene& to) {
+  return dt * scene_time_step_limit(to).limit / scene_time_step_limit(from).limit;
 }
 
 double choose_time_step(const Scene& scene, const TimeStepLimit& L) {

@@ -28,8 +28,17 @@ struct TimeStepLimit {
   std::string governed_by;     // "rayleigh" or "contact"
 };
 
-// r_min: smallest particle radius present (0: from the classes).
-TimeStepLimit time_step_limit(const Scene& scene, double r_min = 0.0);
+// The limit before any bed exists: each class's smallest particle is its diameter less the spread. What
+// chooses the step (choose_time_step) for settling and impacts.
+TimeStepLimit scene_time_step_limit(const Scene& scene);
+
+// The limit of a bed whose smallest particle has radius r_min (> 0), as an impact's result reports it: a
+// class's radius is min(r_min, the scene's). A stored or given bed may hold particles below the spread.
+TimeStepLimit bed_time_step_limit(const Scene& scene, double r_min);
+
+// dt carried to another scene (the softened settling phase) at the same fraction of that scene's
+// scene_time_step_limit: dt x limit(to) / limit(from).
+double rescaled_time_step(double dt, const Scene& from, const Scene& to);
 
 // The step to use: the scene's dt if given (refused with the numbers when above the limit and checked),
 // else the limit. Throws ValidationError naming /time_step/dt.

@@ -93,7 +93,7 @@ TEST(Bed, ThreadsAskingForTheSameUncachedBedSettleItOnce) {
   const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_race_test";
   std::filesystem::remove_all(dir);
   s.bed.cache_dir = dir.string();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   PreparedBed a, b;
   std::thread other([&] { b = prepare_bed(s, dt, {}); });
   a = prepare_bed(s, dt, {});
@@ -110,7 +110,7 @@ TEST(Bed, CacheStoresTheSettledBedAndReusesIt) {
   const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_test";
   std::filesystem::remove_all(dir);
   s.bed.cache_dir = dir.string();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const PreparedBed first = prepare_bed(s, dt, {});
   EXPECT_EQ(first.source, "prepared");
   EXPECT_TRUE(first.at_rest);
@@ -156,7 +156,7 @@ Scene soft_settling_scene() {
 
 TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesStiffness) {
   const Scene s = soft_settling_scene();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const SettleResult r = settle_bed(s, insert_random(s), dt, {});
   ASSERT_TRUE(r.at_rest);
   EXPECT_GT(r.soft_time, 0.0);
@@ -182,13 +182,13 @@ TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesSti
   for (auto& m : soft_only.materials) m.props.E *= 0.1;
   soft_only.bed.settle.stiffness_scale = 1.0;
   const SettleResult unrelaxed =
-      settle_bed(soft_only, insert_random(soft_only), choose_time_step(soft_only, time_step_limit(soft_only)), {});
+      settle_bed(soft_only, insert_random(soft_only), choose_time_step(soft_only, scene_time_step_limit(soft_only)), {});
   EXPECT_GT(packing_statistics(s, unrelaxed.bed).max_overlap, 3.0 * delta_g);
 }
 
 TEST(SettledBed, SoftenedSettlingIsDeterministicPerSeed) {
   Scene s = soft_settling_scene();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const SettleResult a = settle_bed(s, insert_random(s), dt, {}), b = settle_bed(s, insert_random(s), dt, {});
   EXPECT_EQ(a.bed.x, b.bed.x);
   EXPECT_EQ(a.bed.z, b.bed.z);
@@ -289,7 +289,7 @@ TEST(Determinism, SameSeedSameImpactBitForBit) {
 TEST(Determinism, TwoThreadsGiveTheSameBitsEveryRun) {
   Scene s = small_scene(0.05, 0.0005);
   const BedParticles bed = insert_random(s);
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   auto run = [&](int threads) {
     SimulationConfig c = make_simulation_config(s, dt, true);
     c.threads = threads;
@@ -318,7 +318,7 @@ TEST(BedCancel, InsertionAndSettlingStopAtACancel) {
   Scene many = s;
   many.classes[0].diameter *= 0.25;  // ~64x the particles: thousands of placements
   EXPECT_THROW(insert_random(many, cancelled), Cancelled);
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   EXPECT_THROW(settle_bed(s, insert_random(s), dt, cancelled), Cancelled);
   // Without a cancel the same calls finish (the check is not what makes them throw).
   EXPECT_NO_THROW(insert_random(many));

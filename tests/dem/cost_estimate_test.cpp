@@ -29,7 +29,7 @@ Scene scene_for_estimate() {
 TEST(CostEstimate, TheRunFallsInsideTheEstimatedRanges) {
   const Scene s = scene_for_estimate();
   const ImpactCost cost = estimate_impact_cost(s);
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   EXPECT_EQ(cost.dt, dt);
   const BedParticles loose = insert_random(s);
   EXPECT_EQ(cost.particles, static_cast<std::int64_t>(loose.size()));

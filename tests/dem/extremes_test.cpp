@@ -41,7 +41,7 @@ BedParticles layer(const Scene& s, int n_side, double spacing) {
 
 TEST(Extremes, RealGlassAt10MetresPerSecondWithAutomaticStep) {
   const Scene s = parse_scene(stiff_scene());
-  const TimeStepLimit L = time_step_limit(s);
+  const TimeStepLimit L = scene_time_step_limit(s);
   const double dt = choose_time_step(s, L);
   EXPECT_EQ(dt, L.limit);
   EXPECT_LT(dt, 1e-7);  // real stiffness: a short step, as method.md §3.2 says
@@ -73,7 +73,7 @@ TEST(Extremes, BedOfOneParticle) {
   Scene s = parse_scene(stiff_scene());
   s.ball.speed = 2.0;
   s.end.max_time = 0.003;
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   BedParticles bed = layer(s, 1, 0.03);
   bed.x[0] = bed.y[0] = 0.015;
   const ImpactResult r = run_impact(s, bed, dt);

@@ -28,7 +28,7 @@ Scene soft_bed_scene() {
 
 TEST(SettledBed, StaysAtRestFor1e5Steps) {
   const Scene s = soft_bed_scene();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const SettleResult settled = settle_bed(s, insert_random(s), dt, {});
   ASSERT_TRUE(settled.at_rest) << "rms speed " << settled.rms_speed;
   Simulation sim(make_simulation_config(s, dt, false), make_particles(s, settled.bed), Ball{});
@@ -89,7 +89,7 @@ TEST(Memory, TwoHundredThousandParticlesFitAndStep) {
         b.klass.push_back(0);
       }
   const long before = rss_kib();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   Simulation sim(make_simulation_config(s, dt, true), make_particles(s, b), Ball{});
   sim.run(5);
   const long after = rss_kib();

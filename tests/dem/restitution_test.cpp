@@ -32,7 +32,7 @@ double automatic_dt(double e, bool linear) {
   j["interaction_default"] = {{"restitution", e}, {"friction", 0.0}};
   if (linear) j["contact_model"] = {{"type", "linear_spring_dashpot"}, {"stiffness", 1e5}};
   const Scene s = parse_scene(j);
-  return choose_time_step(s, time_step_limit(s));
+  return choose_time_step(s, scene_time_step_limit(s));
 }
 
 test::TwoBody glass(double e, bool linear) {

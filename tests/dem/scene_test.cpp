@@ -113,7 +113,7 @@ TEST(Scene, RefusedTimeStepGivesTheNumbers) {
   } catch (const ValidationError& e) {
     ASSERT_EQ(e.errors().size(), 1u);
     const std::string& r = e.errors()[0].reason;
-    const auto lim = time_step_limit(parse_scene(valid_scene()));
+    const auto lim = scene_time_step_limit(parse_scene(valid_scene()));
     EXPECT_NE(r.find("Rayleigh time"), std::string::npos) << r;
     EXPECT_NE(r.find("contact time"), std::string::npos) << r;
     std::ostringstream limit;
@@ -126,7 +126,7 @@ TEST(Scene, RefusedTimeStepGivesTheNumbers) {
 
 TEST(TimeStep, AutomaticIsMinOfRayleighAndContactFractions) {
   const Scene s = parse_scene(valid_scene());
-  const auto L = time_step_limit(s);
+  const auto L = scene_time_step_limit(s);
   // Smallest particle: 1 mm class with 5% spread, radius 0.475 mm, glass.
   const double tR = rayleigh_time(0.5e-3 * 0.95, s.materials[0].props);
   EXPECT_DOUBLE_EQ(L.rayleigh_time, tR);

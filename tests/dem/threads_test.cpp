@@ -62,7 +62,7 @@ ImpactRun impact_on_lattice(int threads, int steps) {
         b.radius.push_back(r);
         b.klass.push_back(0);
       }
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   SimulationConfig c = make_simulation_config(s, dt, true);
   c.threads = threads;
   Simulation sim(c, make_particles(s, b), place_ball(s, b));
