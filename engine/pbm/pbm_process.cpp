@@ -7,6 +7,7 @@
 #include "pbm/bounded_effectiveness.hpp"
 #include "pbm/fit_batch_milling.hpp"
 #include "pbm/fit_effectiveness.hpp"
+#include "pbm/fit_report_json.hpp"
 #include "pbm/solver.hpp"
 #include "pbm/spec.hpp"
 
@@ -66,19 +67,6 @@ json bounds_json(const Solution& sol) {
           {"active_share_by_time", sol.bound_active_share_by_time}, {"active_classes", classes}};
 }
 
-json fit_json(const FitReport& f) {
-  json params = json::array();
-  for (const auto& p : f.parameters)
-    params.push_back({{"name", p.name},
-                      {"value", p.value},
-                      {"standard_error", std::isfinite(p.standard_error) ? json(p.standard_error) : json(nullptr)},
-                      {"free", p.free},
-                      {"at_bound", p.at_bound}});
-  return {{"parameters", params},     {"residuals", f.residual_count}, {"rmse", f.rmse},
-          {"r_squared", f.r_squared}, {"initial_cost", f.initial_cost}, {"final_cost", f.final_cost},
-          {"iterations", f.iterations}, {"converged", f.converged},    {"message", f.message}};
-}
-
 // The model with the fitted parameters replaces the spec's one for the simulation that follows a fit.
 Problem refit_problem(const PbmSpec& spec, const FitReport& report) {
   const Problem& p = spec.problem;
@@ -111,13 +99,13 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
       }
       const FitReport report = fit_power_law_effectiveness(problem.grid.representative_sizes(), spec.fit->observations,
                                                            guess, spec.fit->max_iterations);
-      fit = fit_json(report);
+      fit = fit_report_json(report);
       fit["kind"] = "effectiveness";
       problem = refit_problem(spec, report);
     } else {
       const BatchMillingFit bm = fit_batch_milling(*spec.austin_model, spec.fit->data, spec.fit->free, spec.solver,
                                                    spec.fit->max_iterations);
-      fit = fit_json(bm.report);
+      fit = fit_report_json(bm.report);
       fit["kind"] = "batch_milling";
       problem = bm.model.problem();
     }
@@ -202,11 +190,11 @@ std::string text_report(const ProcessResult& result) {
     std::snprintf(line, sizeof line, "  RMSE %.3e   R^2 %.6f   %d iterations\n", f.at("rmse").get<double>(),
                   f.at("r_squared").get<double>(), f.at("iterations").get<int>());
     out << line;
-    for (const auto& p : f.at("parameters")) {
+    for (const auto& [name, p] : f.at("parameters").items()) {
       if (!p.at("free").get<bool>()) continue;
-      const json& se = p.at("standard_error");
-      std::snprintf(line, sizeof line, "  %-8s %14.6g  +- %.3g\n", p.at("name").get<std::string>().c_str(),
-                    p.at("value").get<double>(), se.is_null() ? INFINITY : se.get<double>());
+      const json& se = p.at("se");
+      std::snprintf(line, sizeof line, "  %-8s %14.6g  +- %.3g\n", name.c_str(), p.at("value").get<double>(),
+                    se.is_null() ? INFINITY : se.get<double>());
       out << line;
     }
     out << "\n";

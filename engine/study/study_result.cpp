@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "breakage/energy_accounting_spec.hpp"
+#include "pbm/fit_report_json.hpp"
 
 namespace millkin::study {
 
@@ -32,22 +33,17 @@ nlohmann::json nan_as_null(const std::vector<double>& v) {
   return a;
 }
 
-nlohmann::json parameter_json(const pbm::FittedParameter& p) {
-  const double se = p.standard_error;
-  return {{"value", p.value}, {"se", std::isfinite(se) ? nlohmann::json(se) : nlohmann::json(nullptr)},
-          {"at_bound", p.at_bound}};
-}
-
+// The PBM engine's FitReport (pbm/fit_report_json.hpp) and what the study adds: the form, chi², AIC(c), the
+// leave-one-out error and the prediction of the mixtures.
 nlohmann::json form_fit_json(const FormFit& f) {
-  nlohmann::json parameters;
-  for (const auto& p : f.report.parameters) parameters[p.name] = parameter_json(p);
-  return {{"form", to_string(f.model.form)}, {"parameters", parameters}, {"rmse", f.report.rmse},
-          {"r_squared", f.report.r_squared}, {"chi2", 2.0 * f.report.final_cost}, {"aic", f.aic},
-          {"aicc", std::isfinite(f.aicc) ? nlohmann::json(f.aicc) : nlohmann::json(nullptr)},
-          {"leave_one_out", {{"rmse", f.loo.rmse}, {"max_abs_error", f.loo.max_abs_error}, {"points", f.loo.points}}},
-          {"points", f.report.residual_count}, {"converged", f.report.converged}, {"message", f.report.message},
-          {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
-                          {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}};
+  nlohmann::json j = pbm::fit_report_json(f.report);
+  j.update({{"form", to_string(f.model.form)}, {"chi2", 2.0 * f.report.final_cost}, {"aic", f.aic},
+            {"aicc", std::isfinite(f.aicc) ? nlohmann::json(f.aicc) : nlohmann::json(nullptr)},
+            {"leave_one_out", {{"rmse", f.loo.rmse}, {"max_abs_error", f.loo.max_abs_error}, {"points", f.loo.points}}},
+            {"points", f.report.residual_count},
+            {"prediction", {{"rmse", f.prediction.rmse}, {"max_abs_error", f.prediction.max_abs_error},
+                            {"within_2se", f.prediction.within_2se}, {"points", f.prediction.points.size()}}}});
+  return j;
 }
 
 }  // namespace
@@ -141,7 +137,7 @@ ProcessResult study_result(const StudyOutcome& o) {
     for (const auto& p : f.report.parameters) {
       if (p.name.rfind("kappa_omega", 0) == 0) continue;
       j["fit"][p.name] = p.value;
-      j["fit"][p.name + "_se"] = parameter_json(p)["se"];
+      j["fit"][p.name + "_se"] = pbm::parameter_json(p)["se"];
       j["fit"][p.name + "_at_bound"] = p.at_bound;
     }
     const PredictionSummary& pred = f.prediction;

@@ -1,9 +1,11 @@
 // The "pbm" process end to end on the committed examples: summary, arrays and the readable table.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "pbm/fit_report_json.hpp"
 #include "pbm/pbm_process.hpp"
 
 namespace millkin::pbm {
@@ -65,6 +67,31 @@ TEST(PbmProcess, FitExampleReportsParametersWithErrors) {
   EXPECT_TRUE(r.summary["fit"]["converged"].get<bool>());
   EXPECT_GT(r.summary["fit"]["r_squared"].get<double>(), 0.99);
   EXPECT_NE(text_report(r).find("+-"), std::string::npos);
+  // The study's shape (pbm/fit_report_json.hpp): parameters keyed by name, each {value, se, free, at_bound}.
+  const auto& parameters = r.summary["fit"]["parameters"];
+  ASSERT_TRUE(parameters.is_object()) << parameters;
+  ASSERT_FALSE(parameters.empty());
+  for (const auto& [name, p] : parameters.items()) {
+    EXPECT_TRUE(p.at("value").is_number()) << name;
+    EXPECT_TRUE(p.at("se").is_number() || p.at("se").is_null()) << name;
+    EXPECT_TRUE(p.at("free").is_boolean()) << name;
+    EXPECT_TRUE(p.at("at_bound").is_boolean()) << name;
+    if (p.at("free").get<bool>()) {
+      EXPECT_NE(text_report(r).find("  " + name + " "), std::string::npos) << name;
+    }
+  }
+}
+
+TEST(PbmProcess, ReportJsonWritesAnInfiniteStandardErrorAsNull) {
+  FitReport report;
+  report.parameters = {{"kappa", 0.5, 0.01, true, false}, {"omega", 3.0, INFINITY, true, true}, {"A", 2.0, 0.0, false, false}};
+  report.residual_count = 6;
+  const nlohmann::json j = fit_report_json(report);
+  EXPECT_EQ(j["parameters"]["kappa"]["se"], 0.01);
+  EXPECT_TRUE(j["parameters"]["omega"]["se"].is_null());
+  EXPECT_TRUE(j["parameters"]["omega"]["at_bound"].get<bool>());
+  EXPECT_FALSE(j["parameters"]["A"]["free"].get<bool>());
+  EXPECT_EQ(j["residuals"], 6);
 }
 
 }  // namespace
