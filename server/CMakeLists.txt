@@ -27,7 +27,7 @@ target_compile_definitions(millkin_server PRIVATE MILLKIN_DEFAULT_API_DIR="${PRO
                                                    MILLKIN_DEFAULT_WEB_DIR="${PROJECT_BINARY_DIR}/ui")
 # The server takes the process registry as a parameter, so the library needs only the engine's shared
 # types (millkin_common, processes.hpp); the executable brings the real engine.
-target_link_libraries(millkin_server PUBLIC millkin_checksum millkin_common PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
+target_link_libraries(millkin_server PUBLIC millkin_checksum millkin_common millkin_hdf5 PkgConfig::HTTPLIB SQLite::SQLite3 hdf5::hdf5 Threads::Threads)
 
 add_executable(millkin-server main.cpp)
 target_link_libraries(millkin-server PRIVATE millkin_server millkin_engine)

@@ -2,9 +2,9 @@
 
 #include <hdf5.h>
 
-#include <mutex>
 #include <stdexcept>
 
+#include "common/hdf5_section.hpp"
 #include "server/json_text.hpp"
 
 namespace millkin::server {
@@ -75,11 +75,6 @@ void write_array(hid_t file, hid_t link_props, const ResultArray& a) {
   write_string_attribute(set, "description", a.description);
 }
 
-std::mutex& hdf5_mutex() {
-  static std::mutex m;  // the HDF5 library is used from one thread at a time
-  return m;
-}
-
 }  // namespace
 
 void write_result_file(const std::filesystem::path& path, const ProcessResult& result,
@@ -87,7 +82,7 @@ void write_result_file(const std::filesystem::path& path, const ProcessResult& r
   std::filesystem::create_directories(path.parent_path());
   const std::filesystem::path tmp = path.string() + ".tmp";
   try {
-    std::lock_guard lock(hdf5_mutex());
+    const Hdf5Section hdf5;  // serialised with every other HDF5 user when the library is not thread-safe
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "H5Fcreate");
     Handle link_props(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "H5Pcreate");
     check(H5Pset_create_intermediate_group(link_props, 1), "H5Pset_create_intermediate_group");

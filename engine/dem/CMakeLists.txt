@@ -15,4 +15,4 @@ add_library(millkin_dem STATIC
   impact_record_json.cpp
   dem_process.cpp)
 # breakage: the energy accounting of the result (its headers only use dem/contact_event.hpp, no dem code).
-target_link_libraries(millkin_dem PUBLIC millkin_common millkin_breakage OpenMP::OpenMP_CXX hdf5::hdf5)
+target_link_libraries(millkin_dem PUBLIC millkin_common millkin_breakage millkin_hdf5 OpenMP::OpenMP_CXX hdf5::hdf5)

@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "common/hdf5_section.hpp"
 #include "dem/simulation.hpp"
 #include "dem/time_step.hpp"
 
@@ -425,6 +426,7 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
                           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
+    const Hdf5Section hdf5;
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
     const hsize_t n = b.size();
@@ -441,6 +443,7 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
 
 bool load_bed_hdf5(const std::string& path, const std::string& definition, BedParticles& b) {
   if (!std::filesystem::exists(path)) return false;
+  const Hdf5Section hdf5;
   H5E_auto2_t old_fn;
   void* old_data;
   H5Eget_auto2(H5E_DEFAULT, &old_fn, &old_data);

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "common/hdf5_section.hpp"
 #include "common/validation.hpp"
 #include "dem/bed.hpp"
 #include "dem/contact/effective_properties.hpp"
@@ -102,6 +103,43 @@ TEST(Bed, ThreadsAskingForTheSameUncachedBedSettleItOnce) {
   EXPECT_EQ(sources, (std::multiset<std::string>{"cache", "prepared"}));
   EXPECT_EQ(a.bed.x, b.bed.x);
   EXPECT_EQ(a.bed.z, b.bed.z);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, BedsSettleAndCacheFromSeveralThreadsAtOnce) {
+  // Packings settle in parallel (a study's workers, the server's jobs) and each writes and reads its own HDF5
+  // file: the library must be thread-safe or its calls serialised (common/hdf5_section.hpp). Four beds of
+  // four seeds, each settled, stored, read back from the cache, then saved and loaded 25 more times, all
+  // threads at once; every read must give the bits that were written.
+  RecordProperty("hdf5_threadsafe", hdf5_is_threadsafe() ? "yes" : "no (calls serialised)");
+  const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_threads_test";
+  std::filesystem::remove_all(dir);
+  constexpr int kThreads = 4, kRoundTrips = 25;
+  std::vector<std::string> failures(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      Scene s = small_scene();
+      s.bed.seed = 21 + static_cast<std::uint64_t>(t);
+      s.bed.cache_dir = dir.string();
+      const double dt = choose_time_step(s, scene_time_step_limit(s));
+      const PreparedBed settled = prepare_bed(s, dt, {});
+      const PreparedBed cached = prepare_bed(s, dt, {});
+      std::string& fail = failures[static_cast<std::size_t>(t)];
+      if (settled.source != "prepared" || cached.source != "cache") fail += "sources " + settled.source + ", " + cached.source + "; ";
+      if (cached.bed.x != settled.bed.x || cached.bed.z != settled.bed.z || cached.bed.klass != settled.bed.klass)
+        fail += "the cached bed differs from the settled one; ";
+      const std::string path = (dir / ("round-trip-" + std::to_string(t) + ".h5")).string();
+      for (int k = 0; k < kRoundTrips && fail.empty(); ++k) {
+        save_bed_hdf5(path, settled.bed, "round trip " + std::to_string(t));
+        BedParticles back;
+        if (!load_bed_hdf5(path, "round trip " + std::to_string(t), back) || back.x != settled.bed.x ||
+            back.y != settled.bed.y || back.radius != settled.bed.radius || back.klass != settled.bed.klass)
+          fail += "round trip " + std::to_string(k) + " lost the bed; ";
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(failures[static_cast<std::size_t>(t)], "") << "thread " << t;
   std::filesystem::remove_all(dir);
 }
 
