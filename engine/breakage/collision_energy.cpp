@@ -5,42 +5,6 @@
 
 namespace millkin::breakage {
 
-bool parse_energy_definition(std::string_view name, EnergyDefinition& out) {
-  if (name == "normal_kinetic") out = EnergyDefinition::NormalKinetic;
-  else if (name == "elastic_work") out = EnergyDefinition::ElasticWork;
-  else return false;
-  return true;
-}
-
-std::string_view to_string(EnergyDefinition def) {
-  return def == EnergyDefinition::NormalKinetic ? "normal_kinetic" : "elastic_work";
-}
-
-bool parse_energy_partition(std::string_view name, EnergyPartition& out) {
-  if (name == "compliance") out = EnergyPartition::Compliance;
-  else if (name == "equal") out = EnergyPartition::Equal;
-  else if (name == "whole_pair") out = EnergyPartition::WholePair;
-  else return false;
-  return true;
-}
-
-std::string_view to_string(EnergyPartition partition) {
-  switch (partition) {
-    case EnergyPartition::Compliance: return "compliance";
-    case EnergyPartition::Equal: return "equal";
-    case EnergyPartition::WholePair: return "whole_pair";
-  }
-  return "";
-}
-
-double collision_energy(const dem::ContactEvent& event, EnergyDefinition def) {
-  switch (def) {
-    case EnergyDefinition::NormalKinetic: return 0.5 * event.m_eff * event.v_n * event.v_n;
-    case EnergyDefinition::ElasticWork: return event.elastic_work_max;
-  }
-  return 0.0;
-}
-
 namespace {
 double particle_compliance(const dem::ImpactRecord& r, std::int32_t p) {
   const auto cls = static_cast<std::size_t>(r.particle_class.at(static_cast<std::size_t>(p)));

@@ -1,9 +1,11 @@
 #pragma once
 // The energy of one collision and the mass-specific energy it delivers to one of its particles
 // (method.md §4.1): E_c, shared between the two bodies (energy_partition.hpp), divided by m_p.
+#include <array>
 #include <string_view>
 
 #include "breakage/energy_partition.hpp"
+#include "common/registry.hpp"
 #include "dem/contact_event.hpp"
 
 namespace millkin::breakage {
@@ -13,9 +15,34 @@ enum class EnergyDefinition {
   ElasticWork,    // option: elastic work stored at maximum overlap (also counts slow compressions)
 };
 
-// "normal_kinetic" | "elastic_work"; returns false for anything else.
-bool parse_energy_definition(std::string_view name, EnergyDefinition& out);
-std::string_view to_string(EnergyDefinition def);
+struct EnergyDefinitionEntry {
+  std::string_view name;  // "energy": name or {"definition": name}
+  EnergyDefinition key;
+  double (*energy)(const dem::ContactEvent& event);  // E_c in J
+};
+
+inline constexpr std::array<EnergyDefinitionEntry, 2> kEnergyDefinitionEntries{{
+    {"normal_kinetic", EnergyDefinition::NormalKinetic,
+     [](const dem::ContactEvent& e) { return 0.5 * e.m_eff * e.v_n * e.v_n; }},
+    {"elastic_work", EnergyDefinition::ElasticWork, [](const dem::ContactEvent& e) { return e.elastic_work_max; }},
+}};
+
+inline constexpr Registry<EnergyDefinitionEntry> kEnergyDefinitions{kEnergyDefinitionEntries};
+
+inline constexpr std::array<SchemaEnum, 4> kEnergyDefinitionSchemaEnums{{
+    {"dem-impact.schema.json", "/properties/energy/oneOf/0/enum", ""},
+    {"dem-impact.schema.json", "/properties/energy/oneOf/1/properties/definition/enum", ""},
+    {"study.schema.json", "/properties/breakage/properties/energy/oneOf/0/enum", ""},
+    {"study.schema.json", "/properties/breakage/properties/energy/oneOf/1/properties/definition/enum", ""},
+}};
+
+// A name of the registry; returns false for anything else.
+inline bool parse_energy_definition(std::string_view name, EnergyDefinition& out) {
+  const EnergyDefinitionEntry* e = kEnergyDefinitions.find(name);
+  if (e) out = e->key;
+  return e != nullptr;
+}
+inline std::string_view to_string(EnergyDefinition def) { return kEnergyDefinitions.of(def).name; }
 
 // What a collision's energy is and how it is shared: both together name the accounting in use.
 struct EnergyAccounting {
@@ -24,7 +51,9 @@ struct EnergyAccounting {
 };
 
 // E_c in J: the pair's energy, before it is shared.
-double collision_energy(const dem::ContactEvent& event, EnergyDefinition def);
+inline double collision_energy(const dem::ContactEvent& event, EnergyDefinition def) {
+  return kEnergyDefinitions.of(def).energy(event);
+}
 
 // The two bodies of an event, as the record knows them: each one's compliance (1/Pa).
 struct EventCompliances {

@@ -4,12 +4,17 @@ namespace millkin::breakage {
 
 namespace {
 
-constexpr const char* kDefinitions = "normal_kinetic, elastic_work";
-constexpr const char* kPartitions = "compliance, equal, whole_pair";
+// "a, b, c": the names of a registry, as the messages list them.
+template <class Family>
+std::string listed(const Family& family) {
+  std::string out;
+  for (const auto& name : family.names()) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
 
 void read_definition(const nlohmann::json& v, const std::string& pointer, EnergyAccounting& out, FieldErrors& errors) {
   if (!v.is_string() || !parse_energy_definition(v.get<std::string>(), out.definition))
-    errors.add(pointer, std::string("must be one of ") + kDefinitions);
+    errors.add(pointer, "must be one of " + listed(kEnergyDefinitions));
 }
 
 }  // namespace
@@ -22,7 +27,7 @@ EnergyAccounting parse_energy_accounting(const nlohmann::json* value, const std:
     return a;
   }
   if (!value->is_object()) {
-    errors.add(pointer, std::string("must be an object {definition, partition} or one of ") + kDefinitions);
+    errors.add(pointer, "must be an object {definition, partition} or one of " + listed(kEnergyDefinitions));
     return a;
   }
   for (const auto& [key, v] : value->items())
@@ -31,7 +36,7 @@ EnergyAccounting parse_energy_accounting(const nlohmann::json* value, const std:
   if (value->contains("partition")) {
     const auto& p = value->at("partition");
     if (!p.is_string() || !parse_energy_partition(p.get<std::string>(), a.partition))
-      errors.add(pointer + "/partition", std::string("must be one of ") + kPartitions);
+      errors.add(pointer + "/partition", "must be one of " + listed(kEnergyPartitions));
   }
   return a;
 }

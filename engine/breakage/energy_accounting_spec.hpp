@@ -1,8 +1,8 @@
 #pragma once
 // The "energy" setting of a spec (study breakage, dem-impact), read the same way everywhere:
-//   "energy": {"definition": "normal_kinetic" | "elastic_work", "partition": "compliance" | "equal" | "whole_pair"}
-// or the shorthand "energy": "normal_kinetic" (a definition, shared by compliance). Default: normal_kinetic
-// shared by compliance (method.md §4.1).
+//   "energy": {"definition": D, "partition": P}   or the shorthand   "energy": D   (shared by compliance)
+// D a name of kEnergyDefinitions (collision_energy.hpp), P of kEnergyPartitions (energy_partition.hpp).
+// Default: normal_kinetic shared by compliance (method.md §4.1).
 #include <string>
 
 #include <nlohmann/json.hpp>

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/hdf5_section.hpp"
+#include "dem/contact/contact_models.hpp"
 #include "dem/simulation.hpp"
 #include "dem/time_step.hpp"
 
@@ -337,7 +338,7 @@ std::string bed_definition(const Scene& s, double dt) {
   d["mass"] = s.bed.mass;
   d["height"] = s.bed.height;
   d["seed"] = s.bed.seed;
-  d["model"] = s.contact.model == NormalModel::Hertz ? "hertz_mindlin" : "linear_spring_dashpot";
+  d["model"] = kContactModels.name_of(s.contact.model);
   d["linear"] = {s.contact.linear.k_n, s.contact.linear.tangential_ratio};
   d["clip"] = s.contact.clip_normal_force;
   d["dt"] = dt;

@@ -8,6 +8,7 @@
 #include "breakage/energy_accounting_spec.hpp"
 #include "common/spec_reader.hpp"
 #include "common/validation.hpp"
+#include "dem/contact/contact_models.hpp"
 
 namespace millkin::dem {
 
@@ -262,10 +263,10 @@ void read_gravity(SpecObject& root, Scene& s) {
 
 ContactModelSpec read_contact_model(SpecObject& r) {
   ContactModelSpec c;
-  const auto type = r.text("type").one_of({"hertz_mindlin", "linear_spring_dashpot"}).or_default("hertz_mindlin");
-  c.model = type == "hertz_mindlin" ? NormalModel::Hertz : NormalModel::Linear;
+  const auto type = r.text("type").one_of(kContactModels.names()).or_default(kContactModels.name_of(c.model));
+  if (const ContactModelEntry* model = kContactModels.find(type)) c.model = model->key;
   auto stiffness = r.number("stiffness").range(0.0, 1e12).open_below();
-  if (c.model == NormalModel::Linear) stiffness.required();
+  if (kContactModels.of(c.model).needs_stiffness) stiffness.required();
   c.linear.k_n = stiffness.or_default(c.linear.k_n);
   c.linear.tangential_ratio = r.number("tangential_stiffness_ratio").range(0.0, 10.0).or_default(c.linear.tangential_ratio);
   c.clip_normal_force = r.boolean("clip_normal_force").or_default(c.clip_normal_force);

@@ -7,9 +7,8 @@
 #include <vector>
 
 #include "common/validation.hpp"
+#include "dem/contact/contact_models.hpp"
 #include "dem/contact/effective_properties.hpp"
-#include "dem/contact/hertz_normal.hpp"
-#include "dem/contact/linear_normal.hpp"
 
 namespace millkin::dem {
 
@@ -23,6 +22,7 @@ namespace {
 // r_min: smallest particle radius present (0: from the classes).
 TimeStepLimit limit_for_radius(const Scene& scene, double r_min) {
   TimeStepLimit L;
+  const ContactModelEntry& law = kContactModels.of(scene.contact.model);
   const double v = std::max(scene.ball.speed, 1.0);  // settling and slow scenes: at least 1 m/s
   L.speed = v;
   double tR = 1e300, tc = 1e300;
@@ -54,17 +54,15 @@ TimeStepLimit limit_for_radius(const Scene& scene, double r_min) {
     }
     for (const auto& o : partners) {
       const double m_star = reduced(mp, o.m);
-      const double t = scene.contact.model == NormalModel::Hertz
-                           ? hertz_contact_time(effective_modulus(m.E, m.nu, o.props->E, o.props->nu), reduced(r, o.R), m_star, v)
-                           : linear_contact_time(scene.contact.linear.k_n, 0.0, m_star);
+      const double t = law.contact_time(m, *o.props, reduced(r, o.R), m_star, v, scene.contact.linear);
       tc = std::min(tc, t);
       const double f = restitution_step_factor(scene.pair(c.material, o.material).restitution);
       if (f * t < tc_scaled) tc_scaled = f * t, low_e = f < 1.0;
     }
   }
-  L.rayleigh_time = scene.contact.model == NormalModel::Hertz ? tR : 0.0;
+  L.rayleigh_time = law.rayleigh_limited ? tR : 0.0;
   L.contact_time = tc;
-  const double a = scene.contact.model == NormalModel::Hertz ? scene.time_step.rayleigh_fraction * tR : 1e300;
+  const double a = law.rayleigh_limited ? scene.time_step.rayleigh_fraction * tR : 1e300;
   const double b = scene.time_step.contact_fraction * tc_scaled;
   L.low_restitution = low_e;
   L.limit = std::min(a, b);

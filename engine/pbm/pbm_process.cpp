@@ -93,7 +93,7 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
     json fit;
     if (spec.fit->kind == FitSpec::Kind::Effectiveness) {
       PowerLawGuess guess;
-      if (spec.effectiveness_form == "power_law" && spec.austin_model) {
+      if (spec.effectiveness_form == EffectivenessForm::PowerLaw && spec.austin_model) {
         guess.kappa = spec.austin_model->kappa;
         guess.omega = spec.austin_model->omega;
       }

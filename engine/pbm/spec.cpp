@@ -16,6 +16,7 @@ namespace {
 
 using nlohmann::json;
 
+constexpr EffectivenessForm kDefaultForm = EffectivenessForm::PowerLaw;  // /effectiveness given without a form
 constexpr double kMaxWeightExponent = 3.0;  // omega (omega_a, omega_d) of the power-law family
 
 // [lo, hi] with 0 < lo <= 1 <= hi <= kMaxEffectivenessBound; each end named by its own pointer.
@@ -178,7 +179,7 @@ std::optional<DistributionRead> read_distribution(SpecObject& root, const SizeGr
 
 struct EffectivenessRead {
   std::shared_ptr<const EffectivenessFactor> F;
-  std::string form;
+  EffectivenessForm form = EffectivenessForm::None;
   double kappa = 0.0, omega = 0.0, floor = kDefaultFloor;
   std::optional<EffectivenessBounds> bounds{};
 };
@@ -227,58 +228,55 @@ std::optional<EffectivenessRead> read_table_form(SpecObject& j, const SizeGrid* 
     const auto how = by_fines ? TabulatedEffectiveness::Interpolation::FinesFraction
                               : TabulatedEffectiveness::Interpolation::InverseDistance;
     auto F = std::make_shared<TabulatedEffectiveness>(grid->size(), table, how, *power, static_cast<std::size_t>(*fines_class));
-    return EffectivenessRead{F, "table"};
+    return EffectivenessRead{F, EffectivenessForm::Table};
   } catch (const std::invalid_argument& e) {
     j.error("points", e.what());
     return std::nullopt;
   }
 }
 
-// power_law, split_power_law (one weight exponent per side: coarser neighbours omega_a, finer omega_d, same
-// limits) and saturating.
-std::optional<EffectivenessRead> read_power_form(SpecObject& j, const std::string& form, const SizeGrid* grid) {
-  const bool split = form == "split_power_law", power_law = form == "power_law" || split;
-  auto kappa_field = j.number("kappa").required();
-  if (power_law) kappa_field.range(-4.0, 4.0);
-  else kappa_field.range(0.0, 1e6);
-  const auto kappa = kappa_field.get();
-  const char* omega_key = split ? "omega_a" : "omega";
+// A parametric form (effectiveness_forms.hpp): kappa within the form's limits, its weight exponent(s) (the
+// split power law: one per side, coarser neighbours omega_a, finer omega_d, same limits) and the floor.
+std::optional<EffectivenessRead> read_parametric_form(SpecObject& j, const EffectivenessFormEntry& form,
+                                                      const SizeGrid* grid) {
+  const bool split = !form.omega_d.empty();
+  const auto kappa = j.number("kappa").within(form.kappa).required().get();
+  const std::string omega_key(form.omega), omega_d_key(form.omega_d);
   const auto omega = j.number(omega_key).range(0.0, kMaxWeightExponent).required().get();
-  const auto omega_d = split ? j.number("omega_d").range(0.0, kMaxWeightExponent).required().get() : omega;
+  const auto omega_d = split ? j.number(omega_d_key).range(0.0, kMaxWeightExponent).required().get() : omega;
   const auto floor = j.number("floor").range(0.0, 1.0).open_below().get_or(kDefaultFloor);
   j.finish();
   if (!kappa || !omega || !omega_d || !floor || !grid) return std::nullopt;
   const auto& x = grid->representative_sizes();
   const double log_span = std::log(x.front() / x.back());
   // Weights (x_q/x_i)^omega must be representable.
-  const auto representable = [&](const char* name, double value) {
+  const auto representable = [&](const std::string& name, double value) {
     if (value * log_span <= 600.0) return true;
-    j.error(name, std::string(name) + " * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^" + name +
+    j.error(name, name + " * ln(x_1/x_N) must be <= 600 (weights (x_q/x_i)^" + name +
                       " representable), got " + format_number(value * log_span));
     return false;
   };
   const bool omega_ok = representable(omega_key, *omega);
-  if (!omega_ok || (split && !representable("omega_d", *omega_d))) return std::nullopt;
-  EffectivenessRead out{nullptr, form, *kappa, *omega, *floor};
-  if (split) out.F = std::make_shared<SplitPowerLawEffectiveness>(x, out.kappa, *omega, *omega_d, out.floor);
-  else if (power_law) out.F = std::make_shared<PowerLawEffectiveness>(x, out.kappa, out.omega, out.floor);
-  else out.F = std::make_shared<SaturatingEffectiveness>(x, out.kappa, out.omega, out.floor);
+  if (!omega_ok || (split && !representable(omega_d_key, *omega_d))) return std::nullopt;
+  EffectivenessRead out{nullptr, form.key, *kappa, *omega, *floor};
+  out.F = form.make(x, {out.kappa, *omega, *omega_d, out.floor});
   return out;
 }
 
 std::optional<EffectivenessRead> read_form(SpecObject& j, const SizeGrid* grid) {
-  const auto form = j.text("form").one_of({"none", "power_law", "split_power_law", "saturating", "table"}).get_or("power_law");
-  if (!form) return std::nullopt;
-  if (*form == "table") return read_table_form(j, grid);
-  if (*form != "none") return read_power_form(j, *form, grid);
+  const auto name = j.text("form").one_of(kEffectivenessForms.names()).get_or(kEffectivenessForms.name_of(kDefaultForm));
+  if (!name) return std::nullopt;
+  const EffectivenessFormEntry& form = *kEffectivenessForms.find(*name);
+  if (form.key == EffectivenessForm::Table) return read_table_form(j, grid);
+  if (form.make) return read_parametric_form(j, form, grid);
   j.finish();
   if (j.has("bounds")) j.error("bounds", "has no effect with form none (F = 1 lies inside every bound)");
-  return EffectivenessRead{nullptr, "none"};
+  return EffectivenessRead{nullptr, EffectivenessForm::None};
 }
 
 // The form, wrapped in its bound when /effectiveness/bounds is given (both read, so both report their errors).
 std::optional<EffectivenessRead> read_effectiveness(SpecObject& root, const SizeGrid* grid) {
-  if (!root.has("effectiveness")) return EffectivenessRead{nullptr, "none"};
+  if (!root.has("effectiveness")) return EffectivenessRead{nullptr, EffectivenessForm::None};
   SpecObject j = root.object("effectiveness");
   if (!j.valid()) return std::nullopt;
   const json* given = j.get("bounds");  // every form but none takes one
@@ -466,7 +464,7 @@ PbmSpec parse_pbm_spec(const json& spec) {
   if (effectiveness && effectiveness->F && !effectiveness->F->is_identity() && solver.method == Method::Exact)
     errors.add("/solver/method", "\"exact\" needs a linear problem (no effectiveness, or kappa = 0)");
   const bool austin = rates && rates->austin && distribution && distribution->austin && effectiveness &&
-                      (effectiveness->form == "none" || effectiveness->form == "power_law");
+                      (effectiveness->form == EffectivenessForm::None || effectiveness->form == EffectivenessForm::PowerLaw);
   if (fit && fit->kind == FitSpec::Kind::BatchMilling && rates && distribution && effectiveness && !austin)
     errors.add("/fit/kind", "batch_milling needs Austin breakage_rate and breakage_distribution and a power_law (or no) "
                          "effectiveness: they are the initial guess");

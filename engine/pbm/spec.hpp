@@ -19,6 +19,7 @@
 #include "pbm/bounded_effectiveness.hpp"
 #include "pbm/breakage_distribution.hpp"
 #include "pbm/breakage_rate.hpp"
+#include "pbm/effectiveness_forms.hpp"
 #include "pbm/fit_batch_milling.hpp"
 #include "pbm/fit_effectiveness.hpp"
 #include "pbm/problem.hpp"
@@ -45,7 +46,7 @@ struct PbmSpec {
   Problem problem;
   std::vector<double> times;
   SolverOptions solver;
-  std::string effectiveness_form;  // "none", "power_law", "split_power_law", "saturating", "table"
+  EffectivenessForm effectiveness_form = EffectivenessForm::None;  // effectiveness_forms.hpp
   std::optional<EffectivenessBounds> effectiveness_bounds;  // /effectiveness/bounds; problem.F is then bounded
   // Present when the spec uses the Austin forms and a power law or no F (what a batch-milling fit varies).
   std::optional<AustinModel> austin_model;

@@ -5,6 +5,7 @@ add_library(millkin_study STATIC
   dem_runner.cpp
   dem_scene.cpp
   effectiveness_fit.cpp
+  executor_kinds.cpp
   fidelity.cpp
   local_impact_executor.cpp
   pbm_comparison.cpp

@@ -7,26 +7,19 @@
 
 namespace millkin::study {
 
-std::string_view to_string(EffectivenessForm f) {
-  switch (f) {
-    case EffectivenessForm::Saturating: return "saturating";
-    case EffectivenessForm::SplitPowerLaw: return "split_power_law";
-    case EffectivenessForm::PowerLaw: break;
-  }
-  return "power_law";
-}
+int free_parameter_count(EffectivenessForm f) { return pbm::kEffectivenessForms.of(f).free_parameters; }
 
-// kappa_omega(_a, _d) in the reports are products of these, not further parameters.
-int free_parameter_count(EffectivenessForm f) { return f == EffectivenessForm::SplitPowerLaw ? 3 : 2; }
+namespace {
+// A form the study fits: one with a law and a fit (pbm/effectiveness_forms.hpp); the spec offers no other.
+const pbm::EffectivenessFormEntry& fitted(EffectivenessForm f) {
+  const auto& entry = pbm::kEffectivenessForms.of(f);
+  if (!entry.make || !entry.fit) throw std::logic_error("effectiveness fit: the form " + std::string(entry.name) + " is not fitted");
+  return entry;
+}
+}  // namespace
 
 std::shared_ptr<pbm::EffectivenessFactor> make_effectiveness(const FittedForm& f, const std::vector<double>& x) {
-  switch (f.form) {
-    case EffectivenessForm::Saturating: return std::make_shared<pbm::SaturatingEffectiveness>(x, f.kappa, f.omega);
-    case EffectivenessForm::SplitPowerLaw:
-      return std::make_shared<pbm::SplitPowerLawEffectiveness>(x, f.kappa, f.omega, f.omega_d);
-    case EffectivenessForm::PowerLaw: break;
-  }
-  return std::make_shared<pbm::PowerLawEffectiveness>(x, f.kappa, f.omega);
+  return fitted(f.form).make(x, {f.kappa, f.omega, f.omega_d});
 }
 
 double model_F(const FittedForm& f, const std::vector<double>& x, const std::vector<double>& m, std::size_t i) {
@@ -53,19 +46,14 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
 
 pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
                         const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
-  switch (form) {
-    case EffectivenessForm::Saturating: return pbm::fit_saturating_effectiveness(x, data, guess);
-    case EffectivenessForm::SplitPowerLaw:
-      return pbm::fit_split_power_law_effectiveness(x, data, {guess.kappa, guess.omega, guess.omega});
-    case EffectivenessForm::PowerLaw: break;
-  }
-  return pbm::fit_power_law_effectiveness(x, data, guess);
+  return fitted(form).fit(x, data, guess);
 }
 
+// The parameters by the names the form's fit reports them (those of its pbm spec section).
 FittedForm fitted_form(EffectivenessForm form, const pbm::FitReport& report) {
-  if (form == EffectivenessForm::SplitPowerLaw)
-    return {form, report.parameter("kappa").value, report.parameter("omega_a").value, report.parameter("omega_d").value};
-  return {form, report.parameter("kappa").value, report.parameter("omega").value};
+  const auto& entry = fitted(form);
+  const double omega_d = entry.omega_d.empty() ? 0.0 : report.parameter(std::string(entry.omega_d)).value;
+  return {form, report.parameter("kappa").value, report.parameter(std::string(entry.omega)).value, omega_d};
 }
 
 double akaike(const pbm::FitReport& r, int free_parameters) {

@@ -8,15 +8,15 @@
 #include <vector>
 
 #include "pbm/effectiveness_factor.hpp"
+#include "pbm/effectiveness_forms.hpp"
 #include "pbm/fit_effectiveness.hpp"
 #include "study/bed_sweep.hpp"
 
 namespace millkin::study {
 
-// The PBM engine's parametric forms (engine/pbm/effectiveness_factor.hpp).
-enum class EffectivenessForm { PowerLaw, Saturating, SplitPowerLaw };
-std::string_view to_string(EffectivenessForm f);
-int free_parameter_count(EffectivenessForm f);  // 2, or 3 for the split power law
+// The PBM engine's forms, their names, laws and fits: engine/pbm/effectiveness_forms.hpp.
+using pbm::EffectivenessForm;
+int free_parameter_count(EffectivenessForm f);  // the AIC's p: 2, or 3 for the split power law
 
 struct FittedForm {
   EffectivenessForm form = EffectivenessForm::PowerLaw;

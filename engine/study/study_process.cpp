@@ -18,9 +18,8 @@
 #include "dem/scene.hpp"
 #include "study/dem_runner.hpp"
 #include "study/dem_scene.hpp"
-#include "study/local_impact_executor.hpp"
+#include "study/executor_kinds.hpp"
 #include "study/pbm_comparison.hpp"
-#include "study/slurm_executor.hpp"
 #include "study/study_runner.hpp"
 #include "study/study_spec.hpp"
 
@@ -34,24 +33,12 @@ namespace {
 // And it names no directory of the host unless the host allows it (the offline runner).
 void check_host_offers(const StudySpec& spec, const HostConfig& host) {
   FieldErrors e;
-  if (spec.executor.slurm && !host.slurm)
-    e.add("/executor/kind",
-          "this host offers no Slurm executor (millkin-server runs studies with Slurm only when started with --slurm); "
-          "use \"local\"");
+  if (const std::string why = kExecutorKinds.of(spec.executor.kind).unavailable(host); !why.empty())
+    e.add("/executor/kind", why);
   if (!spec.dem.bed_cache_dir.empty() && !host.spec_paths)
     e.add("/dem/bed_cache_dir", "names a directory on the server, which a spec may not: the server keeps settled beds "
                                 "in its data directory (bed_cache_dir is for millkin-run only)");
   e.throw_if_any();
-}
-
-// A directory of this study's own inside the host's work root ("study-XXXXXX", made atomically, so that two
-// studies, even of the same spec, never share their task files).
-fs::path new_work_dir(const fs::path& root) {
-  fs::create_directories(root);
-  std::string pattern = (fs::absolute(root) / "study-XXXXXX").string();
-  if (!::mkdtemp(pattern.data()))
-    throw std::runtime_error("cannot make a Slurm work directory in " + root.string() + ": " + std::strerror(errno));
-  return pattern;
 }
 
 // The largest bed of a study is the mono bed of its finest class (same mass or height, smallest particles):
@@ -90,15 +77,8 @@ ProcessResult run_process(const nlohmann::json& spec_json, const JobContext& ctx
   StudySpec spec = parse_study_spec(spec_json);
   const std::shared_ptr<const HostConfig> host = host_config();  // one configuration for the whole run
   check_host_offers(spec, *host);
-  if (!spec.executor.slurm) {
-    LocalImpactExecutor executor(dem_impact_runner(), spec.executor.workers);
-    return study_result(run_study(std::move(spec), executor, ctx));
-  }
-  const fs::path work_dir = new_work_dir(host->slurm->work_root);
-  SlurmExecutor executor(slurm_options(*host->slurm, spec.executor.slurm_job, work_dir));
-  ProcessResult result = study_result(run_study(std::move(spec), executor, ctx));
-  fs::remove_all(work_dir);  // kept when the study fails: the task logs there say why
-  return result;
+  const auto run = kExecutorKinds.of(spec.executor.kind).run;
+  return run(std::move(spec), *host, ctx);
 }
 
 namespace {

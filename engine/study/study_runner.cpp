@@ -14,17 +14,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::vector<EffectivenessForm> forms_to_fit(FitFormChoice choice) {
-  switch (choice) {
-    case FitFormChoice::Saturating: return {EffectivenessForm::Saturating};
-    case FitFormChoice::SplitPowerLaw: return {EffectivenessForm::SplitPowerLaw};
-    case FitFormChoice::Auto:
-      return {EffectivenessForm::PowerLaw, EffectivenessForm::Saturating, EffectivenessForm::SplitPowerLaw};
-    case FitFormChoice::PowerLaw: break;
-  }
-  return {EffectivenessForm::PowerLaw};
-}
-
 }  // namespace
 
 // Smallest and largest F_i the fitted form gives on the PBM grid along a solution m(i, t), over the classes that
@@ -63,7 +52,7 @@ StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContex
     out.fit_note = "fewer than 2 binary F values: no fit";
   } else {
     try {
-      out.fit = fit_and_select(forms_to_fit(spec.fit.form), spec.class_diameters, spec.beds, out.beds, spec.fit.weighted,
+      out.fit = fit_and_select(spec.fit.forms, spec.class_diameters, spec.beds, out.beds, spec.fit.weighted,
                                {spec.fit.kappa0, spec.fit.omega0});
     } catch (const std::exception& e) {
       out.fit_note = std::string("fit failed: ") + e.what();

@@ -211,16 +211,17 @@ std::vector<BedSpec> parse_beds(SpecObject& o, std::size_t n_classes) {
 
 FitSettings parse_fit(SpecObject& f) {
   FitSettings fit;
-  const std::string form = f.text("form").one_of({"power_law", "saturating", "split_power_law", "auto"}).or_default("power_law");
-  fit.form = form == "saturating"        ? FitFormChoice::Saturating
-             : form == "split_power_law" ? FitFormChoice::SplitPowerLaw
-             : form == "auto"            ? FitFormChoice::Auto
-                                         : FitFormChoice::PowerLaw;
-  // Only a starting point: each fit clamps it into its form's bounds (engine/pbm/fit_effectiveness.hpp).
+  std::vector<std::string> names;
+  for (const auto form : pbm::fittable_forms()) names.emplace_back(pbm::to_string(form));
+  names.emplace_back(kFitEveryForm);
+  const std::string form = f.text("form").one_of(names).or_default(pbm::kEffectivenessForms.name_of(fit.forms.front()));
+  if (form == kFitEveryForm) fit.forms = pbm::fittable_forms();
+  else if (const auto* entry = pbm::kEffectivenessForms.find(form)) fit.forms = {entry->key};
+  // Only a starting point: each fit clamps it into its form's bounds (engine/pbm/fit_effectiveness.hpp). A
+  // single form whose kappa cannot be negative (saturating) refuses a negative start too.
   const double kappa_limit = pbm::kFCap - 1.0;
-  fit.kappa0 = f.number("kappa0")
-                   .range(fit.form == FitFormChoice::Saturating ? 0.0 : -kappa_limit, kappa_limit)
-                   .or_default(fit.kappa0);
+  const bool kappa_nonnegative = fit.forms.size() == 1 && pbm::kEffectivenessForms.of(fit.forms.front()).kappa.lo >= 0.0;
+  fit.kappa0 = f.number("kappa0").range(kappa_nonnegative ? 0.0 : -kappa_limit, kappa_limit).or_default(fit.kappa0);
   fit.omega0 = f.number("omega0").range(0.0, pbm::kOmegaMax).or_default(fit.omega0);
   fit.weighted = f.boolean("weighted").or_default(fit.weighted);
   f.finish();
@@ -281,7 +282,8 @@ ExecutorSettings parse_executor(SpecObject& o) {
       o.error(field, "is server configuration, not part of a spec: which programs run and where their files go is "
                      "set by the host (millkin-server --slurm-* flags, millkin-run --slurm-* flags); remove it");
   ExecutorSettings e;
-  e.slurm = o.text("kind").one_of({"local", "slurm"}).or_default("local") == "slurm";
+  const auto kind = o.text("kind").one_of(kExecutorKinds.names()).or_default(kExecutorKinds.name_of(e.kind));
+  if (const ExecutorKindEntry* entry = kExecutorKinds.find(kind)) e.kind = entry->key;
   e.workers = static_cast<std::size_t>(o.integer("workers").range(1, 256).or_default(1));
   auto& s = e.slurm_job;
   s.partition = o.text("partition").or_default("");

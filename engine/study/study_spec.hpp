@@ -11,6 +11,8 @@
 #include "breakage/impact_breakage_rate.hpp"
 #include "breakage/stopping_rule.hpp"
 #include "pbm/spec.hpp"
+#include "pbm/effectiveness_forms.hpp"
+#include "study/executor_kinds.hpp"
 #include "study/fidelity.hpp"
 #include "study/slurm_job_settings.hpp"
 
@@ -57,11 +59,14 @@ struct BedSpec {
   std::string pointer;                        // where it came from in the spec
 };
 
-// Which of the PBM engine's F forms the study fits to the binary beds; auto fits each and picks by AIC.
-enum class FitFormChoice { PowerLaw, Saturating, SplitPowerLaw, Auto };
+// /fit/form: one of the PBM engine's forms a study can fit (pbm::fittable_forms), or "auto", each of them,
+// the lowest AICc chosen.
+inline constexpr std::string_view kFitEveryForm = "auto";
 
 struct FitSettings {
-  FitFormChoice form = FitFormChoice::PowerLaw;  // method.md §2.2's default, the only form with acceleration
+  // The forms to fit, as the results report them. Default: method.md §2.2's power law, the only form with
+  // acceleration.
+  std::vector<pbm::EffectivenessForm> forms = {pbm::EffectivenessForm::PowerLaw};
   double kappa0 = 0.5, omega0 = 1.0;             // starting point, clamped into each form's bounds
   bool weighted = true;  // weight each F point by 1/se
 };
@@ -77,7 +82,7 @@ struct PbmBounds {
 // Which of the host's executors runs the impacts, by name, and the spec's knobs for it; what the
 // executor runs and where is the host's (common/host_config.hpp).
 struct ExecutorSettings {
-  bool slurm = false;
+  ExecutorKind kind = ExecutorKind::Local;
   std::size_t workers = 1;  // local
   SlurmJobSettings slurm_job;
 };

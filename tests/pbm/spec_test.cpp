@@ -122,7 +122,7 @@ TEST(PbmSpec, SplitPowerLawParsesAndEveryBadFieldIsNamedWithItsLimit) {
   json spec = valid_spec();
   spec["effectiveness"] = {{"form", "split_power_law"}, {"kappa", 1.5}, {"omega_a", 0.5}, {"omega_d", 2.0}};
   const PbmSpec s = parse_pbm_spec(spec);
-  EXPECT_EQ(s.effectiveness_form, "split_power_law");
+  EXPECT_EQ(s.effectiveness_form, EffectivenessForm::SplitPowerLaw);
   EXPECT_EQ(s.problem.F->name(), "split_power_law");
   EXPECT_FALSE(s.problem.is_linear());
   EXPECT_FALSE(s.austin_model.has_value());  // batch-milling fits take the power law (or none) only

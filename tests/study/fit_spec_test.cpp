@@ -26,10 +26,11 @@ nlohmann::json with_fit(nlohmann::json fit) {
 }
 
 TEST(FitSpec, FormDefaultsToPowerLawAndAcceptsEachChoice) {
-  EXPECT_EQ(parse_study_spec(testing::small_study()).fit.form, FitFormChoice::PowerLaw);
-  EXPECT_EQ(parse_study_spec(with_fit({{"form", "saturating"}})).fit.form, FitFormChoice::Saturating);
-  EXPECT_EQ(parse_study_spec(with_fit({{"form", "auto"}})).fit.form, FitFormChoice::Auto);
-  EXPECT_EQ(parse_study_spec(with_fit({{"form", "split_power_law"}})).fit.form, FitFormChoice::SplitPowerLaw);
+  EXPECT_EQ(parse_study_spec(testing::small_study()).fit.forms, std::vector{pbm::EffectivenessForm::PowerLaw});
+  EXPECT_EQ(parse_study_spec(with_fit({{"form", "saturating"}})).fit.forms, std::vector{pbm::EffectivenessForm::Saturating});
+  EXPECT_EQ(parse_study_spec(with_fit({{"form", "auto"}})).fit.forms,
+            (std::vector{pbm::EffectivenessForm::PowerLaw, pbm::EffectivenessForm::Saturating, pbm::EffectivenessForm::SplitPowerLaw}));
+  EXPECT_EQ(parse_study_spec(with_fit({{"form", "split_power_law"}})).fit.forms, std::vector{pbm::EffectivenessForm::SplitPowerLaw});
   EXPECT_EQ(parse_study_spec(with_fit({{"form", "power_law"}, {"kappa0", -2.0}})).fit.kappa0, -2.0);
 }
 

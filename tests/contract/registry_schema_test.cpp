@@ -1,0 +1,117 @@
+// Each model family's registry against api/schemas: every enum (or oneOf of fixed names) the family lists in
+// its SchemaEnum array holds exactly the registry's names, and each parametric effectiveness form's branch
+// of the pbm schema takes the keys and the kappa limits of its entry. A name added to a registry and not to
+// the schema, or the other way, fails here.
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "breakage/collision_energy.hpp"
+#include "breakage/energy_partition.hpp"
+#include "dem/contact/contact_models.hpp"
+#include "pbm/effectiveness_forms.hpp"
+#include "study/executor_kinds.hpp"
+#include "study/study_spec.hpp"
+
+namespace millkin {
+namespace {
+
+using nlohmann::json;
+
+json schema(std::string_view file) {
+  std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/api/schemas/" + std::string(file));
+  EXPECT_TRUE(in) << file;
+  return json::parse(in);
+}
+
+// The names the schema gives at one SchemaEnum.
+std::set<std::string> schema_names(const SchemaEnum& where) {
+  const json s = schema(where.schema);
+  const json::json_pointer pointer{std::string(where.pointer)};
+  if (!s.contains(pointer)) {
+    ADD_FAILURE() << where.schema << " has nothing at " << where.pointer;
+    return {};
+  }
+  std::set<std::string> names;
+  for (const json& v : s.at(pointer)) {
+    if (where.branch_key.empty()) names.insert(v.get<std::string>());
+    else names.insert(v.at("properties").at(std::string(where.branch_key)).at("const").get<std::string>());
+  }
+  return names;
+}
+
+template <class Family>
+std::set<std::string> registry_names(const Family& family) {
+  const auto names = family.names();
+  return {names.begin(), names.end()};
+}
+
+template <class Family, std::size_t N>
+void expect_schema_holds(const Family& family, const std::array<SchemaEnum, N>& enums) {
+  for (const SchemaEnum& where : enums)
+    EXPECT_EQ(schema_names(where), registry_names(family)) << where.schema << " " << where.pointer;
+}
+
+TEST(RegistrySchema, ContactModelsAreTheDemImpactSchemasTypes) {
+  expect_schema_holds(dem::kContactModels, dem::kContactModelSchemaEnums);
+}
+
+TEST(RegistrySchema, EnergyDefinitionsAndPartitionsAreTheSchemasEnums) {
+  expect_schema_holds(breakage::kEnergyDefinitions, breakage::kEnergyDefinitionSchemaEnums);
+  expect_schema_holds(breakage::kEnergyPartitions, breakage::kEnergyPartitionSchemaEnums);
+}
+
+TEST(RegistrySchema, ExecutorKindsAreTheStudySchemasKinds) {
+  expect_schema_holds(study::kExecutorKinds, study::kExecutorKindSchemaEnums);
+}
+
+TEST(RegistrySchema, EffectivenessFormsAreThePbmSchemasBranchesAndTheStudysFitForms) {
+  expect_schema_holds(pbm::kEffectivenessForms, pbm::kEffectivenessFormSchemaEnums);
+  std::set<std::string> fittable{std::string(study::kFitEveryForm)};
+  for (const auto form : pbm::fittable_forms()) fittable.insert(std::string(pbm::to_string(form)));
+  EXPECT_EQ(schema_names({"study.schema.json", "/properties/fit/properties/form/enum", ""}), fittable);
+}
+
+// The schema fragment of each parametric form: its pbm branch requires kappa and the entry's exponent keys,
+// with kappa's limits those the engine reads.
+TEST(RegistrySchema, EachParametricFormsBranchTakesItsEntrysKeysAndKappaLimits) {
+  const json branches = schema("pbm.schema.json").at(json::json_pointer("/properties/effectiveness/oneOf"));
+  for (const auto& entry : pbm::kEffectivenessForms) {
+    if (!entry.make) continue;
+    const json* branch = nullptr;
+    for (const json& b : branches)
+      if (b.at("properties").at("form").at("const") == entry.name) branch = &b;
+    ASSERT_NE(branch, nullptr) << entry.name;
+    const json& props = branch->at("properties");
+    std::set<std::string> required = branch->at("required");
+    std::set<std::string> expected{"kappa", std::string(entry.omega)};
+    if (!entry.omega_d.empty()) expected.insert(std::string(entry.omega_d));
+    for (const auto& key : expected) {
+      EXPECT_TRUE(props.contains(key)) << entry.name << " " << key;
+      EXPECT_TRUE(required.count(key)) << entry.name << " requires " << key;
+    }
+    EXPECT_EQ(props.at("kappa").at("minimum").get<double>(), entry.kappa.lo) << entry.name;
+    EXPECT_EQ(props.at("kappa").at("maximum").get<double>(), entry.kappa.hi) << entry.name;
+    EXPECT_FALSE(entry.kappa.lo_open || entry.kappa.hi_open) << entry.name << ": the schema states closed limits";
+  }
+}
+
+// Every key of a family has its entry, once, and each law's own name (EffectivenessFactor::name) is its entry's.
+TEST(Registry, EveryKeyHasOneEntryAndEachFormsLawCarriesItsName) {
+  for (const auto& e : pbm::kEffectivenessForms) {
+    EXPECT_EQ(&pbm::kEffectivenessForms.of(e.key), &e) << e.name;
+    if (e.make) EXPECT_EQ(e.make({2e-3, 1e-3}, {0.5, 1.0, 1.0})->name(), e.name);
+    EXPECT_EQ(e.make != nullptr, !e.omega.empty()) << e.name;
+    EXPECT_EQ(e.fit != nullptr, e.free_parameters > 0) << e.name;
+  }
+  for (const auto& e : dem::kContactModels) EXPECT_EQ(&dem::kContactModels.of(e.key), &e) << e.name;
+  for (const auto& e : breakage::kEnergyDefinitions) EXPECT_EQ(&breakage::kEnergyDefinitions.of(e.key), &e) << e.name;
+  for (const auto& e : breakage::kEnergyPartitions) EXPECT_EQ(&breakage::kEnergyPartitions.of(e.key), &e) << e.name;
+  for (const auto& e : study::kExecutorKinds) EXPECT_EQ(&study::kExecutorKinds.of(e.key), &e) << e.name;
+}
+
+}  // namespace
+}  // namespace millkin
