@@ -19,6 +19,8 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "common/hdf5_section.hpp"
+#include "dem/contact/contact_models.hpp"
 #include "dem/simulation.hpp"
 #include "dem/time_step.hpp"
 
@@ -251,7 +253,7 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
   // Phase 1: fall and come to rest, softened if asked, at the same fraction of the softened stability
   // limit as dt is of the scene's.
   const Scene first = soften ? softened_scene(scene, st.stiffness_scale) : scene;
-  const double dt_first = soften ? dt * time_step_limit(first).limit / time_step_limit(scene).limit : dt;
+  const double dt_first = soften ? rescaled_time_step(dt, scene, first) : dt;
   Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
   out.at_rest = run_to_rest(sim, fall_time, st.max_time, st.rest_speed, out.rms_speed, ctx);
   out.simulated_time = sim.time();
@@ -336,7 +338,7 @@ std::string bed_definition(const Scene& s, double dt) {
   d["mass"] = s.bed.mass;
   d["height"] = s.bed.height;
   d["seed"] = s.bed.seed;
-  d["model"] = s.contact.model == NormalModel::Hertz ? "hertz_mindlin" : "linear_spring_dashpot";
+  d["model"] = kContactModels.name_of(s.contact.model);
   d["linear"] = {s.contact.linear.k_n, s.contact.linear.tangential_ratio};
   d["clip"] = s.contact.clip_normal_force;
   d["dt"] = dt;
@@ -425,6 +427,7 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
                           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
+    const Hdf5Section hdf5;
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
     const hsize_t n = b.size();
@@ -441,6 +444,7 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
 
 bool load_bed_hdf5(const std::string& path, const std::string& definition, BedParticles& b) {
   if (!std::filesystem::exists(path)) return false;
+  const Hdf5Section hdf5;
   H5E_auto2_t old_fn;
   void* old_data;
   H5Eget_auto2(H5E_DEFAULT, &old_fn, &old_data);

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "common/hdf5_section.hpp"
 #include "common/validation.hpp"
 #include "dem/bed.hpp"
 #include "dem/contact/effective_properties.hpp"
@@ -93,7 +94,7 @@ TEST(Bed, ThreadsAskingForTheSameUncachedBedSettleItOnce) {
   const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_race_test";
   std::filesystem::remove_all(dir);
   s.bed.cache_dir = dir.string();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   PreparedBed a, b;
   std::thread other([&] { b = prepare_bed(s, dt, {}); });
   a = prepare_bed(s, dt, {});
@@ -105,12 +106,49 @@ TEST(Bed, ThreadsAskingForTheSameUncachedBedSettleItOnce) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Bed, BedsSettleAndCacheFromSeveralThreadsAtOnce) {
+  // Packings settle in parallel (a study's workers, the server's jobs) and each writes and reads its own HDF5
+  // file: the library must be thread-safe or its calls serialised (common/hdf5_section.hpp). Four beds of
+  // four seeds, each settled, stored, read back from the cache, then saved and loaded 25 more times, all
+  // threads at once; every read must give the bits that were written.
+  RecordProperty("hdf5_threadsafe", hdf5_is_threadsafe() ? "yes" : "no (calls serialised)");
+  const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_threads_test";
+  std::filesystem::remove_all(dir);
+  constexpr int kThreads = 4, kRoundTrips = 25;
+  std::vector<std::string> failures(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      Scene s = small_scene();
+      s.bed.seed = 21 + static_cast<std::uint64_t>(t);
+      s.bed.cache_dir = dir.string();
+      const double dt = choose_time_step(s, scene_time_step_limit(s));
+      const PreparedBed settled = prepare_bed(s, dt, {});
+      const PreparedBed cached = prepare_bed(s, dt, {});
+      std::string& fail = failures[static_cast<std::size_t>(t)];
+      if (settled.source != "prepared" || cached.source != "cache") fail += "sources " + settled.source + ", " + cached.source + "; ";
+      if (cached.bed.x != settled.bed.x || cached.bed.z != settled.bed.z || cached.bed.klass != settled.bed.klass)
+        fail += "the cached bed differs from the settled one; ";
+      const std::string path = (dir / ("round-trip-" + std::to_string(t) + ".h5")).string();
+      for (int k = 0; k < kRoundTrips && fail.empty(); ++k) {
+        save_bed_hdf5(path, settled.bed, "round trip " + std::to_string(t));
+        BedParticles back;
+        if (!load_bed_hdf5(path, "round trip " + std::to_string(t), back) || back.x != settled.bed.x ||
+            back.y != settled.bed.y || back.radius != settled.bed.radius || back.klass != settled.bed.klass)
+          fail += "round trip " + std::to_string(k) + " lost the bed; ";
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(failures[static_cast<std::size_t>(t)], "") << "thread " << t;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bed, CacheStoresTheSettledBedAndReusesIt) {
   Scene s = small_scene();
   const auto dir = std::filesystem::temp_directory_path() / "millkin_dem_cache_test";
   std::filesystem::remove_all(dir);
   s.bed.cache_dir = dir.string();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const PreparedBed first = prepare_bed(s, dt, {});
   EXPECT_EQ(first.source, "prepared");
   EXPECT_TRUE(first.at_rest);
@@ -156,7 +194,7 @@ Scene soft_settling_scene() {
 
 TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesStiffness) {
   const Scene s = soft_settling_scene();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const SettleResult r = settle_bed(s, insert_random(s), dt, {});
   ASSERT_TRUE(r.at_rest);
   EXPECT_GT(r.soft_time, 0.0);
@@ -182,13 +220,13 @@ TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesSti
   for (auto& m : soft_only.materials) m.props.E *= 0.1;
   soft_only.bed.settle.stiffness_scale = 1.0;
   const SettleResult unrelaxed =
-      settle_bed(soft_only, insert_random(soft_only), choose_time_step(soft_only, time_step_limit(soft_only)), {});
+      settle_bed(soft_only, insert_random(soft_only), choose_time_step(soft_only, scene_time_step_limit(soft_only)), {});
   EXPECT_GT(packing_statistics(s, unrelaxed.bed).max_overlap, 3.0 * delta_g);
 }
 
 TEST(SettledBed, SoftenedSettlingIsDeterministicPerSeed) {
   Scene s = soft_settling_scene();
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   const SettleResult a = settle_bed(s, insert_random(s), dt, {}), b = settle_bed(s, insert_random(s), dt, {});
   EXPECT_EQ(a.bed.x, b.bed.x);
   EXPECT_EQ(a.bed.z, b.bed.z);
@@ -289,7 +327,7 @@ TEST(Determinism, SameSeedSameImpactBitForBit) {
 TEST(Determinism, TwoThreadsGiveTheSameBitsEveryRun) {
   Scene s = small_scene(0.05, 0.0005);
   const BedParticles bed = insert_random(s);
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   auto run = [&](int threads) {
     SimulationConfig c = make_simulation_config(s, dt, true);
     c.threads = threads;
@@ -318,7 +356,7 @@ TEST(BedCancel, InsertionAndSettlingStopAtACancel) {
   Scene many = s;
   many.classes[0].diameter *= 0.25;  // ~64x the particles: thousands of placements
   EXPECT_THROW(insert_random(many, cancelled), Cancelled);
-  const double dt = choose_time_step(s, time_step_limit(s));
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
   EXPECT_THROW(settle_bed(s, insert_random(s), dt, cancelled), Cancelled);
   // Without a cancel the same calls finish (the check is not what makes them throw).
   EXPECT_NO_THROW(insert_random(many));
