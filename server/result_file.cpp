@@ -73,6 +73,7 @@ void write_array(hid_t file, hid_t link_props, const ResultArray& a) {
     check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()), "H5Dwrite");
   write_string_attribute(set, "units", a.units);
   write_string_attribute(set, "description", a.description);
+  for (const auto& [name, value] : a.attributes) write_string_attribute(set, name.c_str(), value);
 }
 
 std::mutex& hdf5_mutex() {

@@ -3,6 +3,7 @@
 // The server stores the summary in SQLite/JSON and the arrays in one HDF5 file per job.
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@ struct ResultArray {
   std::vector<double> values;
   std::string units;                // stored as an attribute, e.g. "1", "m", "s"
   std::string description;          // stored as an attribute
+  std::vector<std::pair<std::string, std::string>> attributes = {};  // further string attributes (name, value)
 };
 
 struct ProcessResult {

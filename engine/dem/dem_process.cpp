@@ -41,10 +41,12 @@ ResultArray class_spectra(const std::string& name, const Aggregates& ag, bool en
     a.values.insert(a.values.end(), h.counts.begin(), h.counts.end());
   }
   a.units = std::string(1, '1');
-  static const std::string kEnergy =
-      "collisions per class (rows) and log bin of mass-specific impact energy 1/2 m* v_n^2 / m_p";
-  static const std::string kForce = "collisions per class (rows) and log bin of maximum normal force";
-  a.description = energy ? kEnergy : kForce;
+  a.description = energy ? "stressings of a particle per class (rows) and log bin of its mass-specific impact energy " +
+                               impact_energy_quantity(ag.accounting)
+                         : "stressings of a particle per class (rows) and log bin of the maximum normal force";
+  if (energy)
+    a.attributes = {{"energy_definition", std::string(breakage::to_string(ag.accounting.definition))},
+                    {"energy_partition", std::string(breakage::to_string(ag.accounting.partition))}};
   return a;
 }
 

@@ -136,7 +136,7 @@ ImpactResult run_impact(const Scene& scene, const BedParticles& given_bed, doubl
   r.neighbor_rebuilds = sim.neighbor_rebuilds();
   if (record) {
     r.record = make_impact_record(sim, scene, impact_speed);
-    if (scene.record.aggregates) r.aggregates = aggregate_events(r.record, scene.record.bins_per_decade);
+    if (scene.record.aggregates) r.aggregates = aggregate_events(r.record, scene.record.bins_per_decade, scene.energy);
   } else {
     r.record = ImpactRecord{};
     r.record.ball_mass = sim.ball().mass;

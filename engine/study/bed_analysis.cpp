@@ -2,18 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "dem/impact_record_json.hpp"
 
 namespace millkin::study {
-
-double ForceHistogram::lower_edge(int bin) { return kLowest * std::pow(10.0, double(bin) / kBinsPerDecade); }
-
-int ForceHistogram::bin_of(double force) {
-  if (!(force > kLowest)) return 0;
-  const int b = static_cast<int>(std::floor(std::log10(force / kLowest) * kBinsPerDecade));
-  return std::clamp(b, 0, kBins - 1);
-}
 
 std::string collision_label(const dem::ContactEvent& e) {
   const auto c = [](std::int32_t cls) { return std::string("c").append(std::to_string(cls)); };
@@ -28,11 +21,28 @@ std::string collision_label(const dem::ContactEvent& e) {
   return "unknown";
 }
 
+namespace {
+
+dem::LogHistogram energy_bins() { return {dem::kImpactEnergyLow, dem::kImpactEnergyHigh, kSpectrumBinsPerDecade}; }
+dem::LogHistogram force_bins() { return {dem::kNormalForceLow, dem::kNormalForceHigh, kSpectrumBinsPerDecade}; }
+
+}  // namespace
+
+std::vector<double> BedAnalysis::impact_energy_edges() { return energy_bins().edges(); }
+std::vector<double> BedAnalysis::normal_force_edges() { return force_bins().edges(); }
+std::size_t BedAnalysis::impact_energy_bins() { return energy_bins().counts.size(); }
+std::size_t BedAnalysis::normal_force_bins() { return force_bins().counts.size(); }
+
 BedAnalysis::BedAnalysis(std::size_t classes)
     : classes_(classes), energy_(classes), specific_energy_(classes), energy_rate_(classes),
-      force_hist_(classes * ForceHistogram::kBins, 0.0) {}
+      energy_counts_(classes * impact_energy_bins()), force_counts_(classes * normal_force_bins()),
+      energy_outside_(classes * 2), force_outside_(classes * 2), stressings_(classes), energy_sums_(classes) {}
 
-void BedAnalysis::add(const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage) {
+void BedAnalysis::add(std::size_t packing, const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage,
+                      const breakage::EnergyAccounting& accounting) {
+  if (replicates_ > 0 && (accounting.definition != accounting_.definition || accounting.partition != accounting_.partition))
+    throw std::logic_error("BedAnalysis: the impacts of one bed must share one energy accounting");
+  accounting_ = accounting;
   ++replicates_;
   std::vector<double> class_mass(classes_, 0.0);
   for (std::size_t p = 0; p < record.particle_class.size(); ++p) class_mass[record.particle_class[p]] += record.particle_mass[p];
@@ -46,11 +56,42 @@ void BedAnalysis::add(const dem::ImpactRecord& record, const breakage::ImpactBre
     collisions_[collision_label(e)] += 1.0;
     dissipated_[dem::contact_kind_name(e.kind)] += e.energy_dissipated;
     dissipated_total_ += e.energy_dissipated;
-    const int bin = ForceHistogram::bin_of(e.f_n_max);
-    for (const std::int32_t cls : {e.class_a, e.class_b})
-      if (cls >= 0 && static_cast<std::size_t>(cls) < classes_) force_hist_[cls * ForceHistogram::kBins + bin] += 1.0;
   }
   ball_energy_ += 0.5 * record.ball_mass * record.ball_impact_speed * record.ball_impact_speed;
+
+  if (record.class_diameter.size() != classes_)
+    throw std::invalid_argument("BedAnalysis: the record has " + std::to_string(record.class_diameter.size()) +
+                                " classes, the study " + std::to_string(classes_));
+  const dem::Aggregates ag = dem::aggregate_events(record, kSpectrumBinsPerDecade, accounting);
+  const std::size_t eb = impact_energy_bins(), fb = normal_force_bins();
+  std::vector<double> energy(classes_ * eb), force(classes_ * fb), energy_out(classes_ * 2), force_out(classes_ * 2),
+      stressings(classes_), sums(classes_);
+  for (std::size_t i = 0; i < classes_; ++i) {
+    const dem::ClassAggregate& c = ag.classes[i];
+    std::copy(c.impact_energy.counts.begin(), c.impact_energy.counts.end(), energy.begin() + static_cast<std::ptrdiff_t>(i * eb));
+    std::copy(c.normal_force.counts.begin(), c.normal_force.counts.end(), force.begin() + static_cast<std::ptrdiff_t>(i * fb));
+    energy_out[2 * i] = c.impact_energy.underflow, energy_out[2 * i + 1] = c.impact_energy.overflow;
+    force_out[2 * i] = c.normal_force.underflow, force_out[2 * i + 1] = c.normal_force.overflow;
+    stressings[i] = static_cast<double>(c.stressings);
+    sums[i] = c.impact_energy_sum;
+  }
+  energy_counts_.add(packing, energy);
+  force_counts_.add(packing, force);
+  energy_outside_.add(packing, energy_out);
+  force_outside_.add(packing, force_out);
+  stressings_.add(packing, stressings);
+  energy_sums_.add(packing, sums);
+}
+
+std::vector<ClassSpectrum> BedAnalysis::spectra(const breakage::ClassRateStats& counts,
+                                                const breakage::ClassRateStats& outside, std::size_t bins) const {
+  const auto c = counts.estimates(), o = outside.estimates();
+  std::vector<ClassSpectrum> out(classes_);
+  for (std::size_t i = 0; i < classes_; ++i) {
+    out[i].counts.assign(c.begin() + static_cast<std::ptrdiff_t>(i * bins), c.begin() + static_cast<std::ptrdiff_t>((i + 1) * bins));
+    out[i].below = o[2 * i], out[i].above = o[2 * i + 1];
+  }
+  return out;
 }
 
 std::map<std::string, double> BedAnalysis::collisions_per_impact() const {
@@ -67,12 +108,6 @@ std::map<std::string, double> BedAnalysis::dissipated_per_impact() const {
 
 double BedAnalysis::dissipated_fraction_of_ball_energy() const {
   return ball_energy_ > 0.0 ? dissipated_total_ / ball_energy_ : 0.0;
-}
-
-std::vector<double> BedAnalysis::force_histogram_per_impact() const {
-  auto h = force_hist_;
-  for (auto& v : h) v /= std::max<std::size_t>(replicates_, 1);
-  return h;
 }
 
 }  // namespace millkin::study

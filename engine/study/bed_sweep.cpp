@@ -75,7 +75,7 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
       const auto k = breakage::impact_breakage(records[t], spec.breakage);
       BedResult& result = results[task_bed[t]];
       result.k.add(task_replicate[t] / per_packing, k.k);
-      result.analysis.add(records[t], k);
+      result.analysis.add(task_replicate[t] / per_packing, records[t], k, spec.breakage.energy);
       result.energy_balance.add(breakage::energy_balance(records[t], spec.breakage.energy));
       for (std::size_t i = 0; i < k.particles.size(); ++i)
         if (result.fewest_particles[i] < 0 || k.particles[i] < result.fewest_particles[i])

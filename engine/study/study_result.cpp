@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "breakage/energy_accounting_spec.hpp"
+#include "dem/aggregates.hpp"
 
 namespace millkin::study {
 
@@ -31,6 +32,41 @@ nlohmann::json nan_as_null(const std::vector<double>& v) {
   for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
   return a;
 }
+
+// A class's spectrum: stressings per impact and bin, mean ± SE over packings, and those outside the bins.
+nlohmann::json spectrum_json(const ClassSpectrum& c) {
+  nlohmann::json mean = nlohmann::json::array(), se = nlohmann::json::array();
+  for (const auto& e : c.counts) {
+    mean.push_back(e.mean);
+    se.push_back(std::isfinite(e.se) ? nlohmann::json(e.se) : nlohmann::json(nullptr));
+  }
+  return {{"counts_per_impact", mean}, {"se", se}, {"below", estimate_json(c.below)}, {"above", estimate_json(c.above)}};
+}
+
+// Per class of a bed (null for a class the bed does not hold).
+nlohmann::json class_spectra_json(const std::vector<ClassSpectrum>& spectra, const BedSpec& bed) {
+  nlohmann::json a = nlohmann::json::array();
+  for (std::size_t i = 0; i < spectra.size(); ++i) a.push_back(bed.mass_fractions[i] > 0.0 ? spectrum_json(spectra[i]) : nlohmann::json(nullptr));
+  return a;
+}
+
+// The bed-major [bed][class][k] arrays of the spectra: mean and SE of each value, NaN where the class is absent
+// (or the SE unknown, from one packing).
+struct SpectrumTables {
+  std::vector<double> mean, se, outside_mean, outside_se;
+  void add(const std::vector<ClassSpectrum>& spectra, const BedSpec& bed) {
+    for (std::size_t i = 0; i < spectra.size(); ++i) {
+      const bool has = bed.mass_fractions[i] > 0.0;
+      const auto put = [&](const breakage::Estimate& e, std::vector<double>& m, std::vector<double>& s) {
+        m.push_back(has ? e.mean : NAN);
+        s.push_back(has && std::isfinite(e.se) ? e.se : NAN);
+      };
+      for (const auto& e : spectra[i].counts) put(e, mean, se);
+      put(spectra[i].below, outside_mean, outside_se);
+      put(spectra[i].above, outside_mean, outside_se);
+    }
+  }
+};
 
 nlohmann::json parameter_json(const pbm::FittedParameter& p) {
   const double se = p.standard_error;
@@ -74,7 +110,8 @@ ProcessResult study_result(const StudyOutcome& o) {
                       {"max", s.replicates.max_replicates}}},
   };
   nlohmann::json beds = nlohmann::json::array();
-  std::vector<double> F_mean(nb * nc), F_se(nb * nc), k_mean(nb * nc), k_se(nb * nc), hist;
+  std::vector<double> F_mean(nb * nc), F_se(nb * nc), k_mean(nb * nc), k_se(nb * nc);
+  SpectrumTables energy_tables, force_tables;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& bed = s.beds[b];
     const auto& r = o.beds[b];
@@ -91,8 +128,18 @@ ProcessResult study_result(const StudyOutcome& o) {
     nlohmann::json k = stats_json(k_stats);
     for (std::size_t i = 0; i < nc; ++i)
       if (!(bed.mass_fractions[i] > 0.0) || r.fewest_particles[i] == 0) k[i] = nullptr;  // no particle: no rate
-    const auto h = r.analysis.force_histogram_per_impact();
-    hist.insert(hist.end(), h.begin(), h.end());
+    const auto energy_spectra = r.analysis.impact_energy_spectra(), force_spectra = r.analysis.normal_force_spectra();
+    energy_tables.add(energy_spectra, bed);
+    force_tables.add(force_spectra, bed);
+    nlohmann::json energy_json = class_spectra_json(energy_spectra, bed);
+    const auto stressings = r.analysis.stressings_per_impact(), sums = r.analysis.impact_energy_sum_per_impact();
+    for (std::size_t i = 0; i < nc; ++i) {
+      if (energy_json[i].is_null()) continue;
+      energy_json[i]["stressings_per_impact"] = estimate_json(stressings[i]);
+      energy_json[i]["sum_J_per_kg_per_impact"] = estimate_json(sums[i]);
+      // Mean W of the class's stressings: the ratio of the two per-impact means.
+      energy_json[i]["mean_J_per_kg"] = stressings[i].mean > 0.0 ? nlohmann::json(sums[i].mean / stressings[i].mean) : nlohmann::json(nullptr);
+    }
     nlohmann::json entry = {
         {"name", bed.name},
         {"family", to_string(bed.family)},
@@ -112,13 +159,25 @@ ProcessResult study_result(const StudyOutcome& o) {
           {"specific_energy_J_per_kg", stats_json(r.analysis.specific_energy())},
           {"energy_rate_W", stats_json(r.analysis.energy_rate())},
           {"dissipated_per_impact_J", r.analysis.dissipated_per_impact()},
-          {"dissipated_fraction_of_ball_energy", r.analysis.dissipated_fraction_of_ball_energy()}}},
+          {"dissipated_fraction_of_ball_energy", r.analysis.dissipated_fraction_of_ball_energy()},
+          {"impact_energy_spectrum", energy_json},
+          {"normal_force_distribution", class_spectra_json(force_spectra, bed)}}},
     };
     if (bed.family == BedFamily::Binary) entry["fines_fraction"] = bed.fines_fraction;
     if (bed.from_pbm_time) entry["from_pbm_time"] = *bed.from_pbm_time;
     beds.push_back(entry);
   }
   j["beds"] = beds;
+  // What the beds' spectra bin, and their bins (the same for every bed): every contact event counts, each of
+  // its particles once, whatever contacts the breakage rate selects.
+  const std::string energy_quantity = dem::impact_energy_quantity(s.breakage.energy);
+  j["spectra"] = {
+      {"counts", "stressings of a particle of the class per impact and bin, mean ± SE over packings; below / above: "
+                 "stressings outside the bins"},
+      {"impact_energy", {{"quantity", energy_quantity}, {"accounting", breakage::to_json(s.breakage.energy)},
+                         {"units", "J/kg"}, {"edges", BedAnalysis::impact_energy_edges()}}},
+      {"normal_force", {{"quantity", "maximum normal force of the contact"}, {"units", "N"},
+                        {"edges", BedAnalysis::normal_force_edges()}}}};
   if (o.fit) {
     // The chosen form's kappa / omega at the top (what the PBM ran with), every fitted form under "forms".
     const FormFit& f = o.chosen_fit();
@@ -189,12 +248,29 @@ ProcessResult study_result(const StudyOutcome& o) {
   res.arrays.push_back({"study/k_mean", {nb, nc}, k_mean, "1", "specific breakage rate per ball impact, [bed][class]"});
   res.arrays.push_back({"study/k_se", {nb, nc}, k_se, "1", "standard error of k, [bed][class]"});
   res.arrays.push_back({"study/class_diameters", {nc}, s.class_diameters, "m", "class diameters"});
-  const std::size_t nbins = ForceHistogram::kBins;
-  res.arrays.push_back({"study/force_histogram", {nb, nc, nbins}, hist, "1",
-                        "events per impact by class and max normal force bin, [bed][class][bin]"});
-  std::vector<double> edges;
-  for (std::size_t k = 0; k <= nbins; ++k) edges.push_back(ForceHistogram::lower_edge(static_cast<int>(k)));
-  res.arrays.push_back({"study/force_bin_edges", {nbins + 1}, edges, "N", "log-spaced bin edges of the force histogram"});
+  const std::vector<std::pair<std::string, std::string>> accounting_attributes = {
+      {"energy_definition", std::string(breakage::to_string(s.breakage.energy.definition))},
+      {"energy_partition", std::string(breakage::to_string(s.breakage.energy.partition))}};
+  const auto spectrum_arrays = [&](const std::string& name, const SpectrumTables& t, const std::vector<double>& edges,
+                                   const std::string& units, const std::string& what, bool energy) {
+    const std::size_t bins = edges.size() - 1;
+    const std::string of = "stressings of a particle per impact by class and log bin of " + what;
+    const auto attributes = energy ? accounting_attributes : decltype(accounting_attributes){};
+    res.arrays.push_back({name + "_mean", {nb, nc, bins}, t.mean, "1",
+                          of + ", mean over packings, [bed][class][bin] (NaN: class not in the bed)", attributes});
+    res.arrays.push_back({name + "_se", {nb, nc, bins}, t.se, "1",
+                          "standard error over packings of " + name + "_mean, [bed][class][bin] (NaN: one packing)", attributes});
+    res.arrays.push_back({name + "_edges", {bins + 1}, edges, units, "log-spaced bin edges of " + name + "_mean"});
+    res.arrays.push_back({name + "_outside_mean", {nb, nc, 2}, t.outside_mean, "1",
+                          "the same stressings outside the bins: [bed][class][below the first edge, at or above the last]",
+                          attributes});
+    res.arrays.push_back({name + "_outside_se", {nb, nc, 2}, t.outside_se, "1",
+                          "standard error over packings of " + name + "_outside_mean", attributes});
+  };
+  spectrum_arrays("study/spectra/impact_energy", energy_tables, BedAnalysis::impact_energy_edges(), "J/kg",
+                  "its mass-specific impact energy " + energy_quantity, true);
+  spectrum_arrays("study/spectra/normal_force", force_tables, BedAnalysis::normal_force_edges(), "N",
+                  "the contact's maximum normal force", false);
   return res;
 }
 

@@ -1,7 +1,7 @@
 # Tests of study/ (see tests/CMakeLists.txt for labels).
 add_executable(test_study local_executor_test.cpp slurm_executor_test.cpp executor_spec_test.cpp study_spec_test.cpp
   bed_sweep_test.cpp effectiveness_fit_test.cpp fit_spec_test.cpp study_runner_test.cpp study_schema_test.cpp
-  slurm_dem_end_to_end_test.cpp pbm_bounds_test.cpp)
+  slurm_dem_end_to_end_test.cpp pbm_bounds_test.cpp bed_analysis_test.cpp)
 target_link_libraries(test_study PRIVATE millkin_study GTest::gtest_main)
 target_compile_definitions(test_study PRIVATE MILLKIN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MILLKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MILLKIN_RUN="$<TARGET_FILE:millkin-run>")
