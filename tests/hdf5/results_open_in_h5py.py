@@ -138,6 +138,14 @@ def check_dem_impact(f, summary, spec):
     check(counts == summary["aggregates"]["collisions"],
           f"dem-impact: event rows by kind {counts} = aggregates.collisions {summary['aggregates']['collisions']}")
     check(events[0, 7] >= 0 and np.all(events[:, 6] >= 0), "dem-impact: durations and v_n not negative")
+    accounting = summary["aggregates"]["impact_energy"]["accounting"]
+    d = f["dem/spectra/impact_energy"]
+    check(text(d.attrs.get("energy_definition", "")) == accounting["definition"] and
+          text(d.attrs.get("energy_partition", "")) == accounting["partition"] == summary["energy_balance"]["accounting"]["partition"],
+          f"dem-impact: dem/spectra/impact_energy names the accounting {accounting} in its attributes")
+    stressings = [c["stressings"] for c in summary["aggregates"]["classes"]]
+    outside = [c["impact_energy_outside"]["below"] + c["impact_energy_outside"]["above"] for c in summary["aggregates"]["classes"]]
+    same(d[()].sum(axis=1) + np.array(outside), stressings, "dem-impact: spectrum counts + outside = stressings per class")
 
 
 def check_study(f, summary, spec):
@@ -155,9 +163,26 @@ def check_study(f, summary, spec):
     for model in ("ltinv", "nonlinear", "bounded"):
         m = f[f"pbm/{model}_mass_fraction"][()]
         same(m.sum(axis=1), np.ones(len(spec["pbm"]["times"])), f"study: every row of pbm/{model}_mass_fraction sums to 1", 1e-9)
-    edges = f["study/force_bin_edges"].shape[0]
-    check(f["study/force_histogram"].shape == (len(beds), classes, edges - 1),
-          "study: force_histogram is [bed][class][bin] with one bin fewer than edges")
+    # The spectra per bed and class: [bed][class][bin] mean and SE over packings, NaN where the JSON has null
+    # (a class the bed does not hold, or an SE from one packing); labelled with the study's energy accounting.
+    accounting = summary["spectra"]["impact_energy"]["accounting"]
+    for name, field in (("impact_energy", "impact_energy_spectrum"), ("normal_force", "normal_force_distribution")):
+        edges = f[f"study/spectra/{name}_edges"][()]
+        same(edges, summary["spectra"][name]["edges"], f"study: {name}_edges = summary.spectra.{name}.edges", 1e-15)
+        cells = [[bed["analysis"][field][c] for c in range(classes)] for bed in beds]
+        nan = [np.nan] * (len(edges) - 1)
+        for stat, key in (("mean", "counts_per_impact"), ("se", "se")):
+            want = [[nan if cell is None else [np.nan if v is None else v for v in cell[key]] for cell in row] for row in cells]
+            got = f[f"study/spectra/{name}_{stat}"][()]
+            check(got.shape == (len(beds), classes, len(edges) - 1) and np.array_equal(got, np.array(want), equal_nan=True),
+                  f"study: study/spectra/{name}_{stat} = beds[b].analysis.{field}[c].{key} (NaN for null)")
+        want = [[[np.nan, np.nan] if cell is None else [cell["below"]["mean"], cell["above"]["mean"]] for cell in row] for row in cells]
+        check(np.array_equal(f[f"study/spectra/{name}_outside_mean"][()], np.array(want), equal_nan=True),
+              f"study: study/spectra/{name}_outside_mean = below / above of the JSON")
+    d = f["study/spectra/impact_energy_mean"]
+    check(text(d.attrs.get("energy_definition", "")) == accounting["definition"] and
+          text(d.attrs.get("energy_partition", "")) == accounting["partition"],
+          f"study: impact_energy_mean names the accounting {accounting} in its attributes")
 
 
 CHECKS = {"pbm": check_pbm, "dem-impact": check_dem_impact, "study": check_study}

@@ -342,6 +342,43 @@ try {
   check(study.pbm.times.every((t, k) => samePoints(seriesByLabel(p, `nonlinear t=${t}`).points,
     pairs(sizes.map((x) => x * 1e3), sizes.map((_, i) => nl[k].slice(i).reduce((a, b) => a + b, 0))), 1e-9)),
   'study-pbm-psd: the non-linear curves equal the cumulative sums of pbm/nonlinear_mass_fraction');
+
+  // Per bed: the energy spectrum and the normal-force distribution of each class (mean stressings per impact
+  // ± SE over packings at the bins' geometric centres, first to last occupied bin), against the HDF5 arrays
+  // (h5dump) and the JSON; the JSON names the accounting the job's breakage settings give.
+  check(JSON.stringify(study.spectra.impact_energy.accounting) === JSON.stringify(study.settings.energy),
+    `study spectra: W under the study's energy accounting ${JSON.stringify(study.settings.energy)}`);
+  const nanOrNull = (v) => v === null || Number.isNaN(v);
+  const sameCell = (a, b) => (nanOrNull(a) && nanOrNull(b)) || close(a, b);
+  for (const [kind, name, field] of [['energy', 'impact_energy', 'impact_energy_spectrum'], ['force', 'normal_force', 'normal_force_distribution']]) {
+    const edgesH5 = studyH5(`study/spectra/${name}_edges`), meanH5 = studyH5(`study/spectra/${name}_mean`), seH5 = studyH5(`study/spectra/${name}_se`);
+    const nc = study.classes.length, bins = edgesH5.length - 1;
+    check(edgesH5.length === study.spectra[name].edges.length && edgesH5.every((e, k) => close(e, study.spectra[name].edges[k])) &&
+      meanH5.length === study.beds.length * nc * bins, `study/spectra/${name}: ${bins} bins, edges equal the JSON's, [bed][class][bin]`);
+    const centres = edgesH5.slice(1).map((e, k) => Math.sqrt(e * edgesH5[k]));
+    let cells = 0, points = 0;
+    for (const [b, bed] of study.beds.entries()) {
+      p = await chartDrawn(`study-${kind}-spectrum-${b}`);
+      for (const [c, x] of study.classes.entries()) {
+        const label = `${(x * 1e3).toPrecision(3)} mm`, cell = bed.analysis[field][c];
+        const at = (b * nc + c) * bins, mean = meanH5.slice(at, at + bins), se = seH5.slice(at, at + bins);
+        if (!cell) {
+          check(!seriesByLabel(p, label) && mean.every(Number.isNaN), `study-${kind}-spectrum-${b}: no series for ${label}, absent from ${bed.name} (NaN in HDF5)`);
+          continue;
+        }
+        const occupied = mean.map((n, k) => (n > 0 ? k : -1)).filter((k) => k >= 0);
+        const keep = occupied.length ? Array.from({ length: occupied.at(-1) - occupied[0] + 1 }, (_, j) => occupied[0] + j) : [];
+        const spec = p.spec.find((q) => q.label === label);
+        const ok = cell.counts_per_impact.every((v, k) => sameCell(v, mean[k])) && cell.se.every((v, k) => sameCell(v, se[k])) &&
+          keep.length > 0 && samePoints(seriesByLabel(p, label)?.points, keep.map((k) => [centres[k], mean[k]])) &&
+          spec && spec.se.length === keep.length && keep.every((k, j) => sameCell(spec.se[j], se[k]));
+        check(ok, `study-${kind}-spectrum-${b}: ${bed.name} ${label}, ${keep.length} bins, mean ± SE equal study/spectra/${name}_{mean,se} and the JSON`);
+        cells += 1;
+        points += keep.length;
+      }
+    }
+    check(cells >= study.beds.length, `study ${kind} spectra: ${cells} bed-class curves, ${points} points checked`);
+  }
   await page.screenshot({ path: join(shots, 'study-job.png'), fullPage: true });
 
   // ---- cancel a running job from its own view ----

@@ -43,9 +43,12 @@ export async function demView(body, job, results) {
   if (arrays.has('dem/spectra/impact_energy')) {
     const classes = (s.aggregates?.classes || []).map((_, c) => `class ${c}`);
     const names = classes.length ? classes : arrays.rows('dem/spectra/impact_energy').map((_, c) => `class ${c}`);
-    plot(charts, { name: 'dem-energy-spectrum', title: 'Mass-specific impact energy spectrum per class', xLabel: '½ m* v_n² / m_p (J/kg)', yLabel: 'collisions per bin',
-      logX: true, series: spectrum(arrays, 'dem/spectra/impact_energy', names) });
-    plot(charts, { name: 'dem-force-spectrum', title: 'Maximum normal force distribution per class', xLabel: 'normal force (N)', yLabel: 'collisions per bin',
-      logX: true, series: spectrum(arrays, 'dem/spectra/normal_force', names) });
+    const cls = s.aggregates?.classes || [];
+    const outside = (field) => cls.filter((c) => c[field]).map((c, k) => `${names[k]}: ${c[field].below} below, ${c[field].above} above`).join('; ');
+    plot(charts, { name: 'dem-energy-spectrum', title: 'Mass-specific impact energy spectrum per class', xLabel: 'W = share_p E_c / m_p (J/kg)',
+      yLabel: 'stressings per bin', logX: true, series: spectrum(arrays, 'dem/spectra/impact_energy', names),
+      note: `${s.aggregates?.impact_energy?.quantity ?? ''}; outside the bins: ${outside('impact_energy_outside')}` });
+    plot(charts, { name: 'dem-force-spectrum', title: 'Maximum normal force distribution per class', xLabel: 'normal force (N)', yLabel: 'stressings per bin',
+      logX: true, series: spectrum(arrays, 'dem/spectra/normal_force', names), note: `outside the bins: ${outside('normal_force_outside')}` });
   }
 }

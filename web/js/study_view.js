@@ -1,5 +1,6 @@
 // A study job: F (and ln F) vs fines fraction of each binary sweep with ± SE bars and the fitted form,
-// mixture predictions against DEM, the collision analyses the summary carries, and the PBM comparison.
+// mixture predictions against DEM, the collision analyses (with each bed's energy spectra and normal-force
+// distributions per class), and the PBM comparison.
 import { plot, color, mm } from './charts.js';
 import { resultArrays } from './hdf5.js';
 import { fittedF, selectedFit } from './fit_forms.js';
@@ -52,6 +53,45 @@ function sweepCharts(charts, s, sweep, fit) {
   }
 }
 
+// A class's spectrum as points at the bins' geometric centres, mean ± SE per impact, from its first to its
+// last occupied bin (empty bins in between drawn at 0); none for a class the bed does not hold.
+export function spectrumPoints(edges, cell) {
+  if (!cell) return null;
+  const occupied = cell.counts_per_impact.map((n, k) => (n > 0 ? k : -1)).filter((k) => k >= 0);
+  if (!occupied.length) return { x: [], y: [], se: [] };
+  const keep = [];
+  for (let k = occupied[0]; k <= occupied.at(-1); ++k) keep.push(k);
+  return { x: keep.map((k) => Math.sqrt(edges[k] * edges[k + 1])), y: keep.map((k) => cell.counts_per_impact[k]),
+    se: keep.map((k) => cell.se[k]) };
+}
+
+// Per bed: the energy spectrum and the normal-force distribution of each class (method.md §3.4), log x.
+function spectraCharts(body, s) {
+  const box = el('div', { id: 'study-spectra' });
+  const e = s.spectra.impact_energy, f = s.spectra.normal_force;
+  body.append(el('h3', {}, 'Energy spectra and normal-force distributions per bed'),
+    el('p', { class: 'note' }, `${e.quantity}; ${s.spectra.counts}. Every contact counts, each of its particles once.`), box);
+  const outside = (cells) => cells.map((c, k) => (c ? `${(s.classes[k] * 1e3).toPrecision(3)} mm: ${fmt(c.below.mean, 3)} below, ${fmt(c.above.mean, 3)} above` : null))
+    .filter(Boolean).join('; ');
+  const meanW = (cells) => cells.map((c, k) => (c ? `${(s.classes[k] * 1e3).toPrecision(3)} mm ${fmt(c.mean_J_per_kg, 3)} J/kg` : null)).filter(Boolean).join(', ');
+  s.beds.forEach((bed, b) => {
+    const row = el('div', { class: 'charts' });  // one bed per row: its energy and force charts side by side
+    box.append(row);
+    for (const [kind, spectrum, field, xLabel] of [['energy', e, 'impact_energy_spectrum', `W (${e.units})`],
+      ['force', f, 'normal_force_distribution', `maximum normal force (${f.units})`]]) {
+      const cells = bed.analysis[field];
+      const series = [];
+      cells.forEach((cell, c) => {
+        const pts = spectrumPoints(spectrum.edges, cell);
+        if (pts) series.push({ label: `${(s.classes[c] * 1e3).toPrecision(3)} mm`, ...pts, style: 'line', color: color(c) });
+      });
+      plot(row, { name: `study-${kind}-spectrum-${b}`, title: `${bed.name}: ${kind === 'energy' ? 'mass-specific impact energy' : 'normal force'} per class`,
+        xLabel, yLabel: 'stressings per impact per bin', logX: true, width: 440, height: 260, series,
+        note: `mean ± SE over ${bed.packings} packings (${bed.impacts} impacts); outside the bins per impact: ${outside(cells)}${kind === 'energy' ? `; mean W: ${meanW(cells)}` : ''}` });
+    }
+  });
+}
+
 function bedTable(s) {
   const head = el('tr', {}, el('th', {}, 'bed'), el('th', {}, 'impacts / packings'), s.classes.map((x) => el('th', {}, `F ${(x * 1e3).toPrecision(3)} mm`)),
     el('th', {}, 'Σ E_c per impact (J)'), el('th', {}, 'particles / ball / plate'));
@@ -101,8 +141,7 @@ export async function studyView(body, job, results) {
   const dissipation = [...new Set(s.beds.flatMap((b) => Object.keys(b.analysis.dissipated_per_impact_J)))];
   plot(charts, { name: 'study-dissipated', title: 'Energy dissipated per impact by contact kind', xLabel: 'bed', yLabel: 'J', categories: beds, width: 820,
     series: dissipation.map((k) => ({ label: k, x: beds.map((_, i) => i), y: s.beds.map((b) => b.analysis.dissipated_per_impact_J[k] ?? null), style: 'points' })) });
-  charts.append(el('p', { class: 'note', id: 'study-missing' },
-    'Energy spectra per class and normal-force distributions are not part of a study\'s result (neither its JSON nor its HDF5 carries them, only the per-class means above); a dem-impact job of one bed plots them.'));
+  if (s.spectra) spectraCharts(body, s);
 
   // The PBM with the fitted F against LTINV (and F bounded to the DEM's range).
   if (s.pbm) {
