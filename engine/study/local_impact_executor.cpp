@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
-#include <map>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -12,21 +11,17 @@
 
 #include <omp.h>
 
+#include "study/packing_groups.hpp"
+
 namespace millkin::study {
 
 PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks) {
-  // Tasks with the same bed section and classes drop the ball on the same packing. Rank each task by how
-  // many earlier tasks share its packing and run every packing's rank 0 first: parallel workers then
-  // settle different packings instead of racing to settle the same one.
-  std::map<std::string, std::size_t> seen;
-  std::vector<std::size_t> rank(tasks.size());
-  for (std::size_t k = 0; k < tasks.size(); ++k) {
-    const auto& scene = tasks[k].scene;
-    rank[k] = seen[scene.value("bed", nlohmann::json()).dump() + scene.value("classes", nlohmann::json()).dump()]++;
-  }
-  PackingSchedule s{std::vector<std::size_t>(tasks.size()), seen.size()};
+  // Every packing's first impact first (study/packing_groups.hpp): parallel workers then settle different
+  // packings instead of racing to settle the same one.
+  const PackingGroups g = packing_groups(tasks);
+  PackingSchedule s{std::vector<std::size_t>(tasks.size()), g.packings()};
   std::iota(s.order.begin(), s.order.end(), std::size_t{0});
-  std::stable_sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) { return rank[a] < rank[b]; });
+  std::stable_sort(s.order.begin(), s.order.end(), [&](std::size_t a, std::size_t b) { return g.rank[a] < g.rank[b]; });
   return s;
 }
 

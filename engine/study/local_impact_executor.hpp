@@ -7,8 +7,8 @@
 
 namespace millkin::study {
 
-// order: a permutation of task indices, tasks ranked by how many earlier tasks share their packing (same
-// bed section and classes), stably, so [a0, a1, b0, b1] runs as [a0, b0, a1, b1]; packings: how many.
+// order: a permutation of task indices, tasks ranked by how many earlier tasks share their packing
+// (study/packing_groups.hpp), stably, so [a0, a1, b0, b1] runs as [a0, b0, a1, b1]; packings: how many.
 struct PackingSchedule {
   std::vector<std::size_t> order;
   std::size_t packings;
