@@ -12,6 +12,8 @@ add_library(millkin_server STATIC
   schema_validator.cpp
   resource_limits.cpp
   job_result.cpp
+  bed_from_job.cpp
+  server_paths.cpp
   job_runner.cpp
   local_executor.cpp
   slurm_job_executor.cpp

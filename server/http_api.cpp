@@ -11,6 +11,7 @@
 #include "common/version.hpp"
 #include "server/checksum.hpp"
 #include "server/clock.hpp"
+#include "server/bed_from_job.hpp"
 #include "server/job_runner.hpp"
 #include "server/json_text.hpp"
 #include "server/problem.hpp"
@@ -460,18 +461,27 @@ void clarify_with_engine(const ProcessInfo& process, const nlohmann::json& spec,
 
 }  // namespace
 
-void HttpApi::validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const {
+nlohmann::json HttpApi::validate_spec(const ProcessInfo& process, const nlohmann::json& submitted) const {
   if (const auto it = schemas_.find(process.id); it != schemas_.end()) {
-    auto errors = it->second.validate(spec);
+    auto errors = it->second.validate(submitted);
     if (!errors.empty()) {  // the engine only runs well-typed specs
-      clarify_with_engine(process, spec, errors);
+      clarify_with_engine(process, submitted, errors);
       throw ValidationError(std::move(errors));
     }
+  }
+  // The engine, and the limits, see the bed an earlier job settled as inline particles.
+  nlohmann::json spec;
+  try {
+    spec = resolve_bed_from_job(process.id, submitted, store_, config_.data_dir);
+  } catch (const BedNotAvailable& e) {
+    throw HttpError(422, problem::kInvalidInput, "Bed not available", "the bed named by /bed/from_job cannot be used",
+                    e.errors());
   }
   FieldErrors limits;
   check_resource_limits(config_.limits, process.id, spec, limits);
   limits.throw_if_any();
   process.validate(spec);
+  return spec;
 }
 
 JobRecord HttpApi::enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse,
@@ -564,8 +574,7 @@ nlohmann::json HttpApi::read_spec_body(const httplib::Request& req) {
 // Validate-only: the same checks as an execution, then the process's cost model; nothing is stored.
 HttpApi::Reply HttpApi::estimate(const httplib::Request& req) {
   const ProcessInfo& process = process_or_404(req.matches[1]);
-  const nlohmann::json spec = read_spec_body(req);
-  validate_spec(process, spec);
+  const nlohmann::json spec = validate_spec(process, read_spec_body(req));
   nlohmann::json out = {{"processID", process.id}, {"valid", true}};
   out["estimate"] = process.estimate ? process.estimate(spec) : nlohmann::json(nullptr);
   if (!process.estimate) out["note"] = "the spec is valid; this process has no cost model";

@@ -69,7 +69,8 @@ class HttpApi {
   const ProcessInfo& process_or_404(const std::string& id) const;
   JobRecord job_or_404(const std::string& id);
   JobRecord finished_job_or_problem(const std::string& id);
-  void validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const;
+  // Every check of a submission; returns the spec the engine sees (a bed from a job resolved).
+  nlohmann::json validate_spec(const ProcessInfo& process, const nlohmann::json& spec) const;
   static nlohmann::json read_spec_body(const httplib::Request& req);
   JobRecord enqueue(const ProcessInfo& process, const nlohmann::json& spec, bool allow_reuse,
                     const std::string& idempotency_key);

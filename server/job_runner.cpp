@@ -1,11 +1,14 @@
 #include "server/job_runner.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 
 #include "common/validation.hpp"
+#include "server/bed_from_job.hpp"
 #include "server/job_result.hpp"
+#include "server/server_paths.hpp"
 
 namespace millkin::server {
 
@@ -42,6 +45,14 @@ class ProgressThrottle {
 };
 
 }  // namespace
+
+// An engine's message names files by where it wrote them; a response names them in the data directory.
+std::string JobRunner::for_users(const std::string& message) const {
+  std::vector<ServerRoot> roots = {{storage_.data_dir(), "the data directory"}};
+  if (const char* engine_data = std::getenv("MILLKIN_DATA_DIR"); engine_data && *engine_data)
+    roots.push_back({engine_data, "the data directory"});
+  return without_server_paths(message, roots);
+}
 
 JobRunner::JobRunner(JobStore& store, const std::vector<ProcessInfo>& registry, ResultStorage& storage,
                      Metrics& metrics, std::chrono::seconds job_timeout)
@@ -84,7 +95,9 @@ void JobRunner::run_unguarded(const std::string& job_id, RunControl& control) {
   JobContext ctx([throttle](double f, std::string_view msg) { (*throttle)(f, msg); }, &control.cancel);
   std::string end = "failed";
   try {
-    const nlohmann::json spec = nlohmann::json::parse(job->spec);
+    // A bed from an earlier job is read now, not at submission: the store keeps the short spec.
+    const nlohmann::json spec =
+        resolve_bed_from_job(job->process, nlohmann::json::parse(job->spec), store_, storage_.data_dir());
     const ProcessResult result = process->run(spec, ctx);
     // false: cancelled after the engine's last safe point (the user asked for no result)
     end = store_job_result(store_, storage_, *job, result) ? "successful" : "dismissed";
@@ -103,11 +116,11 @@ void JobRunner::run_unguarded(const std::string& job_id, RunControl& control) {
         end = "dismissed";
     }
   } catch (const ValidationError& e) {
-    store_.finish_failed(job_id, e.what());
+    store_.finish_failed(job_id, for_users(e.what()));
   } catch (const StorageRefused& e) {
-    store_.finish_failed(job_id, e.what());
+    store_.finish_failed(job_id, for_users(e.what()));
   } catch (const std::exception& e) {
-    store_.finish_failed(job_id, std::string("engine error: ") + e.what());
+    store_.finish_failed(job_id, for_users(std::string("engine error: ") + e.what()));
   } catch (...) {
     store_.finish_failed(job_id, "engine error: unknown exception");
   }

@@ -24,6 +24,7 @@ class JobRunner {
  private:
   const ProcessInfo* find(const std::string& id) const;
   void run_unguarded(const std::string& job_id, RunControl& control);
+  std::string for_users(const std::string& message) const;
   JobStore& store_;
   const std::vector<ProcessInfo>& registry_;
   ResultStorage& storage_;

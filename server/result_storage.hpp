@@ -30,6 +30,7 @@ class ResultStorage {
 
   static std::string relative_path(const std::string& job_id) { return "results/" + job_id + ".h5"; }
   std::filesystem::path absolute(const std::string& relative) const { return data_dir_ / relative; }
+  const std::filesystem::path& data_dir() const { return data_dir_; }
 
   // A freshly written file: kept and counted, or removed and refused (StorageRefused) when it is over
   // the per-file limit or would take the results past the quota.

@@ -9,7 +9,9 @@
 
 #include "common/process_result_json.hpp"
 #include "common/run_program.hpp"
+#include "server/bed_from_job.hpp"
 #include "server/job_result.hpp"
+#include "server/server_paths.hpp"
 
 namespace millkin::server {
 
@@ -273,7 +275,7 @@ void SlurmJobExecutor::poll() {
     try {
       take_up(id);
     } catch (const std::exception& e) {
-      store_.finish_failed(id, std::string("could not submit to Slurm: ") + e.what());
+      store_.finish_failed(id, for_users(std::string("could not submit to Slurm: ") + e.what()));
       metrics_.job_finished("failed", 0);
     }
   }
@@ -338,7 +340,7 @@ void SlurmJobExecutor::take_up(const std::string& job_id) {
   fs::create_directories(dir);
   {
     std::ofstream spec(dir / "spec.json");
-    spec << job->spec << "\n";
+    spec << resolve_bed_from_job(job->process, nlohmann::json::parse(job->spec), store_, data_dir_).dump() << "\n";
     if (!spec) throw std::runtime_error("cannot write " + (dir / "spec.json").string());
   }
   const fs::path script = dir / "job.sbatch";
@@ -426,10 +428,10 @@ void SlurmJobExecutor::collect(const std::string& job_id, const Tracked& t, cons
       const ProcessResult r = process_result_from_json(nlohmann::json::parse(read_text(result)));
       end = store_job_result(store_, storage_, *store_.get(job_id), r) ? "successful" : "dismissed";
     } catch (const StorageRefused& e) {
-      store_.finish_failed(job_id, e.what());
+      store_.finish_failed(job_id, for_users(e.what()));
     } catch (const std::exception& e) {
-      store_.finish_failed(job_id, "the result of Slurm job " + t.slurm_id + " (" + result.string() +
-                                       ") is unreadable: " + e.what());
+      store_.finish_failed(job_id, for_users("the result of Slurm job " + t.slurm_id + " (" + result.string() +
+                                             ") is unreadable: " + e.what()));
     }
     if (end == "successful") {
       std::error_code ec;
@@ -451,8 +453,18 @@ void SlurmJobExecutor::collect(const std::string& job_id, const Tracked& t, cons
       message = "Slurm job " + t.slurm_id + " ended" + (state.empty() ? "" : " (" + state + ")") +
                 (exit_status.empty() ? " before its runner did" : " with status " + exit_status) + " and left no result";
   }
-  store_.finish_failed(job_id, message + " [log: " + log.string() + "]");
+  store_.finish_failed(job_id, for_users(message + " [log: " + log.string() + " in the Slurm work directory]"));
   finished(job_id, t, end);
+}
+
+// What the job's message may say: files named in the work or data directory, programs by their names
+// (the log, the runner and sbatch name them by where they are).
+std::string SlurmJobExecutor::for_users(const std::string& message) const {
+  std::vector<ServerRoot> roots = {{config_.work_root, "the Slurm work directory"}, {data_dir_, "the data directory"}};
+  for (const auto* program : {&config_.submit, &config_.queue, &config_.cancel, &config_.accounting})
+    if (!program->empty() && fs::path(program->front()).is_absolute()) roots.push_back({fs::path(program->front()).parent_path(), ""});
+  if (fs::path(config_.millkin_run).is_absolute()) roots.push_back({fs::path(config_.millkin_run).parent_path(), ""});
+  return without_server_paths(message, roots);
 }
 
 void SlurmJobExecutor::finished(const std::string& job_id, const Tracked& t, const std::string& end) {

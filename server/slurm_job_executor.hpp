@@ -76,6 +76,7 @@ class SlurmJobExecutor : public Executor {
   void monitor();
   void poll();
   void take_up(const std::string& job_id);  // a job to submit or re-attach
+  std::string for_users(const std::string& message) const;
   void collect(const std::string& job_id, const Tracked& t, const std::string& state);
   std::optional<std::map<std::string, SlurmJobState>> query(const std::vector<std::string>& slurm_ids);
   std::string final_state_from_accounting(const std::string& slurm_id);

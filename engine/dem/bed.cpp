@@ -418,15 +418,30 @@ bool read_dataset(hid_t file, const char* name, hid_t type, std::vector<T>& out)
 
 }  // namespace
 
+namespace {
+// The cache file as an error names it: relative to the data directory ("beds/bed-HASH.h5"), so that a job's
+// message does not say where the server keeps its files; by its file name where it lies elsewhere.
+std::string cache_name(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path inside =
+      fs::absolute(path, ec).lexically_normal().lexically_relative(fs::absolute(data_dir(), ec).lexically_normal());
+  if (!inside.empty() && *inside.begin() != "..") return inside.generic_string();
+  return fs::path(path).filename().string();
+}
+}  // namespace
+
 void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::string& definition) {
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  if (ec) throw std::runtime_error("cannot store the settled bed " + cache_name(path) + ": its directory cannot be made (" + ec.message() + ")");
   // A name of this writer's own: Slurm array tasks (or workers) sharing a packing settle it at the same time,
   // and HDF5 refuses to create a file another process holds open. Same content, so the last rename wins.
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
                           std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
-    if (file.id < 0) throw std::runtime_error("HDF5: cannot create " + tmp);
+    if (file.id < 0) throw std::runtime_error("HDF5: cannot create the settled bed " + cache_name(path) + " (a temporary name of it)");
     const hsize_t n = b.size();
     write_dataset(file.id, "x", H5T_NATIVE_DOUBLE, b.x.data(), n);
     write_dataset(file.id, "y", H5T_NATIVE_DOUBLE, b.y.data(), n);
@@ -436,7 +451,8 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
     write_string_attribute(file.id, "definition", definition);
     write_string_attribute(file.id, "units", "m");
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot store the settled bed " + cache_name(path) + ": " + ec.message());
 }
 
 bool load_bed_hdf5(const std::string& path, const std::string& definition, BedParticles& b) {

@@ -39,6 +39,10 @@ ImpactCost estimate_impact_cost(const Scene& scene) {
   const BedEstimate bed = estimate_bed(scene);
   c.particles = bed.particles;
   c.memory_bytes = bed.memory_bytes;
+  if (!scene.bed.particles.empty()) {  // an inline bed (or one from an earlier job, through the server) is its rows
+    c.particles = static_cast<std::int64_t>(scene.bed.particles.size());
+    c.memory_bytes = static_cast<double>(c.particles) * kBytesPerParticle;
+  }
   const TimeStepLimit limit = time_step_limit(scene);
   c.dt = choose_time_step(scene, limit);
   c.dt_governed_by = limit.governed_by;

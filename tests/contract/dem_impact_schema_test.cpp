@@ -57,7 +57,11 @@ std::vector<json> bases() {
   dropped["ball"]["point"] = "random";
   dropped["gravity"] = 9.81;
   dropped["energy"] = "normal_kinetic";
-  return {full, counted, dropped, load("examples/dem-impact-from-file.json")};
+  // A bed from an earlier job (through the server only).
+  json from_job = load("examples/dem-impact-small.json");
+  from_job["bed"].erase("height");
+  from_job["bed"]["from_job"] = "j-earlier";
+  return {full, counted, dropped, load("examples/dem-impact-from-file.json"), from_job};
 }
 
 // What the schema's description leaves to the engine (cross-field rules), by pointer and words.
@@ -68,7 +72,16 @@ const std::vector<EngineOnlyRule> kEngineOnly = {
     {"/record/events", "must be true when"}};       // events are needed by aggregates, event_table, impact_record
 
 TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
-  const auto parse = [](const json& spec) { dem::parse_scene(spec); };
+  // The server replaces bed.from_job by that job's settled particles before the engine reads the spec
+  // (server/bed_from_job.hpp, tested in tests/server); here by a fixed bed of one particle.
+  const auto parse = [](json spec) {
+    if (spec.contains("bed") && spec["bed"].is_object() && spec["bed"].contains("from_job")) {
+      if (!spec["bed"]["from_job"].is_string()) throw ValidationError({{"/bed/from_job", "must be a job id"}});
+      spec["bed"].erase("from_job");
+      spec["bed"]["particles"] = json::array({json::array({0.01, 0.01, 0.001, 0.001, 0})});
+    }
+    dem::parse_scene(spec);
+  };
   SchemaWalk walk(load("api/schemas/dem-impact.schema.json"), parse, bases(), kEngineOnly);
   for (const auto& b : bases()) {
     ASSERT_TRUE(walk.schema_accepts(b)) << b.dump();

@@ -176,3 +176,152 @@ TEST(EngineJobs, AFieldInsideAOneOfIsReportedOnceForTheBranchTheSpecChose) {
 
 }  // namespace
 }  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// Issue 11 §3: through the service a bed comes inline or from an earlier job's result, by job id.
+json bed_from(const json& earlier_spec, const std::string& job_id) {
+  json spec = earlier_spec;
+  spec["bed"].erase("height");
+  spec["bed"]["from_job"] = job_id;
+  return spec;
+}
+
+json summary_of(httplib::Client& c, const std::string& id) {
+  return body_of(c.Get(("/jobs/" + id + "/results").c_str())).at("summary");
+}
+
+// The bed a job settled, named by its id, is the bed the engine itself reuses from its cache: a faster ball
+// on it gives exactly what the engine run directly on the cached bed gives; and a bed taken from a job whose
+// bed came from a job is the same bed again.
+TEST(EngineJobs, ABedFromAnEarlierJobIsTheBedThatJobSettled) {
+  EngineServer s;
+  auto c = s.server.client();
+  const json spec = read_example("dem-impact-small.json");
+  const std::string first = post_job(c, "dem-impact", spec).at("jobID");
+  ASSERT_EQ(wait_job(c, first, is_finished, std::chrono::minutes(5)).at("status"), "successful");
+  const json settled = summary_of(c, first);
+  ASSERT_EQ(settled.at("bed").at("source"), "prepared");
+
+  json faster = spec;
+  faster["ball"]["speed"] = 3.0;
+  const json by_id = bed_from(faster, first);
+  auto est = c.Post("/processes/dem-impact/estimate", by_id.dump(), "application/json");
+  ASSERT_EQ(est->status, 200) << est->body;
+  EXPECT_EQ(json::parse(est->body).at("estimate").at("particles"), settled.at("particles"));
+  EXPECT_EQ(json::parse(est->body).at("estimate").at("bed_is_given"), true);
+
+  const std::string second = post_job(c, "dem-impact", by_id).at("jobID");
+  const json end = wait_job(c, second, is_finished, std::chrono::minutes(5));
+  ASSERT_EQ(end.at("status"), "successful") << end.dump();
+  const json got = summary_of(c, second);
+  EXPECT_EQ(got.at("bed").at("source"), "inline");
+  EXPECT_EQ(got.at("particles"), settled.at("particles"));
+
+  // The peer: the engine run directly on the bed the first job stored in the cache, read here by the test.
+  const auto bed_file = s.dir.path() / settled.at("bed").at("path").get<std::string>();
+  const auto x = read_dataset(bed_file, "x"), y = read_dataset(bed_file, "y"), z = read_dataset(bed_file, "z");
+  const auto radius = read_dataset(bed_file, "radius"), klass = read_dataset(bed_file, "class");
+  ASSERT_EQ(static_cast<json::number_integer_t>(x.size()), settled.at("particles").get<json::number_integer_t>());
+  json inline_bed = faster;
+  inline_bed["bed"].erase("height");
+  for (std::size_t k = 0; k < x.size(); ++k)
+    inline_bed["bed"]["particles"].push_back({x[k], y[k], z[k], radius[k], static_cast<int>(klass[k])});
+  const ProcessResult direct = find_process("dem-impact")->run(inline_bed, JobContext());
+  const std::set<std::string> differs = {"/performance/wall_s", "/performance/particle_steps_per_s"};
+  for (const auto& d : json::diff(got, json::parse(direct.summary.dump())))
+    EXPECT_TRUE(differs.count(d.at("path"))) << "differs: " << d.dump();
+  EXPECT_NE(got.at("ball").at("final_velocity"), settled.at("ball").at("final_velocity"));  // another impact
+
+  const std::string third = post_job(c, "dem-impact", bed_from(faster, second)).at("jobID");
+  ASSERT_EQ(wait_job(c, third, is_finished, std::chrono::minutes(5)).at("status"), "successful");
+  for (const auto& d : json::diff(summary_of(c, third), got))
+    EXPECT_TRUE(differs.count(d.at("path"))) << "differs: " << d.dump();
+}
+
+// 422 naming the field when the job named cannot give a bed; 400 when the spec gives a bed besides.
+TEST(EngineJobs, ABedFromAJobThatCannotGiveOneIsRefusedNamingTheField) {
+  EngineServer s;
+  auto c = s.server.client();
+  const json spec = read_example("dem-impact-small.json");
+  auto refusal = [&](const json& body, int status, const std::string& pointer) {
+    auto r = c.Post("/processes/dem-impact/execution", body.dump(), "application/json");
+    if (!r) return std::string("no response");
+    EXPECT_EQ(r->status, status) << r->body;
+    for (const auto& e : json::parse(r->body).value("errors", json::array()))
+      if (e.at("pointer") == pointer) return e.at("reason").get<std::string>();
+    ADD_FAILURE() << "no error at " << pointer << ": " << r->body;
+    return std::string();
+  };
+  auto has = [](const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; };
+
+  EXPECT_TRUE(has(refusal(bed_from(spec, "no-such-job"), 422, "/bed/from_job"), "there is no job 'no-such-job'"));
+  const std::string pbm = post_job(c, "pbm", read_example("pbm-linear.json")).at("jobID");
+  ASSERT_EQ(wait_job(c, pbm, is_finished, std::chrono::minutes(2)).at("status"), "successful");
+  EXPECT_TRUE(has(refusal(bed_from(spec, pbm), 422, "/bed/from_job"), "is a pbm job"));
+
+  json slow = spec;  // a 170k-particle bed: still settling when it is named
+  slow["classes"][0]["diameter"] = 0.00025;
+  const std::string unsettled = post_job(c, "dem-impact", slow).at("jobID");
+  EXPECT_TRUE(has(refusal(bed_from(slow, unsettled), 422, "/bed/from_job"), "not successful"));
+  ASSERT_EQ(c.Delete(("/jobs/" + unsettled).c_str())->status, 200);
+  EXPECT_TRUE(has(refusal(bed_from(slow, unsettled), 422, "/bed/from_job"), "unknown or dismissed"));
+
+  json uncached = spec;
+  uncached["bed"]["cache"] = false;
+  const std::string nocache = post_job(c, "dem-impact", uncached).at("jobID");
+  ASSERT_EQ(wait_job(c, nocache, is_finished, std::chrono::minutes(5)).at("status"), "successful");
+  EXPECT_TRUE(has(refusal(bed_from(spec, nocache), 422, "/bed/from_job"), "kept no settled bed"));
+
+  const std::string good = post_job(c, "dem-impact", spec).at("jobID");
+  ASSERT_EQ(wait_job(c, good, is_finished, std::chrono::minutes(5)).at("status"), "successful");
+  json wider = bed_from(spec, good);
+  wider["bed"]["size"] = {0.03, 0.02};
+  EXPECT_TRUE(has(refusal(wider, 422, "/bed/size"), "[0.02,0.02]"));
+  json walls = bed_from(spec, good);
+  walls["bed"]["boundaries"] = "walls";
+  refusal(walls, 422, "/bed/boundaries");
+  json coarser = bed_from(spec, good);
+  coarser["classes"][0]["diameter"] = 0.003;
+  refusal(coarser, 422, "/classes");
+  json both = bed_from(spec, good);
+  both["bed"]["height"] = 0.006;
+  EXPECT_TRUE(has(refusal(both, 400, "/bed/height"), "not both"));
+
+  std::filesystem::remove_all(s.dir.path() / "beds");  // the settled bed gone from the data directory
+  EXPECT_TRUE(has(refusal(bed_from(spec, good), 422, "/bed/from_job"), "no longer stored"));
+  EXPECT_EQ(body_of(c.Get("/jobs?process=dem-impact")).at("jobs").size(), 3u);  // nothing refused was stored
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// Issue 11 §3: no absolute path in any response. The settled-bed cache cannot be written (DATA/beds is a
+// file): the job fails saying so, naming the bed in the data directory, not where the data directory is.
+TEST(EngineJobs, ABedCacheThatCannotBeWrittenFailsTheJobWithoutAServerPath) {
+  EngineServer s;
+  std::ofstream(s.dir.path() / "beds") << "not a directory\n";
+  auto c = s.server.client();
+  const std::string id = post_job(c, "dem-impact", read_example("dem-impact-small.json")).at("jobID");
+  const json end = wait_job(c, id, is_finished, std::chrono::minutes(5));
+  ASSERT_EQ(end.at("status"), "failed") << end.dump();
+  const std::string message = end.at("message");
+  EXPECT_NE(message.find("beds/bed-"), std::string::npos) << message;
+  EXPECT_FALSE(has_absolute_path(message)) << message;
+  for (const auto& r : {c.Get(("/jobs/" + id).c_str()), c.Get("/jobs"), c.Get(("/jobs/" + id + "/results").c_str())}) {
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->body.find(s.dir.path().string()), std::string::npos) << r->body;
+    const json leaves = json::parse(r->body).flatten();
+    for (const auto& leaf : leaves.items()) {
+      const bool url = leaf.key().ends_with("/href") || leaf.key().ends_with("/instance");  // the API's own paths
+      if (leaf.value().is_string() && !url) EXPECT_FALSE(has_absolute_path(leaf.value())) << leaf.key() << ": " << leaf.value();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace millkin::server::testing

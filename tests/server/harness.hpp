@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <random>
+#include <regex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -188,6 +189,13 @@ inline nlohmann::json wait_job(httplib::Client& c, const std::string& id,
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   throw std::runtime_error("job " + id + " did not reach the expected state; last: " + last.dump());
+}
+
+// Whether a response text names an absolute path: a '/' that starts a word and is followed by a name
+// ("/tmp/x", "[/srv/data]", "file=/x"). Issue 11 §3: no response says where the server keeps its files.
+inline bool has_absolute_path(const std::string& text) {
+  static const std::regex path(R"((^|[\s'"(\[{<=:,;])/[A-Za-z0-9_.~-])");
+  return std::regex_search(text, path);
 }
 
 inline bool is_finished(const nlohmann::json& j) {

@@ -55,10 +55,17 @@ class FakeSlurm {
     write_program(d_ / "scancel", "echo $1 >> '" + D + "/cancelled'\necho CANCELLED > '" + D + "/state.'$1\n");
     // millkin-run PROCESS SPEC --result FILE ...: a spec holding "fail" fails as the real one does.
     write_program(d_ / "millkin-run",
-                  "spec=$(cat \"$2\")\nif [[ $spec == *fail* ]]; then echo 'millkin-run: the bed would not settle' >&2; exit 1; fi\n"
+                  "spec=$(cat \"$2\")\n"
+                  "if [[ $spec == *leakpath* ]]; then echo \"millkin-run: cannot read $PWD/$2\" >&2; exit 1; fi\n"
+                  "if [[ $spec == *badresult* ]]; then echo 'not json' > \"$4\"; exit 0; fi\n"
+                  "if [[ $spec == *fail* ]]; then echo 'millkin-run: the bed would not settle' >&2; exit 1; fi\n"
                   "printf '\\r[ 50.0%%] half way' >&2\n"
                   "echo '{\"summary\":{\"process\":\"'$1'\",\"spec\":'\"$spec\"'},\"arrays\":[{\"name\":\"x\",\"shape\":[3],"
                   "\"units\":\"m\",\"description\":\"d\",\"values\":[1,2.5,\"NaN\"]}]}' > \"$4\"\n");
+  }
+  // From now on sbatch refuses every script, naming it (as the real one does for a file it cannot read).
+  void break_sbatch() {
+    write_program(d_ / "sbatch", "echo \"sbatch: error: Unable to open file ${@: -1}\" >&2\nexit 1\n");
   }
   SlurmJobConfig config(const fs::path& work_root) const {
     SlurmJobConfig c;
@@ -218,6 +225,45 @@ TEST(SlurmJobExecutor, AFailedRunFailsTheJobWithTheRunnersMessage) {
   const std::string m = s.store.get("bad")->message;
   EXPECT_TRUE(m.starts_with("engine error: the bed would not settle [log: ")) << m;
   EXPECT_TRUE(fs::exists(dir.path() / "slurm" / "bad" / ("slurm-" + n + ".log")));  // kept for the user
+}
+
+// Issue 11 §3: no absolute path in a response. The runner's log, an unreadable result and sbatch's own
+// error name files by where they are; the job's message names them in the work directory, programs by name.
+bool names_a_server_path(const std::string& message, const fs::path& dir) {
+  return message.find(dir.string()) != std::string::npos || has_absolute_path(message);
+}
+
+TEST(SlurmJobExecutor, FailureMessagesNameNoServerPath) {
+  TempDir dir;
+  FakeSlurm slurm(dir.path());
+  {
+    Service s(dir.path(), slurm);
+    s.store.insert(accepted_job("leak", R"({"leakpath":true})"));
+    s.store.insert(accepted_job("garbled", R"({"badresult":true})"));
+    s.executor->submit("leak");
+    s.executor->submit("garbled");
+    ASSERT_TRUE(eventually([&] { return slurm.submitted().size() == 2; }));
+    for (const auto& [n, script] : slurm.submitted()) {
+      slurm.run(n, script);
+      slurm.purge(n);
+    }
+    ASSERT_TRUE(eventually([&] { return s.status_of("leak") == status::kFailed && s.status_of("garbled") == status::kFailed; }));
+    const std::string leak = s.store.get("leak")->message, garbled = s.store.get("garbled")->message;
+    EXPECT_FALSE(names_a_server_path(leak, dir.path())) << leak;
+    EXPECT_NE(leak.find("cannot read leak/spec.json"), std::string::npos) << leak;
+    EXPECT_NE(leak.find("[log: leak/slurm-"), std::string::npos) << leak;
+    EXPECT_FALSE(names_a_server_path(garbled, dir.path())) << garbled;
+    EXPECT_NE(garbled.find("(garbled/result-"), std::string::npos) << garbled;
+  }
+  slurm.break_sbatch();
+  TempDir other;
+  Service s(other.path(), slurm);
+  s.store.insert(accepted_job("refused"));
+  s.executor->submit("refused");
+  ASSERT_TRUE(eventually([&] { return s.status_of("refused") == status::kFailed; }));
+  const std::string refused = s.store.get("refused")->message;
+  EXPECT_FALSE(names_a_server_path(refused, other.path()) || names_a_server_path(refused, dir.path())) << refused;
+  EXPECT_NE(refused.find("Unable to open file refused/job.sbatch"), std::string::npos) << refused;
 }
 
 TEST(SlurmJobExecutor, AJobKilledByTheClusterFailsWithItsState) {
