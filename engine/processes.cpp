@@ -2,6 +2,7 @@
 
 #include "dem/dem_process.hpp"
 #include "pbm/pbm_process.hpp"
+#include "study/study_cost.hpp"
 #include "study/study_process.hpp"
 
 namespace millkin {
@@ -18,7 +19,7 @@ const std::vector<ProcessInfo>& processes() {
       {"study", "Mechanistic effectiveness-factor study",
        "DEM sweep of mono/binary/ternary/polydispersed beds, mechanistic F, phenomenological fit, and the "
        "non-linear PBM against LTINV.",
-       "study.schema.json", study::validate_spec, study::run_process, study::text_report},
+       "study.schema.json", study::validate_spec, study::run_process, study::text_report, study::estimate_cost},
   };
   return registry;
 }

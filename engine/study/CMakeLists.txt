@@ -10,6 +10,7 @@ add_library(millkin_study STATIC
   pbm_comparison.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp
+  study_cost.cpp
   study_spec.cpp
   study_process.cpp
   study_result.cpp

@@ -11,8 +11,9 @@ gtest_discover_tests(test_study PROPERTIES LABELS unit)
 # GCC 12 reports a false -Wrestrict inside valijson's json_pointer.hpp (std::string::replace inlined).
 set_source_files_properties(study_schema_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 # The study on the real DEM (about 50 s of CPU): integration, so the sanitizer pass (unit only) skips it.
-add_executable(test_study_real_dem real_dem_study_test.cpp)
+add_executable(test_study_real_dem real_dem_study_test.cpp study_cost_test.cpp)
 target_link_libraries(test_study_real_dem PRIVATE millkin_study GTest::gtest_main)
+target_compile_definitions(test_study_real_dem PRIVATE MILLKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_study_real_dem PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 # Against a real Slurm (scripts/slurm-check.sh starts one and runs it): built, but not registered with ctest.
 add_executable(test_study_real_slurm real_slurm_test.cpp)
