@@ -76,7 +76,7 @@ TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
   // (server/bed_from_job.hpp, tested in tests/server); here by a fixed bed of one particle.
   const auto parse = [](json spec) {
     if (spec.contains("bed") && spec["bed"].is_object() && spec["bed"].contains("from_job")) {
-      if (!spec["bed"]["from_job"].is_string()) throw ValidationError({{"/bed/from_job", "must be a job id"}});
+      if (!spec["bed"]["from_job"].is_string()) throw ValidationError(std::vector<FieldError>{{"/bed/from_job", "must be a job id"}});
       spec["bed"].erase("from_job");
       spec["bed"]["particles"] = json::array({json::array({0.01, 0.01, 0.001, 0.001, 0})});
     }

@@ -7,6 +7,11 @@ left accepted/running once the queue drains, no key may have made two jobs, ever
 file must match its checksum, and every failed job must say why.
 
   tests/soak/service_soak.py SERVER_BIN EXAMPLES_DIR [--duration 600] [--kill-every 30] [--clients 4]
+                             [--dem-share 0.03]
+
+Every 5xx is counted by status and problem type (and the first words of its detail), so that none goes
+unexplained. A DEM impact costs seconds of a worker, a PBM milliseconds: --dem-share keeps the DEM jobs
+to what 2 workers on 2 cores get through (identical DEM specs are reused once one of them has run).
 
 Exit 0 when all checks hold; prints the counts either way. Standard library only."""
 import argparse, hashlib, http.client, json, os, random, shutil, signal, subprocess, sys, tempfile, threading, time
@@ -73,6 +78,7 @@ def main():
     ap.add_argument("--duration", type=float, default=600)
     ap.add_argument("--kill-every", type=float, default=30)
     ap.add_argument("--clients", type=int, default=4)
+    ap.add_argument("--dem-share", type=float, default=0.03, help="share of submissions that are DEM impacts")
     a = ap.parse_args()
     pbm = json.load(open(os.path.join(a.examples_dir, "pbm-nonlinear.json")))
     dem = json.load(open(os.path.join(a.examples_dir, "dem-impact-small.json")))
@@ -83,12 +89,29 @@ def main():
     lock = threading.Lock()
     given = {}          # Idempotency-Key -> job id the client was given
     cancelled = set()
-    counts = {"submits": 0, "retries": 0, "cancels": 0, "reads": 0, "refused_5xx": 0, "kills": 0}
+    counts = {"submits": 0, "retries": 0, "cancels": 0, "reads": 0, "refused_5xx": 0, "kills": 0, "no_answer": 0}
+    five_xx = {}        # "STATUS TYPE: detail words" -> count, for every 5xx any request got
     stop = threading.Event()
+
+    def note(status, text, what):
+        """Counts a 5xx by status, problem type and the start of its detail; an answer cut short by a kill apart."""
+        if status is None:
+            with lock:
+                counts["no_answer"] += 1
+            return
+        if status < 500:
+            return
+        try:
+            p = json.loads(text)
+            kind = "%d %s %s: %s" % (status, what, p.get("type", "?"), " ".join(str(p.get("detail", "")).split()[:8]))
+        except ValueError:
+            kind = "%d %s (not problem+json) %r" % (status, what, text[:60])
+        with lock:
+            five_xx[kind] = five_xx.get(kind, 0) + 1
 
     def submit(rng):
         key = "soak-%d-%d" % (threading.get_ident(), rng.getrandbits(48))
-        if rng.random() < 0.25:   # a short DEM impact (a new bed seed now and then: settling to cancel)
+        if rng.random() < a.dem_share:   # a short DEM impact (a new bed seed now and then: settling to cancel)
             spec = json.loads(json.dumps(dem))
             spec["bed"]["seed"] = rng.randint(1, 5)
             process = "dem-impact"
@@ -101,6 +124,7 @@ def main():
             status, text, _ = request(server.port, "POST", "/processes/%s/execution" % process, body,
                                       {"Content-Type": "application/json", "Authorization": "Bearer " + TOKEN,
                                        "Idempotency-Key": key})
+            note(status, text, "POST")
             if status == 201:
                 job = json.loads(text)["jobID"]
                 with lock:
@@ -136,7 +160,8 @@ def main():
                 mine.append(submit(rng))
             elif r < 0.45:
                 job = rng.choice(mine)
-                status, _, _ = request(server.port, "DELETE", "/jobs/" + job, headers={"Authorization": "Bearer " + TOKEN})
+                status, text, _ = request(server.port, "DELETE", "/jobs/" + job, headers={"Authorization": "Bearer " + TOKEN})
+                note(status, text, "DELETE")
                 if status == 200:
                     with lock:
                         cancelled.add(job)
@@ -144,7 +169,8 @@ def main():
             else:
                 job = rng.choice(mine)
                 path = rng.choice(["/jobs/" + job, "/jobs?limit=20", "/jobs/" + job + "/results", "/health"])
-                request(server.port, "GET", path)
+                status, text, _ = request(server.port, "GET", path)
+                note(status, text, "GET")
                 with lock:
                     counts["reads"] += 1
             time.sleep(rng.uniform(0.0, 0.05))
@@ -207,7 +233,10 @@ def main():
     failed_reasons = sorted({j.get("message", "")[:80] for j in jobs.values() if j["status"] == "failed"})
     server.stop()
     shutil.rmtree(data, ignore_errors=True)
+    unexplained_5xx = {k: v for k, v in five_xx.items() if "queue-full" not in k}
+    if unexplained_5xx: problems.append("5xx other than queue-full: %s" % unexplained_5xx)
     print(json.dumps({"duration_s": round(time.time() - t0, 1), "server_starts": server.starts, **counts,
+                      "5xx_by_type": five_xx, "queued_at_drain_end": by_status.get("accepted", 0),
                       "jobs": len(jobs), "by_status": by_status, "jobs_lost": len(lost), "stuck": len(stuck),
                       "files_checked": by_status.get("successful", 0), "bad_files": bad_files,
                       "failed_reasons": failed_reasons, "problems": problems}, indent=1))
