@@ -465,7 +465,10 @@ nlohmann::json HttpApi::validate_spec(const ProcessInfo& process, const nlohmann
   if (const auto it = schemas_.find(process.id); it != schemas_.end()) {
     auto errors = it->second.validate(submitted);
     if (!errors.empty()) {  // the engine only runs well-typed specs
-      clarify_with_engine(process, submitted, errors);
+      // The engine does not know bed.from_job (the server resolves it): it must not call it an unknown field.
+      nlohmann::json for_engine = submitted;
+      if (for_engine.is_object() && for_engine.contains("bed") && for_engine["bed"].is_object()) for_engine["bed"].erase("from_job");
+      clarify_with_engine(process, for_engine, errors);
       throw ValidationError(std::move(errors));
     }
   }

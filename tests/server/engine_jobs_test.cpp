@@ -257,6 +257,9 @@ TEST(EngineJobs, ABedFromAJobThatCannotGiveOneIsRefusedNamingTheField) {
   auto has = [](const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; };
 
   EXPECT_TRUE(has(refusal(bed_from(spec, "no-such-job"), 422, "/bed/from_job"), "there is no job 'no-such-job'"));
+  json numeric = bed_from(spec, "x");
+  numeric["bed"]["from_job"] = 7;  // the schema's reason, not the engine's "unknown field" (it never sees from_job)
+  EXPECT_FALSE(has(refusal(numeric, 400, "/bed/from_job"), "unknown")) << "from_job called unknown";
   const std::string pbm = post_job(c, "pbm", read_example("pbm-linear.json")).at("jobID");
   ASSERT_EQ(wait_job(c, pbm, is_finished, std::chrono::minutes(2)).at("status"), "successful");
   EXPECT_TRUE(has(refusal(bed_from(spec, pbm), 422, "/bed/from_job"), "is a pbm job"));
@@ -321,6 +324,31 @@ TEST(EngineJobs, ABedCacheThatCannotBeWrittenFailsTheJobWithoutAServerPath) {
       if (leaf.value().is_string() && !url) EXPECT_FALSE(has_absolute_path(leaf.value())) << leaf.key() << ": " << leaf.value();
     }
   }
+}
+
+}  // namespace
+}  // namespace millkin::server::testing
+
+namespace millkin::server::testing {
+namespace {
+
+// The study's validate-only estimate through the service: its cost model, not "no cost model"
+// (the model against a real run: StudyCost.TheRunFallsInsideTheEstimatedRanges in tests/study).
+TEST(EngineJobs, AStudyEstimateGivesItsBedsImpactsAndCpuSeconds) {
+  EngineServer s;
+  auto c = s.server.client();
+  json spec = read_example("study-slurm-tiny.json");
+  spec["executor"] = {{"kind", "local"}};
+  auto r = c.Post("/processes/study/estimate", spec.dump(), "application/json");
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json body = json::parse(r->body);
+  EXPECT_FALSE(body.contains("note")) << body.dump();
+  const json est = body.at("estimate");
+  ASSERT_EQ(est.at("beds").size(), 3u) << est.dump();  // two mono beds and the binary one
+  EXPECT_EQ(est.at("impacts").at("at_least"), 12);     // 4 per bed: the spec's min = max = 4
+  EXPECT_EQ(est.at("impacts").at("at_most"), 12);
+  EXPECT_GT(est.at("cpu_seconds").at("at_least").get<double>(), 0.0);
+  EXPECT_TRUE(body_of(c.Get("/jobs")).at("jobs").empty());  // nothing stored
 }
 
 }  // namespace
