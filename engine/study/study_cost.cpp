@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "breakage/stopping_rule.hpp"
+#include "dem/bed.hpp"
 #include "dem/scene.hpp"
 #include "study/dem_scene.hpp"
 #include "study/pbm_comparison.hpp"
@@ -37,13 +39,25 @@ StudyCost estimate_study_cost(const StudySpec& given) {
     c.memory_bytes = c.per_impact.memory_bytes;
     c.impacts = {fewest, std::max(fewest, max_impacts)};
     c.packings = {packings_of(c.impacts.at_least), packings_of(c.impacts.at_most)};
+    // A packing whose settled bed is in the cache (an earlier study, or a run of this one) is not settled again.
+    std::vector<bool> cached;
+    for (std::int64_t p = 0; p < c.packings.at_most; ++p) {
+      const dem::Scene scene = dem::parse_scene(dem_scene_for(spec, spec.beds[b], b, static_cast<std::size_t>(p * per_packing)));
+      const std::string file = dem::bed_cache_dir(scene) + "/bed-" + dem::bed_hash(scene, c.per_impact.dt) + ".h5";
+      std::error_code ec;
+      cached.push_back(scene.bed.cache && std::filesystem::exists(file, ec));
+    }
+    const auto to_settle = [&](std::int64_t packings) {
+      return packings - std::count(cached.begin(), cached.begin() + packings, true);
+    };
+    c.cached_packings = std::count(cached.begin(), cached.end(), true);
     const double n = static_cast<double>(c.particles), rate = c.per_impact.particle_steps_per_s;
     const auto seconds = [&](std::int64_t packings, std::int64_t settle, std::int64_t impacts, std::int64_t drop) {
-      return static_cast<std::int64_t>(std::ceil(n * (double(packings) * double(settle) + double(impacts) * double(drop)) / rate));
+      return n * (double(packings) * double(settle) + double(impacts) * double(drop)) / rate;
     };
-    c.cpu_seconds = {seconds(c.packings.at_least, c.per_impact.settle_steps.at_least, c.impacts.at_least,
+    c.cpu_seconds = {seconds(to_settle(c.packings.at_least), c.per_impact.settle_steps.at_least, c.impacts.at_least,
                              c.per_impact.impact_steps.at_least),
-                     seconds(c.packings.at_most, c.per_impact.settle_steps.at_most, c.impacts.at_most,
+                     seconds(to_settle(c.packings.at_most), c.per_impact.settle_steps.at_most, c.impacts.at_most,
                              c.per_impact.impact_steps.at_most)};
     out.impacts.at_least += c.impacts.at_least;
     out.impacts.at_most += c.impacts.at_most;
@@ -58,7 +72,7 @@ StudyCost estimate_study_cost(const StudySpec& given) {
 }
 
 nlohmann::json to_json(const StudyCost& c) {
-  auto range = [](const dem::StepRange& r) { return nlohmann::json{{"at_least", r.at_least}, {"at_most", r.at_most}}; };
+  auto range = [](const auto& r) { return nlohmann::json{{"at_least", r.at_least}, {"at_most", r.at_most}}; };
   nlohmann::json beds = nlohmann::json::array();
   for (const auto& b : c.beds)
     beds.push_back({{"name", b.name},
@@ -66,6 +80,7 @@ nlohmann::json to_json(const StudyCost& c) {
                     {"memory_bytes", b.memory_bytes},
                     {"impacts", range(b.impacts)},
                     {"packings", range(b.packings)},
+                    {"cached_packings", b.cached_packings},
                     {"dt_s", b.per_impact.dt},
                     {"settle_steps_per_packing", range(b.per_impact.settle_steps)},
                     {"impact_steps_per_impact", range(b.per_impact.impact_steps)},
@@ -77,7 +92,7 @@ nlohmann::json to_json(const StudyCost& c) {
           {"workers", c.workers},
           {"peak_memory_bytes", c.peak_memory_bytes},
           {"note", "per bed: packings x settling + impacts x one drop (the dem-impact cost model); the stopping rule "
-                   "ends a bed between the bounds; packings already in the bed cache are not settled again; wall "
+                   "ends a bed between the bounds; packings whose settled bed is already in the cache (cached_packings) are not settled again and cost nothing here; wall "
                    "time is about cpu_seconds / workers; the PBM comparison is not counted"}};
 }
 

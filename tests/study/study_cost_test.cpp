@@ -73,7 +73,7 @@ TEST(StudyCost, TheRunFallsInsideTheEstimatedRanges) {
     }
   }
   EXPECT_EQ(checked, static_cast<std::size_t>(impacts));
-  EXPECT_LT(0, cost.cpu_seconds.at_least);
+  EXPECT_LT(0.0, cost.cpu_seconds.at_least);
   // Not asserted (the rates are one core of the benchmark machine, a cached packing skips its settling):
   // the measured CPU time beside the estimate, for docs/server.md.
   RecordProperty("cpu_seconds", std::to_string(cpu_s) + " measured, estimated [" + std::to_string(cost.cpu_seconds.at_least) +
