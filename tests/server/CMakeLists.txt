@@ -61,5 +61,6 @@ if(MILLKIN_SANITIZE STREQUAL "thread")
   target_link_libraries(test_server_tsan PRIVATE millkin_server_testing GTest::gtest_main)
   target_compile_definitions(test_server_tsan PRIVATE ${server_test_definitions} MILLKIN_CLIENT_BIN="$<TARGET_FILE:millkin>")
   add_dependencies(test_server_tsan millkin-test-server millkin)
-  gtest_discover_tests(test_server_tsan TEST_SUFFIX .tsan PROPERTIES LABELS tsan)
+  gtest_discover_tests(test_server_tsan TEST_SUFFIX .tsan PROPERTIES LABELS tsan
+                       ENVIRONMENT "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
 endif()
