@@ -85,7 +85,7 @@ TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
   SchemaWalk walk(load("api/schemas/dem-impact.schema.json"), parse, bases(), kEngineOnly);
   for (const auto& b : bases()) {
     ASSERT_TRUE(walk.schema_accepts(b)) << b.dump();
-    ASSERT_NO_THROW(dem::parse_scene(b)) << b.dump();
+    ASSERT_NO_THROW(parse(b)) << b.dump();
   }
   std::vector<std::string> uncovered;
   std::size_t checks = 0;
