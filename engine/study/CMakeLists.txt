@@ -12,6 +12,7 @@ add_library(millkin_study STATIC
   packing_groups.cpp
   slurm_executor.cpp
   slurm_job_settings.cpp
+  study_cost.cpp
   study_spec.cpp
   study_process.cpp
   study_result.cpp
