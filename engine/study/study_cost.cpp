@@ -29,7 +29,7 @@ StudyCost estimate_study_cost(const StudySpec& given) {
   const auto packings_of = [&](std::int64_t impacts) { return (impacts + per_packing - 1) / per_packing; };
 
   StudyCost out;
-  out.workers = spec.executor.slurm ? static_cast<std::size_t>(std::max(1, spec.executor.slurm_job.max_concurrent))
+  out.workers = spec.executor.kind == ExecutorKind::Slurm ? static_cast<std::size_t>(std::max(1, spec.executor.slurm_job.max_concurrent))
                                     : spec.executor.workers;
   for (std::size_t b = 0; b < spec.beds.size(); ++b) {
     BedCost c;

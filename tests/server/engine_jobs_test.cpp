@@ -321,7 +321,9 @@ TEST(EngineJobs, ABedCacheThatCannotBeWrittenFailsTheJobWithoutAServerPath) {
     const json leaves = json::parse(r->body).flatten();
     for (const auto& leaf : leaves.items()) {
       const bool url = leaf.key().ends_with("/href") || leaf.key().ends_with("/instance");  // the API's own paths
-      if (leaf.value().is_string() && !url) EXPECT_FALSE(has_absolute_path(leaf.value())) << leaf.key() << ": " << leaf.value();
+      if (leaf.value().is_string() && !url) {
+        EXPECT_FALSE(has_absolute_path(leaf.value())) << leaf.key() << ": " << leaf.value();
+      }
     }
   }
 }

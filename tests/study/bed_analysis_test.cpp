@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "mock_dem.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study/study_runner.hpp"
 #include "study_spec_example.hpp"
 
@@ -135,7 +135,7 @@ const ResultArray& array(const ProcessResult& res, const std::string& name) {
 TEST(BedAnalysis, StudyResultCarriesEachBedsSpectraInJsonAndArrays) {
   auto spec_json = testing::small_study();
   spec_json["breakage"]["energy"] = {{"definition", "normal_kinetic"}, {"partition", "equal"}};
-  LocalExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
+  LocalImpactExecutor exec([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); });
   const StudySpec spec = parse_study_spec(spec_json);
   const ProcessResult res = study_result(run_study(spec, exec, JobContext()));
   const auto& j = res.summary;

@@ -11,7 +11,7 @@
 #include "dem/impact.hpp"
 #include "dem/scene.hpp"
 #include "study/dem_scene.hpp"
-#include "study/local_executor.hpp"
+#include "study/local_impact_executor.hpp"
 #include "study/study_cost.hpp"
 #include "study/study_runner.hpp"
 #include "study/study_spec.hpp"
@@ -30,7 +30,7 @@ TEST(StudyCost, TheRunFallsInsideTheEstimatedRanges) {
   // The real DEM, with what each drop cost: its particles and steps, by bed name (task ids are "BED/rep-R").
   std::mutex mutex;
   std::map<std::string, std::vector<std::pair<std::int64_t, std::int64_t>>> drops;
-  LocalExecutor executor(
+  LocalImpactExecutor executor(
       [&](const nlohmann::json& scene, const JobContext& ctx) {
         const dem::ImpactResult r = dem::run_impact(dem::parse_scene(scene), ctx);
         std::lock_guard lock(mutex);
