@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs the dependencies, builds, runs every test with ctest,
-# then rebuilds the unit tests under AddressSanitizer + UBSan and runs them again.
+# then rebuilds under AddressSanitizer + UBSan and runs the unit tests and the server's integration tests again.
 #   MILLKIN_SKIP_SANITIZE=1  skip the sanitizer pass (quick local runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,4 +22,10 @@ if [[ "${MILLKIN_SKIP_SANITIZE:-0}" != 1 ]]; then
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j"$jobs" --timeout 900
+  # The server's integration tests too (real HTTP, real engine; ~2 min): every request path under the
+  # sanitizers. Not the one-second cancel timing, which measures the engine's speed, not its memory use.
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 \
+    -R '^(Api|CrashRecovery|Client|EngineJobs|HostileRequests|SpecSecurity|Protocol|ResultStorage|SlowClients)\.' \
+    -E 'CancelDuringSettling'
 fi
