@@ -37,11 +37,7 @@ inline constexpr std::array<SchemaEnum, 4> kEnergyDefinitionSchemaEnums{{
 }};
 
 // A name of the registry; returns false for anything else.
-inline bool parse_energy_definition(std::string_view name, EnergyDefinition& out) {
-  const EnergyDefinitionEntry* e = kEnergyDefinitions.find(name);
-  if (e) out = e->key;
-  return e != nullptr;
-}
+inline bool parse_energy_definition(std::string_view name, EnergyDefinition& out) { return kEnergyDefinitions.parse(name, out); }
 inline std::string_view to_string(EnergyDefinition def) { return kEnergyDefinitions.of(def).name; }
 
 // What a collision's energy is and how it is shared: both together name the accounting in use.

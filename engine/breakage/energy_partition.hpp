@@ -44,11 +44,7 @@ inline constexpr std::array<SchemaEnum, 2> kEnergyPartitionSchemaEnums{{
 }};
 
 // A name of the registry; returns false for anything else.
-inline bool parse_energy_partition(std::string_view name, EnergyPartition& out) {
-  const EnergyPartitionEntry* e = kEnergyPartitions.find(name);
-  if (e) out = e->key;
-  return e != nullptr;
-}
+inline bool parse_energy_partition(std::string_view name, EnergyPartition& out) { return kEnergyPartitions.parse(name, out); }
 inline std::string_view to_string(EnergyPartition partition) { return kEnergyPartitions.of(partition).name; }
 
 inline double energy_share(EnergyPartition partition, double compliance_p, double compliance_q) {

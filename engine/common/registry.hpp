@@ -34,6 +34,12 @@ class Registry {
       if (e.name == name) return &e;
     return nullptr;
   }
+  // The key of `name` into out; false (out untouched) for a name not in the registry.
+  bool parse(std::string_view name, Key& out) const {
+    const Entry* e = find(name);
+    if (e) out = e->key;
+    return e != nullptr;
+  }
   const Entry& of(Key key) const {  // every key has its entry (the registry tests check it)
     for (const Entry& e : entries_)
       if (e.key == key) return e;

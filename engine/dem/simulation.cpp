@@ -251,7 +251,7 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
   auto& events = thread_events_[static_cast<std::size_t>(t)];
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = x[i], yi_ = y[i], zi_ = z[i], ri = rad[i];
-      double fi[3] = {0, 0, 0}, ti[3] = {0, 0, 0};
+      double fi[6] = {0, 0, 0, 0, 0, 0}, *ti = fi + 3;  // force, then torque
       for (std::int32_t s = row[i]; s < row[i + 1]; ++s) {
         const std::int32_t j = nj[s];
         const double dx = xi_ - x[j] - shift_x[image[s]], dy = yi_ - y[j] - shift_y[image[s]], dz = zi_ - z[j];
@@ -319,12 +319,7 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
         }
         if constexpr (kRecord) track_contact(tracks[s], time_, in.m_star, out, in.delta, dt);
       }
-      p_.fx[i] = fi[0];
-      p_.fy[i] = fi[1];
-      p_.fz[i] = fi[2];
-      p_.tx[i] = ti[0];
-      p_.ty[i] = ti[1];
-      p_.tz[i] = ti[2];
+      set_force(i, fi);
     }
 }
 
@@ -349,12 +344,7 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
       const double* sh_end = share + stride * static_cast<std::size_t>(in_start[i + 1]);
       for (; sh < sh_end; sh += stride)
         for (std::size_t k = 0; k < stride; ++k) f[k] += sh[k];
-      p_.fx[i] = f[0];
-      p_.fy[i] = f[1];
-      p_.fz[i] = f[2];
-      p_.tx[i] = f[3];
-      p_.ty[i] = f[4];
-      p_.tz[i] = f[5];
+      set_force(i, f);
       const std::uint8_t touched = boundary_touch_[i];
       if (touched & ~(1u << kBallSlot)) boundary_touch_[i] = touched & static_cast<std::uint8_t>(1u << kBallSlot);
       const double ri = rad[i];

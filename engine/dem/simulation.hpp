@@ -80,6 +80,15 @@ class Simulation {
   void rebuild();
   void rebuild_ball_list();
   void kick(double half_dt);
+  // The force and torque on particle i (f[0..2], f[3..5]).
+  void set_force(std::int64_t i, const double f[6]) {
+    p_.fx[i] = f[0];
+    p_.fy[i] = f[1];
+    p_.fz[i] = f[2];
+    p_.tx[i] = f[3];
+    p_.ty[i] = f[4];
+    p_.tz[i] = f[5];
+  }
   // v += h (F/m + g), w += h tau/I for particle i
   void kick_particle(std::int64_t i, double h, double gx, double gy, double gz) {
     const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];

@@ -103,7 +103,9 @@ TEST(RegistrySchema, EachParametricFormsBranchTakesItsEntrysKeysAndKappaLimits) 
 TEST(Registry, EveryKeyHasOneEntryAndEachFormsLawCarriesItsName) {
   for (const auto& e : pbm::kEffectivenessForms) {
     EXPECT_EQ(&pbm::kEffectivenessForms.of(e.key), &e) << e.name;
-    if (e.make) EXPECT_EQ(e.make({2e-3, 1e-3}, {0.5, 1.0, 1.0})->name(), e.name);
+    if (e.make) {
+      EXPECT_EQ(e.make({2e-3, 1e-3}, {0.5, 1.0, 1.0})->name(), e.name);
+    }
     EXPECT_EQ(e.make != nullptr, !e.omega.empty()) << e.name;
     EXPECT_EQ(e.fit != nullptr, e.free_parameters > 0) << e.name;
   }

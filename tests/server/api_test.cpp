@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <fstream>
+#include <thread>
 
 #include "common/version.hpp"
 #include "harness.hpp"
@@ -380,7 +381,14 @@ TEST_F(Api, HealthMetricsAndOpenApiAreServed) {
   const json h = body_of(c.Get("/health"));
   EXPECT_EQ(h.at("status"), "ok");
   EXPECT_EQ(h.at("jobs"), 1);
+  // The runner counts a run's end just after it stores the job's final state, so a client that has seen
+  // "successful" may read /metrics a moment before the counter moves (seen once under load): poll briefly.
   auto m = c.Get("/metrics");
+  for (int k = 0; k < 100 && m && m->body.find("millkin_jobs_finished_total{state=\"successful\"} 1\n") == std::string::npos; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    m = c.Get("/metrics");
+  }
+  ASSERT_TRUE(m);
   ASSERT_EQ(m->status, 200);
   EXPECT_NE(m->body.find("millkin_jobs_submitted_total 1\n"), std::string::npos) << m->body;
   EXPECT_NE(m->body.find("millkin_jobs{status=\"successful\"} 1\n"), std::string::npos);
