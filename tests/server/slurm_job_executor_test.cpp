@@ -113,7 +113,9 @@ JobRecord accepted_job(const std::string& id, const std::string& spec = R"({"n":
 }
 
 template <class F>
-bool eventually(F condition, std::chrono::milliseconds limit = std::chrono::milliseconds(10000)) {
+// A liveness deadline, not a timing claim: 30 s, since the sanitizer pass in CI runs these beside other tests on
+// two cores (a re-attach test once took over 10 s there; it passes in 0.6 s alone).
+bool eventually(F condition, std::chrono::milliseconds limit = std::chrono::milliseconds(30000)) {
   const auto end = std::chrono::steady_clock::now() + limit;
   while (std::chrono::steady_clock::now() < end) {
     if (condition()) return true;
