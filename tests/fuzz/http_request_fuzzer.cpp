@@ -110,12 +110,15 @@ class Fixture {
   static constexpr std::size_t kJobsPerStore = 200;
   const bool verbose = std::getenv("MILLKIN_FUZZ_VERBOSE") != nullptr;  // prints each response's status line
 
+  const std::string& data_dir() const { return dir_string_; }
+
   Fixture() {
     const std::filesystem::path shm = "/dev/shm";
     const auto base = std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
     remove_stale_dirs(base);
     dir_ = base / ("millkin-fuzz-http-" + std::to_string(::getpid()));
     config_.data_dir = dir_;
+    dir_string_ = dir_.string();
     config_.api_dir = MILLKIN_API_DIR;
     config_.schema_dir = config_.api_dir / "schemas";
     config_.token = "fuzz-token";
@@ -182,6 +185,7 @@ class Fixture {
   }
 
   std::filesystem::path dir_;
+  std::string dir_string_;
   ServerConfig config_;
   std::map<std::string, SchemaValidator> schemas_;
   std::string summary_;
@@ -198,8 +202,9 @@ class Fixture {
   std::abort();
 }
 
-// The checks on one response (the bytes one process_request call wrote).
-void check_response(const std::string& out) {
+// The checks on one response (the bytes one process_request call wrote). data_dir: the server's data
+// directory, which no answer may name (issue 11 §3: no server path in any response).
+void check_response(const std::string& out, const std::string& data_dir) {
   std::string rest = out;
   while (rest.rfind("HTTP/1.1 100 Continue\r\n\r\n", 0) == 0) rest.erase(0, 25);
   if (rest.rfind("HTTP/1.1 ", 0) != 0 || rest.size() < 12) fail("not an HTTP response", out);
@@ -219,6 +224,7 @@ void check_response(const std::string& out) {
     fail("a JSON response that does not parse (invalid UTF-8 or truncated)", out);
   if (status >= 500 && body.find(millkin::server::problem::kResultMissing) == std::string::npos)
     fail("a 5xx answer", out);
+  if (out.find(data_dir) != std::string::npos) fail("an answer that names the server's data directory", out);
 }
 
 }  // namespace
@@ -235,7 +241,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::exception& e) {
       fail(e.what(), stream.out);
     }
-    if (!stream.out.empty()) check_response(stream.out);
+    if (!stream.out.empty()) check_response(stream.out, fixture.data_dir());
     if (fixture.verbose) std::fprintf(stderr, "  -> %s\n", stream.out.substr(0, stream.out.find('\r')).c_str());
     // httplib closes the connection after an answer that says so (a refused body is never read).
     if (!more || stream.out.find("\r\nConnection: close\r\n") != std::string::npos) break;
