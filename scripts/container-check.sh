@@ -3,7 +3,8 @@
 # debootstrap, once, and cached), runs it, checks /health, runs a pbm job through the millkin client
 # against the container, restarts it on the same volume and finds the job again, then stops and cleans up.
 #   bash scripts/container-check.sh          # as root; installs podman, runc, debootstrap when missing
-# Cold build about 15 min on 2 busy cores, not in CI (docs/container.md). Timings go to stderr.
+#   bash scripts/container-check.sh compose  # the same checks through podman-compose and docker/compose.yaml
+# Cold build about 15 min on 2 busy cores, not in CI (docs/server.md "Container"). Timings go to stderr.
 #   MILLKIN_CONTAINER_WORK (default ~/.cache/millkin-container): containers.conf and the base's rootfs
 #   MILLKIN_CONTAINER_PORT (default 18080): the loopback port the container is published on
 set -euo pipefail
@@ -54,6 +55,8 @@ SRC
   say "base made in $(elapsed "$t0") s"
 fi
 [[ ${1:-} == base ]] && exit 0
+
+[[ ${1:-} == compose ]] && exec bash scripts/compose-check.sh "$work"
 
 # Build: the layers are cached, so a second run without changes only checks them.
 # The host's CA bundle (it may hold a TLS proxy's CA) reaches npm in the build as a secret, not a layer.
