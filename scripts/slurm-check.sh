@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Slurm executor against a real one-node Slurm on this machine, in one command (not part of CI):
+# The Slurm executor against a real one-node Slurm on this machine, in one command (also run by scripts/test.sh, hence CI):
 #   bash scripts/slurm-check.sh            (root; BUILD_DIR=build by default)
 # 1. starts the local cluster (scripts/slurm-local-cluster.sh), 2. builds millkin-run and
 # test_study_real_slurm, 3. runs tests/study/real_slurm_test.cpp (records bit for bit, failures, %a logs,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A real one-node Slurm cluster on this machine, for checking millkin's Slurm executor (not for CI).
+# A real one-node Slurm cluster on this machine, for checking millkin's Slurm executors (scripts/test.sh starts one).
 #   bash scripts/slurm-local-cluster.sh start|stop|status
 # start: installs slurm-wlm + munge from Debian if absent, writes a munge key and a slurm.conf for this
 #        host (CPUs = nproc, one partition "millkin", no cgroups, no accounting) under $MILLKIN_SLURM_DIR,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The server's jobs on a real one-node Slurm (--executor slurm), in one command (root; not part of CI):
+# The server's jobs on a real one-node Slurm (--executor slurm), in one command (root; also run by scripts/test.sh, hence CI):
 #   bash scripts/slurm-service-check.sh        MILLKIN_SLURM_JOBS=N (default 8), BUILD_DIR (default build)
 # 1. starts the local cluster (scripts/slurm-local-cluster.sh), 2. builds millkin-server and millkin-run,
 # 3. starts millkin-server --executor slurm and submits N jobs (half pbm, half dem-impact, each spec a

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The test command: installs the dependencies, builds, runs every test with ctest,
-# then rebuilds under AddressSanitizer + UBSan and runs the unit tests and the server's integration tests again.
+# checks the Slurm executors on a real one-node Slurm, then rebuilds under AddressSanitizer + UBSan and runs
+# the unit tests and the server's integration tests again.
 #   MILLKIN_SKIP_SANITIZE=1  skip the sanitizer pass (quick local runs)
+#   MILLKIN_SKIP_SLURM=1     skip the real-Slurm checks (they need root)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -15,6 +17,14 @@ fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+
+# The Slurm executors against a real one-node Slurm started on this machine (root; slurm-wlm and munge from
+# Debian, installed when absent; ~4 min): the study's impact arrays, then the server's jobs through Slurm with
+# a SIGKILL of the server while they run. Each script stops its cluster, also on failure.
+if [[ "${MILLKIN_SKIP_SLURM:-0}" != 1 ]]; then
+  BUILD_DIR="$PWD/build" bash scripts/slurm-check.sh
+  BUILD_DIR="$PWD/build" MILLKIN_SLURM_JOBS=4 bash scripts/slurm-service-check.sh
+fi
 
 if [[ "${MILLKIN_SKIP_SANITIZE:-0}" != 1 ]]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMILLKIN_SANITIZE=ON -DMILLKIN_BUILD_BENCH=OFF \
