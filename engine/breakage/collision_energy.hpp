@@ -44,6 +44,7 @@ inline std::string_view to_string(EnergyDefinition def) { return kEnergyDefiniti
 struct EnergyAccounting {
   EnergyDefinition definition = EnergyDefinition::NormalKinetic;
   EnergyPartition partition = EnergyPartition::Compliance;
+  bool operator==(const EnergyAccounting&) const = default;
 };
 
 // E_c in J: the pair's energy, before it is shared.

@@ -29,18 +29,19 @@ class Registry {
   auto begin() const { return entries_.begin(); }
   auto end() const { return entries_.end(); }
 
-  const Entry* find(std::string_view name) const {
+  // constexpr, so a pair loop can pick a law from its entry at compile time (contact_kernel.hpp).
+  constexpr const Entry* find(std::string_view name) const {
     for (const Entry& e : entries_)
       if (e.name == name) return &e;
     return nullptr;
   }
   // The key of `name` into out; false (out untouched) for a name not in the registry.
-  bool parse(std::string_view name, Key& out) const {
+  constexpr bool parse(std::string_view name, Key& out) const {
     const Entry* e = find(name);
     if (e) out = e->key;
     return e != nullptr;
   }
-  const Entry& of(Key key) const {  // every key has its entry (the registry tests check it)
+  constexpr const Entry& of(Key key) const {  // every key has its entry (the registry tests check it)
     for (const Entry& e : entries_)
       if (e.key == key) return e;
     throw std::logic_error("registry: a key without an entry");

@@ -265,8 +265,11 @@ ContactModelSpec read_contact_model(SpecObject& r) {
   ContactModelSpec c;
   const auto type = r.text("type").one_of(kContactModels.names()).or_default(kContactModels.name_of(c.model));
   if (const ContactModelEntry* model = kContactModels.find(type)) c.model = model->key;
+  const ContactModelEntry& model = kContactModels.of(c.model);
+  // The law the model composes with; naming it is optional (older specs do not), another one is refused.
+  r.text("tangential").one_of({kTangentialLaws.name_of(model.tangential)}).get();
   auto stiffness = r.number("stiffness").range(0.0, 1e12).open_below();
-  if (kContactModels.of(c.model).needs_stiffness) stiffness.required();
+  if (model.needs_stiffness) stiffness.required();
   c.linear.k_n = stiffness.or_default(c.linear.k_n);
   c.linear.tangential_ratio = r.number("tangential_stiffness_ratio").range(0.0, 10.0).or_default(c.linear.tangential_ratio);
   c.clip_normal_force = r.boolean("clip_normal_force").or_default(c.clip_normal_force);

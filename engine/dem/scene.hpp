@@ -19,6 +19,7 @@ inline constexpr double kDefaultPoissonRatio = 0.3;  // a material's nu when the
 struct MaterialSpec {
   std::string name;
   MaterialProps props;  // E (Pa), nu, rho (kg/m^3)
+  bool operator==(const MaterialSpec&) const = default;
 };
 
 struct ClassSpec {
@@ -27,6 +28,7 @@ struct ClassSpec {
   int material = 0;
   double mass_fraction = -1.0; // of the bed mass (one of mass_fraction or count)
   std::int64_t count = -1;
+  bool operator==(const ClassSpec&) const = default;
 };
 
 struct SettleSpec {
@@ -36,6 +38,7 @@ struct SettleSpec {
   // Settle at E x this (dt ~3x longer at 0.1), then relax at the scene's E until at rest again; 1 = no
   // softening. 0.1: 1.6-1.8x fewer steps at the standard preset, same packing (docs/dem.md).
   double stiffness_scale = 0.1;
+  bool operator==(const SettleSpec&) const = default;
 };
 
 struct BedSpec {
@@ -52,6 +55,7 @@ struct BedSpec {
   SettleSpec settle;
   std::string cache_dir;          // where settled beds are stored ("" = $MILLKIN_DATA_DIR/beds or ./data/beds)
   bool cache = true;
+  bool operator==(const BedSpec&) const = default;
 };
 
 struct BallSpec {
@@ -63,6 +67,7 @@ struct BallSpec {
   std::optional<std::array<double, 3>> position;  // exact initial state (peers' contract)
   std::optional<std::array<double, 3>> velocity;
   double gap = -1.0;                          // m between ball and bed top at start (-1: half a particle diameter)
+  bool operator==(const BallSpec&) const = default;
 };
 
 // The automatic step, dt = min(rayleigh_fraction t_R, contact_fraction t_c) (method.md §3.2; time_step.hpp).
@@ -74,6 +79,7 @@ struct TimeStepSpec {
   bool check = true;              // refuse a given dt above the stability limit
   double rayleigh_fraction = kDefaultRayleighFraction;
   double contact_fraction = kDefaultContactFraction;
+  bool operator==(const TimeStepSpec&) const = default;
 };
 
 struct EndSpec {
@@ -81,6 +87,7 @@ struct EndSpec {
   std::int64_t max_steps = 0;     // > 0: run exactly this many steps
   bool at_rest = true;            // stop when the ball has rebounded and the bed is at rest
   double ke_fraction = 0.01;      // bed at rest: particle KE below this fraction of the ball's impact KE
+  bool operator==(const EndSpec&) const = default;
 };
 
 struct RecordSpec {
@@ -90,12 +97,14 @@ struct RecordSpec {
   int history_every = 100;        // steps between history samples
   int bins_per_decade = 5;
   bool impact_record = false;     // the whole ImpactRecord in the summary (for out-of-process runs)
+  bool operator==(const RecordSpec&) const = default;
 };
 
 struct ContactModelSpec {
   NormalModel model = NormalModel::Hertz;
   LinearModelParams linear;
   bool clip_normal_force = false;
+  bool operator==(const ContactModelSpec&) const = default;
 };
 
 struct Scene {
@@ -113,6 +122,8 @@ struct Scene {
   // How the result's energy_balance shares each collision's energy (method.md §4.1); simulates nothing.
   breakage::EnergyAccounting energy;
 
+  // Field by field (the schema-parity test compares a spec with a default written out to one without it).
+  bool operator==(const Scene&) const = default;
   const PairProps& pair(int a, int b) const {
     return pairs[static_cast<std::size_t>(a) * materials.size() + static_cast<std::size_t>(b)];
   }

@@ -48,7 +48,7 @@ std::vector<json> bases() {
             "particles": [[0.01, 0.01, 0.001, 0.001, 0], [0.02, 0.01, 0.001, 0.001, 0]],
             "from_file": ""},
     "ball": {"diameter": 0.01, "material": "glass", "position": [0.015, 0.015, 0.02], "velocity": [0, 0, -2]},
-    "contact_model": {"type": "linear_spring_dashpot", "stiffness": 1e5}
+    "contact_model": {"type": "linear_spring_dashpot", "tangential": "linear_spring", "stiffness": 1e5}
   })");
   // By height, a dropped ball at a random point, gravity as a magnitude, energy as a definition only.
   json dropped = load("examples/dem-impact-small.json");
@@ -74,14 +74,15 @@ const std::vector<EngineOnlyRule> kEngineOnly = {
 TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
   // The server replaces bed.from_job by that job's settled particles before the engine reads the spec
   // (server/bed_from_job.hpp, tested in tests/server); here by a fixed bed of one particle.
-  const auto parse = [](json spec) {
+  const auto scene = [](json spec) {
     if (spec.contains("bed") && spec["bed"].is_object() && spec["bed"].contains("from_job")) {
       if (!spec["bed"]["from_job"].is_string()) throw ValidationError(std::vector<FieldError>{{"/bed/from_job", "must be a job id"}});
       spec["bed"].erase("from_job");
       spec["bed"]["particles"] = json::array({json::array({0.01, 0.01, 0.001, 0.001, 0})});
     }
-    dem::parse_scene(spec);
+    return dem::parse_scene(spec);
   };
+  const auto parse = [&](const json& spec) { scene(spec); };
   SchemaWalk walk(load("api/schemas/dem-impact.schema.json"), parse, bases(), kEngineOnly);
   for (const auto& b : bases()) {
     ASSERT_TRUE(walk.schema_accepts(b)) << b.dump();

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,8 @@
 #include "breakage/collision_energy.hpp"
 #include "breakage/energy_partition.hpp"
 #include "dem/contact/contact_models.hpp"
+#include "dem/contact/tangential_laws.hpp"
+#include "dem/scene.hpp"
 #include "pbm/effectiveness_forms.hpp"
 #include "study/executor_kinds.hpp"
 #include "study/study_spec.hpp"
@@ -57,6 +60,58 @@ void expect_schema_holds(const Family& family, const std::array<SchemaEnum, N>& 
 
 TEST(RegistrySchema, ContactModelsAreTheDemImpactSchemasTypes) {
   expect_schema_holds(dem::kContactModels, dem::kContactModelSchemaEnums);
+}
+
+TEST(RegistrySchema, TangentialLawsAreTheDemImpactSchemasTangentialsAndTakeTheirParameters) {
+  expect_schema_holds(dem::kTangentialLaws, dem::kTangentialLawSchemaEnums);
+  const json contact = schema("dem-impact.schema.json").at(json::json_pointer("/properties/contact_model"));
+  for (const auto& law : dem::kTangentialLaws)
+    if (!law.parameter.empty())
+      EXPECT_TRUE(contact.at("properties").contains(std::string(law.parameter))) << law.name << " " << law.parameter;
+}
+
+// The schema's pairing (contact_model's allOf: if type is the model, tangential is its law) is the registry's.
+TEST(RegistrySchema, EachContactModelComposesTheTangentialLawTheSchemaPairsItWith) {
+  const json rules = schema("dem-impact.schema.json").at(json::json_pointer("/properties/contact_model/allOf"));
+  std::set<std::string> paired;
+  for (const auto& model : dem::kContactModels) {
+    const json* rule = nullptr;
+    for (const json& r : rules)
+      if (r.at("if").at("properties").at("type").at("const") == model.name) rule = &r;
+    ASSERT_NE(rule, nullptr) << model.name;
+    EXPECT_EQ(rule->at("then").at("properties").at("tangential").at("const").get<std::string>(),
+              dem::kTangentialLaws.name_of(model.tangential)) << model.name;
+    paired.insert(std::string(model.name));
+  }
+  EXPECT_EQ(paired.size(), rules.size()) << "a pairing rule for a model the registry does not hold";
+}
+
+// Naming the tangential law is optional: a spec that names its model's law reads as one that does not (the
+// specs written before the field existed), and another law is refused at its pointer, naming the one allowed.
+TEST(Registry, TheTangentialLawDefaultsToTheModelsAndAnotherIsRefused) {
+  std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/examples/dem-impact-small.json");
+  const json base = json::parse(in);
+  for (const auto& model : dem::kContactModels) {
+    json spec = base;
+    spec["contact_model"] = {{"type", model.name}, {"stiffness", 1e5}};
+    const dem::Scene without = dem::parse_scene(spec);
+    spec["contact_model"]["tangential"] = dem::kTangentialLaws.name_of(model.tangential);
+    EXPECT_TRUE(dem::parse_scene(spec) == without) << model.name;
+    EXPECT_EQ(without.contact.model, model.key) << model.name;
+    for (const auto& law : dem::kTangentialLaws) {
+      if (law.key == model.tangential) continue;
+      spec["contact_model"]["tangential"] = law.name;
+      try {
+        dem::parse_scene(spec);
+        ADD_FAILURE() << model.name << " accepted tangential " << law.name;
+      } catch (const ValidationError& e) {
+        ASSERT_EQ(e.errors().size(), 1u) << e.what();
+        EXPECT_EQ(e.errors()[0].pointer, "/contact_model/tangential");
+        EXPECT_NE(e.errors()[0].reason.find(dem::kTangentialLaws.name_of(model.tangential)), std::string::npos)
+            << e.errors()[0].reason;
+      }
+    }
+  }
 }
 
 TEST(RegistrySchema, EnergyDefinitionsAndPartitionsAreTheSchemasEnums) {
@@ -110,6 +165,7 @@ TEST(Registry, EveryKeyHasOneEntryAndEachFormsLawCarriesItsName) {
     EXPECT_EQ(e.fit != nullptr, e.free_parameters > 0) << e.name;
   }
   for (const auto& e : dem::kContactModels) EXPECT_EQ(&dem::kContactModels.of(e.key), &e) << e.name;
+  for (const auto& e : dem::kTangentialLaws) EXPECT_EQ(&dem::kTangentialLaws.of(e.key), &e) << e.name;
   for (const auto& e : breakage::kEnergyDefinitions) EXPECT_EQ(&breakage::kEnergyDefinitions.of(e.key), &e) << e.name;
   for (const auto& e : breakage::kEnergyPartitions) EXPECT_EQ(&breakage::kEnergyPartitions.of(e.key), &e) << e.name;
   for (const auto& e : study::kExecutorKinds) EXPECT_EQ(&study::kExecutorKinds.of(e.key), &e) << e.name;

@@ -2,10 +2,12 @@
 // One contact evaluated from its geometry: the normal law first (it sets |F_n|), then the tangential spring
 // reads it, then rolling resistance (MercuryDPM's order, written down once here). Each law is its own small
 // function (hertz_normal, linear_normal, viscous_damping, mindlin_tangential, rolling_resistance); this file
-// only composes them. The modes are template
-// flags so the pair loop of a scene without friction or rolling carries none of their code.
+// only composes them, the tangential law being the one the contact model's entry names (contact_models.hpp),
+// chosen at compile time. The modes are template flags so the pair loop of a scene without friction or
+// rolling carries none of their code.
 #include <cmath>
 
+#include "dem/contact/contact_models.hpp"
 #include "dem/contact/contact_table.hpp"
 #include "dem/contact/hertz_normal.hpp"
 #include "dem/contact/linear_normal.hpp"
@@ -43,21 +45,23 @@ template <NormalModel kModel, bool kFriction, bool kRolling, bool kEnergy = true
   const double vn = in.v_rel[0] * n[0] + in.v_rel[1] * n[1] + in.v_rel[2] * n[2];
   const double approach = -vn;
   double f_el, c_n, S_t = 0.0, c_t = 0.0;
+  [[maybe_unused]] double a = 0.0;  // Hertz contact radius
   if constexpr (kModel == NormalModel::Hertz) {
-    const double a = hertz_contact_radius(in.R_star, in.delta);
+    a = hertz_contact_radius(in.R_star, in.delta);
     const double S_n = hertz_normal_stiffness(c.E_star, a);
     f_el = hertz_normal_force_from_stiffness(S_n, in.delta);
     c_n = hertz_damping_coefficient(c.beta, S_n, in.m_star);
     if constexpr (kEnergy) out.elastic_energy = hertz_elastic_energy(f_el, in.delta);
-    if constexpr (kFriction) {
-      S_t = mindlin_tangential_stiffness(c.G_star, a);
-      c_t = damping_coefficient_at_scaled_stiffness(c_n, c.sqrt_St_over_Sn);
-    }
   } else {
     f_el = linear_normal_force(c.k_n, in.delta);
     c_n = linear_damping_coefficient(c.zeta, c.k_n, in.m_star);
     if constexpr (kEnergy) out.elastic_energy = linear_elastic_energy(f_el, in.delta);
-    if constexpr (kFriction) {
+  }
+  if constexpr (kFriction) {
+    if constexpr (tangential_law_of(kModel) == TangentialLaw::Mindlin) {
+      S_t = mindlin_tangential_stiffness(c.G_star, a);
+      c_t = damping_coefficient_at_scaled_stiffness(c_n, c.sqrt_St_over_Sn);
+    } else {
       S_t = c.k_t;
       c_t = linear_damping_coefficient(c.zeta, c.k_t, in.m_star);
     }

@@ -7,21 +7,26 @@
 namespace millkin::dem {
 
 enum class NormalModel : std::uint8_t { Hertz, Linear };
+// The tangential spring's law (tangential_laws.hpp); each contact model composes one (contact_models.hpp).
+enum class TangentialLaw : std::uint8_t { Mindlin, LinearSpring };
 
 struct MaterialProps {
   double E = 0.0;    // Pa
   double nu = 0.0;   // 1
   double rho = 0.0;  // kg/m^3
+  bool operator==(const MaterialProps&) const = default;
 };
 
 struct PairProps {
   double restitution = 0.5;
   double friction = 0.0;          // sliding, mu_s
   double rolling_friction = 0.0;  // mu_r (dimensionless, times R*)
+  bool operator==(const PairProps&) const = default;
 };
 
 struct PairCoefficients {
   double E_star = 0.0;        // Pa (Hertz)
+  // The normal law's coefficients, then the tangential law's (each law fills its own, tangential_laws.hpp).
   double G_star = 0.0;        // Pa (Mindlin)
   double beta = 0.0;          // damping (Hertz), method.md §3.1
   double sqrt_St_over_Sn = 0.0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*) (Hertz-Mindlin)
@@ -36,6 +41,7 @@ struct PairCoefficients {
 struct LinearModelParams {
   double k_n = 0.0;                    // N/m
   double tangential_ratio = 2.0 / 7.0;  // k_t / k_n
+  bool operator==(const LinearModelParams&) const = default;
 };
 
 class ContactTable {
