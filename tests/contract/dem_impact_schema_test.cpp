@@ -84,6 +84,7 @@ TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
   };
   const auto parse = [&](const json& spec) { scene(spec); };
   SchemaWalk walk(load("api/schemas/dem-impact.schema.json"), parse, bases(), kEngineOnly);
+  walk.check_defaults([&](const json& a, const json& b) { return scene(a) == scene(b); });
   for (const auto& b : bases()) {
     ASSERT_TRUE(walk.schema_accepts(b)) << b.dump();
     ASSERT_NO_THROW(parse(b)) << b.dump();
@@ -96,7 +97,10 @@ TEST(DemImpactSchema, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
   for (const auto& m : mismatches)
     ADD_FAILURE() << m.pointer << " = " << m.value << ": schema " << (m.schema_accepts ? "accepts" : "refuses")
                   << ", engine " << (m.engine_accepts ? "accepts" : "refuses: " + m.engine_reason);
-  std::cout << checks << " checks\n";
+  for (const auto& m : walk.default_mismatches())
+    ADD_FAILURE() << m.pointer << ": the schema's default " << m.value << " is not the engine's";
+  EXPECT_GT(walk.defaults_checked(), 25u);  // every "default" of the schema
+  std::cout << checks << " checks, " << walk.defaults_checked() << " defaults\n";
 }
 
 }  // namespace

@@ -8,6 +8,10 @@
 //
 // Instances are found in a list of valid base specs (the first one that holds the property); every property
 // of the schema must be held by one of them, so a new property cannot go unchecked.
+//
+// With check_defaults(same), each property's "default" is checked too: the base with that value written out
+// and the base without the property must read as the same spec (same(a, b) parses both and compares), so a
+// default stated in the schema cannot drift from the engine's.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -45,6 +49,7 @@ struct Mismatch {
 class SchemaWalk {
  public:
   using Parse = std::function<void(const json&)>;  // throws ValidationError
+  using Same = std::function<bool(const json&, const json&)>;  // do two valid specs read as the same spec?
 
   SchemaWalk(json schema, Parse parse, std::vector<json> bases, std::vector<EngineOnlyRule> engine_only)
       : schema_json_(std::move(schema)), parse_(std::move(parse)), bases_(std::move(bases)),
@@ -90,10 +95,16 @@ class SchemaWalk {
     return !last.empty() && std::all_of(last.begin(), last.end(), [](char c) { return c >= '0' && c <= '9'; });
   }
 
+  void check_defaults(Same same) { same_ = std::move(same); }
+  // After run(): the properties whose schema default is not what the engine takes when they are absent.
+  const std::vector<Mismatch>& default_mismatches() const { return default_mismatches_; }
+  std::size_t defaults_checked() const { return defaults_checked_; }
+
   // Walks the whole schema; returns every disagreement. `uncovered` gets the properties no base holds.
   std::vector<Mismatch> run(std::vector<std::string>& uncovered, std::size_t& checks) {
     mismatches_.clear();
-    checks_ = 0;
+    default_mismatches_.clear();
+    checks_ = defaults_checked_ = 0;
     walk_object(schema_json_, "");
     uncovered = uncovered_;
     checks = checks_;
@@ -260,9 +271,22 @@ class SchemaWalk {
     return nullptr;
   }
 
+  // The property's default written out against the property left out (a key of an object only).
+  void check_default(const json& base, const std::string& ptr, const json& value) {
+    const json::json_pointer p(ptr);
+    if (!same_ || !base.contains(p.parent_pointer()) || !base.at(p.parent_pointer()).is_object()) return;
+    json with = base, without = base;
+    with[p] = value;
+    without[p.parent_pointer()].erase(p.back());
+    if (!schema_accepts(with) || !schema_accepts(without)) return;  // a default another rule refuses here
+    ++defaults_checked_;
+    if (!same_(with, without)) default_mismatches_.push_back({ptr, value.dump(), true, true, "not the engine's default"});
+  }
+
   // One property: every check its schema allows, at the instance `ptr` of `base`.
   void check_value(const json& base, const std::string& ptr, const std::string& pattern, const json& schema) {
     const json& s = resolve(schema);
+    if (s.contains("default")) check_default(base, ptr, s.at("default"));
     // A oneOf of value shapes (not an object's oneOf of required fields, which the engine checks by itself).
     if (s.contains("oneOf") && !s.contains("type") && !s.contains("properties")) {
       for (const auto& branch : s.at("oneOf")) {
@@ -372,6 +396,9 @@ class SchemaWalk {
   std::vector<std::string> uncovered_;
   std::set<std::string> seen_;
   std::size_t checks_ = 0;
+  Same same_;
+  std::vector<Mismatch> default_mismatches_;
+  std::size_t defaults_checked_ = 0;
 };
 
 }  // namespace millkin::testing
