@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
-#include <cstdio>
 #include <vector>
 
+#include "common/fnv1a64.hpp"
 #include "common/validation.hpp"
 
 namespace millkin::server {
@@ -51,19 +51,9 @@ std::string read_definition(hid_t file) {
   return text.substr(0, text.find('\0'));
 }
 
-// The hash the DEM names a settled bed by (engine/dem/bed.cpp: bed_hash): FNV-1a 64 of its definition, but
-// from the offset basis 1469598103934665603, one digit short of FNV's 14695981039346656037 (so not
-// server/checksum.hpp's fnv1a64_hex); kept as it is, since every cached bed is named by it.
-std::string bed_hash_of(const std::string& definition) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : definition) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 // The DEM's settled-bed cache file (engine/dem/bed.cpp: save_bed_hdf5) as [x, y, z, radius, class] rows, or
-// null when it is missing, unreadable or not the bed of that hash (the hash is FNV-1a of its definition).
+// null when it is missing, unreadable or not the bed of that hash (the hash is FNV-1a of its definition, as
+// dem::bed_hash names it).
 nlohmann::json read_cached_bed(const std::filesystem::path& file, const std::string& hash) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return nullptr;
@@ -75,7 +65,7 @@ nlohmann::json read_cached_bed(const std::filesystem::path& file, const std::str
   {
     H5Handle f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
     hsize_t n = 0;
-    bool ok = f.id >= 0 && bed_hash_of(read_definition(f.id)) == hash && H5Lexists(f.id, "x", H5P_DEFAULT) > 0;
+    bool ok = f.id >= 0 && fnv1a64_hex(read_definition(f.id)) == hash && H5Lexists(f.id, "x", H5P_DEFAULT) > 0;
     if (ok) {
       H5Handle set{H5Dopen2(f.id, "x", H5P_DEFAULT), H5Dclose};
       H5Handle space{H5Dget_space(set.id), H5Sclose};

@@ -1,31 +1,10 @@
 #include "server/checksum.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
 
 namespace millkin::server {
-
-void Fnv1a64::update(std::string_view bytes) {
-  constexpr std::uint64_t kPrime = 0x100000001b3ULL;  // FNV 64-bit prime
-  for (unsigned char c : bytes) {
-    state_ ^= c;
-    state_ *= kPrime;
-  }
-}
-
-std::string Fnv1a64::hex() const {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(state_));
-  return buf;
-}
-
-std::string fnv1a64_hex(std::string_view bytes) {
-  Fnv1a64 h;
-  h.update(bytes);
-  return h.hex();
-}
 
 std::string file_checksum(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -19,6 +19,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "common/fnv1a64.hpp"
 #include "common/hdf5_section.hpp"
 #include "dem/contact/contact_models.hpp"
 #include "dem/simulation.hpp"
@@ -346,17 +347,14 @@ std::string bed_definition(const Scene& s, double dt) {
   d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed, s.bed.settle.insertion_solid_fraction,
                  s.bed.settle.stiffness_scale};
   d["skin"] = s.skin_fraction;
-  d["format"] = 3;  // 2: insertion density and softened settling + relaxation; 3: force sums fixed by the list
+  // 2: insertion density and softened settling + relaxation; 3: force sums fixed by the list; 4: the standard
+  // FNV-1a offset basis in bed_hash (format 3 and older started one digit short of it), so no bed cached
+  // under an old name is taken for one of the new ones.
+  d["format"] = 4;
   return d.dump();
 }
 
-std::string bed_hash(const Scene& s, double dt) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-  for (const unsigned char ch : bed_definition(s, dt)) h = (h ^ ch) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+std::string bed_hash(const Scene& s, double dt) { return fnv1a64_hex(bed_definition(s, dt)); }
 
 std::string data_dir() {
   if (const char* env = std::getenv("MILLKIN_DATA_DIR"); env && *env) return env;
