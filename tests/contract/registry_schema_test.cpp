@@ -2,7 +2,9 @@
 // its SchemaEnum array holds exactly the registry's names, and each parametric effectiveness form's branch
 // of the pbm schema takes the keys and the kappa limits of its entry. A name added to a registry and not to
 // the schema, or the other way, fails here.
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -152,6 +154,67 @@ TEST(RegistrySchema, EachParametricFormsBranchTakesItsEntrysKeysAndKappaLimits) 
     EXPECT_EQ(props.at("kappa").at("maximum").get<double>(), entry.kappa.hi) << entry.name;
     EXPECT_FALSE(entry.kappa.lo_open || entry.kappa.hi_open) << entry.name << ": the schema states closed limits";
   }
+}
+
+// F_i as a parametric branch's x-millkin-F describes it (pbm.schema.json's /effectiveness description), for
+// the parameters p by key: what the web page (web/js/fit_forms.js) and bench/study/fit_forms_check.py compute.
+double described_F(const json& d, const std::map<std::string, double>& p, const std::vector<double>& x,
+                   const std::vector<double>& m, std::size_t i) {
+  const bool finer_only = d.at("neighbours") == "finer";
+  EXPECT_TRUE(finer_only || d.at("neighbours") == "all") << d;
+  double s = 0.0;
+  for (std::size_t q = finer_only ? i + 1 : 0; q < x.size(); ++q) {
+    if (q == i) {
+      s += m[q];
+      continue;
+    }
+    const std::string& e = d.at(q < i ? "coarser_exponent" : "finer_exponent").get_ref<const std::string&>();
+    s += std::pow(x[q] / x[i], p.at(e)) * m[q];
+  }
+  if (d.at("of_sum") == "power") return std::pow(s, p.at("kappa"));
+  EXPECT_EQ(d.at("of_sum"), "saturating") << d;
+  return 1.0 / (1.0 + p.at("kappa") * s);
+}
+
+// Each parametric form's x-millkin-F names its entry's exponent keys and gives the engine's F (the law
+// make() builds) at compositions of 5 classes, for parameters across kappa's range: a client drawing F from
+// the schema draws the engine's form.
+TEST(RegistrySchema, EachParametricFormsDescribedFIsItsLaw) {
+  const json branches = schema("pbm.schema.json").at(json::json_pointer("/properties/effectiveness/oneOf"));
+  const std::vector<double> x{4e-3, 2.8e-3, 2e-3, 1.4e-3, 1e-3};
+  const std::vector<std::vector<double>> compositions{
+      {0.2, 0.2, 0.2, 0.2, 0.2}, {0.7, 0.0, 0.0, 0.0, 0.3}, {0.05, 0.1, 0.15, 0.3, 0.4}, {0.0, 0.0, 1.0, 0.0, 0.0}};
+  int described = 0;
+  for (const json& branch : branches) {
+    const std::string name = branch.at("properties").at("form").at("const");
+    const auto* entry = pbm::kEffectivenessForms.find(name);
+    ASSERT_NE(entry, nullptr) << name;
+    if (!branch.contains("x-millkin-F")) {
+      EXPECT_EQ(entry->make, nullptr) << name << ": a parametric form without x-millkin-F";
+      continue;
+    }
+    ASSERT_NE(entry->make, nullptr) << name << ": x-millkin-F on a form without a law";
+    const json& d = branch.at("x-millkin-F");
+    EXPECT_EQ(d.at("coarser_exponent"), entry->omega) << name;
+    EXPECT_EQ(d.at("finer_exponent"), entry->omega_d.empty() ? entry->omega : entry->omega_d) << name;
+    ++described;
+    for (const double kappa : {entry->kappa.lo, 0.7, entry->kappa.hi}) {
+      const pbm::FormParameters fp{kappa, 0.9, 1.6};
+      const std::map<std::string, double> p{{"kappa", kappa}, {std::string(entry->omega), fp.omega},
+                                            {entry->omega_d.empty() ? "unused" : std::string(entry->omega_d), fp.omega_d}};
+      const auto law = entry->make(x, fp);
+      for (const auto& m : compositions) {
+        Eigen::VectorXd F(static_cast<Eigen::Index>(x.size()));
+        law->evaluate(Eigen::Map<const Eigen::VectorXd>(m.data(), static_cast<Eigen::Index>(m.size())), F);
+        for (std::size_t i = 0; i < x.size(); ++i) {
+          const double want = F[static_cast<Eigen::Index>(i)];
+          EXPECT_NEAR(described_F(d, p, x, m, i), want, 1e-12 * std::max(1.0, std::abs(want)))
+              << name << " kappa " << kappa << " class " << i;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(described, static_cast<int>(pbm::fittable_forms().size())) << "every form a study fits is described";
 }
 
 // Every key of a family has its entry, once, and each law's own name (EffectivenessFactor::name) is its entry's.

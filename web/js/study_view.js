@@ -3,7 +3,8 @@
 // distributions per class), and the PBM comparison.
 import { plot, color, mm } from './charts.js';
 import { resultArrays } from './hdf5.js';
-import { fittedF, selectedFit } from './fit_forms.js';
+import { api } from './api.js';
+import { fittedF, formsOfSchema, selectedFit } from './fit_forms.js';
 import { el, fmt } from './util.js';
 
 // Binary beds grouped by their (coarse, fine) class pair; the fines fraction is the fine class's mass.
@@ -34,14 +35,14 @@ function sweepCharts(charts, s, sweep, fit) {
       series.push({ label: `${field} ${name} (${d(cls)}), DEM`, x: fines, y: sweep.beds.map((b) => b[field][cls]?.mean ?? null),
         se: sweep.beds.map((b) => b[field][cls]?.se ?? null), style: 'points', color: color(k) });
     });
-    if (fit) {
+    if (fit && fit.described) {
       const grid = curveGrid(fines);
       [['coarse', sweep.coarse, 0], ['fine', sweep.fine, 1]].forEach(([name, cls, k]) => {
         const y = grid.map((f) => {
           const m = x.map(() => 0);
           m[sweep.coarse] = 1 - f;
           m[sweep.fine] = f;
-          const F = fittedF(fit.form, fit.parameters, x, m, cls);
+          const F = fittedF(fit.described, fit.parameters, x, m, cls);
           return log ? Math.log(F) : F;
         });
         series.push({ label: `${field} ${name}, fitted ${fit.form}`, x: grid, y, color: color(k) });
@@ -49,7 +50,7 @@ function sweepCharts(charts, s, sweep, fit) {
     }
     plot(charts, { name: `study-${log ? 'lnF' : 'F'}-${tag}`, title: `${log ? 'ln F' : 'F'} vs fines fraction, binary ${d(sweep.coarse)} + ${d(sweep.fine)}`,
       xLabel: 'fines mass fraction', yLabel: log ? 'ln F' : 'F', series,
-      note: `points: DEM, mean ± SE (per-packing means); lines: the fitted ${fit ? fit.form : '(no fit)'}` });
+      note: `points: DEM, mean ± SE (per-packing means); lines: the fitted ${fit ? fit.form : '(no fit)'}${fit && !fit.described ? ' (not drawn: GET /processes/pbm gave no x-millkin-F for it)' : ''}` });
   }
 }
 
@@ -108,7 +109,9 @@ function bedTable(s) {
 
 export async function studyView(body, job, results) {
   const s = results.summary;
-  const fit = selectedFit(s.fit);
+  // The F forms as the pbm schema describes them; without them the fitted curves are left out.
+  const forms = s.fit && s.fit.forms ? await api.process('pbm').then((p) => formsOfSchema(p.inputs), () => ({})) : {};
+  const fit = selectedFit(s.fit, forms);
   const charts = el('div', { class: 'charts' });
   body.append(el('h3', {}, 'Beds'), bedTable(s),
     el('p', {}, fit ? `fit: ${fit.form}, ${Object.entries(fit.parameters).map(([k, v]) => `${k} = ${fmt(v)}`).join(', ')}, RMSE ${fmt(fit.rmse, 3)} (${s.fit.selected_by})` : 'no fit'),
