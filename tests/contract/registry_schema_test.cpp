@@ -67,9 +67,10 @@ TEST(RegistrySchema, ContactModelsAreTheDemImpactSchemasTypes) {
 TEST(RegistrySchema, TangentialLawsAreTheDemImpactSchemasTangentialsAndTakeTheirParameters) {
   expect_schema_holds(dem::kTangentialLaws, dem::kTangentialLawSchemaEnums);
   const json contact = schema("dem-impact.schema.json").at(json::json_pointer("/properties/contact_model"));
-  for (const auto& law : dem::kTangentialLaws)
-    if (!law.parameter.empty())
-      EXPECT_TRUE(contact.at("properties").contains(std::string(law.parameter))) << law.name << " " << law.parameter;
+  for (const auto& law : dem::kTangentialLaws) {
+    if (law.parameter.empty()) continue;
+    EXPECT_TRUE(contact.at("properties").contains(std::string(law.parameter))) << law.name << " " << law.parameter;
+  }
 }
 
 // The schema's pairing (contact_model's allOf: if type is the model, tangential is its law) is the registry's.
