@@ -5,5 +5,5 @@ add_library(millkin_pbm STATIC
   fit_statistics.cpp fit_effectiveness.cpp fit_batch_milling.cpp fit_report_json.cpp
   pbm_process.cpp)
 target_link_libraries(millkin_pbm PUBLIC millkin_common Eigen3::Eigen
-  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   Ceres::ceres)

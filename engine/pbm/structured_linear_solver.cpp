@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 
 #include "pbm/axpy.hpp"
