@@ -1,7 +1,7 @@
 # The PBM engine. Ceres is used only by the fitting .cpp files (it compiles slowly).
 add_library(millkin_pbm STATIC
   grid.cpp breakage_rate.cpp breakage_distribution.cpp geometric_breakage.cpp effectiveness_factor.cpp tabulated_effectiveness.cpp bounded_effectiveness.cpp
-  problem.cpp axpy.cpp kinetics.cpp solution.cpp exact_solver.cpp cvode_solver.cpp vectorised_serial_ops.cpp eigen_linear_solver.cpp structured_linear_solver.cpp solver.cpp spec.cpp
+  austin_model.cpp austin_sensitivities.cpp sensitivity_equations.cpp problem.cpp axpy.cpp kinetics.cpp solution.cpp exact_solver.cpp cvode_solver.cpp vectorised_serial_ops.cpp eigen_linear_solver.cpp structured_linear_solver.cpp solver.cpp spec.cpp
   fit_statistics.cpp fit_effectiveness.cpp fit_batch_milling.cpp fit_report_json.cpp
   pbm_process.cpp)
 target_link_libraries(millkin_pbm PUBLIC millkin_common Eigen3::Eigen

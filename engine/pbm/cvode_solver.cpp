@@ -1,6 +1,7 @@
 #include "pbm/cvode_solver.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,10 @@ namespace {
 
 struct CallbackData {
   const Problem* problem;
+  const RhsParameterDerivatives* derivatives = nullptr;  // set when sensitivities are solved for
+  SensitivityWorkspace sensitivity;
+  std::vector<const double*> s;  // the sensitivities' data, and their derivatives' (CVSensRhsFn)
+  std::vector<double*> sdot;
   StructuredJacobian structured;  // filled instead of the dense matrix when the structured solver is used
   long structured_evaluations = 0;
   RhsWorkspace rhs;  // reused by every right-hand side
@@ -43,6 +48,29 @@ int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* user_data) {
     data->rhs.m = as_eigen(y);
     data->floor_hit |= pbm_rhs(*data->problem, data->rhs.m, N_VGetArrayPointer(ydot), data->rhs);
     if (!as_eigen(ydot).allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+    return 0;
+  } catch (const std::exception& e) {
+    data->callback_error = e.what();
+    return -1;
+  }
+}
+
+// ds_j/dt = J s_j + df/dp_j for every parameter at once (CVSensRhsFn).
+int sensitivity_rhs_callback(int ns, sunrealtype, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* user_data,
+                             N_Vector, N_Vector) {
+  auto* data = static_cast<CallbackData*>(user_data);
+  try {
+    SensitivityWorkspace& w = data->sensitivity;
+    w.m = as_eigen(y);
+    data->s.resize(static_cast<std::size_t>(ns));
+    data->sdot.resize(static_cast<std::size_t>(ns));
+    for (int j = 0; j < ns; ++j) {
+      data->s[static_cast<std::size_t>(j)] = N_VGetArrayPointer(yS[j]);
+      data->sdot[static_cast<std::size_t>(j)] = N_VGetArrayPointer(ySdot[j]);
+    }
+    sensitivity_rhs(*data->problem, *data->derivatives, w.m, data->s, data->sdot, w);  // floor: the state's RHS says
+    for (int j = 0; j < ns; ++j)
+      if (!as_eigen(ySdot[j]).allFinite()) return 1;  // recoverable: CVODES retries with a smaller step
     return 0;
   } catch (const std::exception& e) {
     data->callback_error = e.what();
@@ -117,6 +145,8 @@ void error_handler(int, const char* module, const char* function, char* msg, voi
 struct CvodeSession {
   SUNContext context = nullptr;
   N_Vector y = nullptr;
+  N_Vector* yS = nullptr;  // the sensitivities, ns of them
+  int ns = 0;
   N_Vector constraints = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
@@ -126,6 +156,7 @@ struct CvodeSession {
     if (linear_solver) SUNLinSolFree(linear_solver);
     if (matrix) SUNMatDestroy(matrix);
     if (constraints) N_VDestroy(constraints);
+    if (yS) N_VDestroyVectorArray(yS, ns);
     if (y) N_VDestroy(y);
     if (context) SUNContext_Free(&context);
   }
@@ -146,10 +177,45 @@ T* check_created(T* object, const char* function) {
   return object;
 }
 
-}  // namespace
+// What a sensitivity solve adds to a plain one: its request and, after the solve, its results.
+struct SensitivityRun {
+  const RhsParameterDerivatives* derivatives;
+  SensitivityOptions options;
+  SensitivitySolution* out;  // dm and the sensitivity statistics are written here
+};
 
-Solution solve_cvode(const Problem& p, const std::vector<double>& times, const SolverOptions& options,
-                     const JobContext& ctx) {
+void start_sensitivities(CvodeSession& s, CallbackData& data, const SensitivityRun& run) {
+  const std::vector<double> scales = run.derivatives->scales();
+  const std::size_t count = run.derivatives->count();
+  if (count == 0 || scales.size() != count)
+    throw std::invalid_argument("CVODES: sensitivities need at least one parameter and one scale per parameter");
+  for (const double scale : scales)
+    if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument("CVODES: parameter scales must be finite and > 0");
+  data.derivatives = run.derivatives;
+  s.ns = static_cast<int>(count);
+  s.yS = check_created(N_VCloneVectorArray(s.ns, s.y), "N_VCloneVectorArray");
+  for (int j = 0; j < s.ns; ++j) N_VConst(0.0, s.yS[j]);  // m0 does not depend on the parameters
+  const int corrector = run.options.corrector == SensitivityCorrector::Staggered ? CV_STAGGERED : CV_SIMULTANEOUS;
+  check(CVodeSensInit(s.cvode, s.ns, corrector, sensitivity_rhs_callback, s.yS), "CVodeSensInit", data);
+  check(CVodeSensEEtolerances(s.cvode), "CVodeSensEEtolerances", data);  // the state's, atol scaled by 1/scale
+  check(CVodeSetSensParams(s.cvode, nullptr, const_cast<double*>(scales.data()), nullptr), "CVodeSetSensParams", data);
+  check(CVodeSetSensErrCon(s.cvode, run.options.error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon", data);
+}
+
+void finish_sensitivities(CvodeSession& s, const CallbackData& data, const SensitivityRun& run) {
+  long value = 0;
+  check(CVodeGetSensNumRhsEvals(s.cvode, &value), "CVodeGetSensNumRhsEvals", data);
+  run.out->sensitivity_rhs_evals = value;
+  check(CVodeGetSensNumErrTestFails(s.cvode, &value), "CVodeGetSensNumErrTestFails", data);
+  run.out->sensitivity_error_test_failures = value;
+  check(CVodeGetSensNumNonlinSolvIters(s.cvode, &value), "CVodeGetSensNumNonlinSolvIters", data);
+  run.out->sensitivity_nonlinear_iterations = value;
+  check(CVodeGetSensNumNonlinSolvConvFails(s.cvode, &value), "CVodeGetSensNumNonlinSolvConvFails", data);
+  run.out->sensitivity_convergence_failures = value;
+}
+
+Solution integrate(const Problem& p, const std::vector<double>& times, const SolverOptions& options,
+                   const JobContext& ctx, const SensitivityRun* sensitivities) {
   const auto start = std::chrono::steady_clock::now();
   const auto n = static_cast<sunindextype>(p.size());
   CallbackData data;
@@ -196,6 +262,12 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
       check(CVodeSetJacFn(s.cvode, jacobian_callback), "CVodeSetJacFn", data);
   }
 
+  if (sensitivities) {
+    start_sensitivities(s, data, *sensitivities);
+    sensitivities->out->dm.assign(sensitivities->derivatives->count(),
+                                  Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(times.size())));
+  }
+
   Solution sol;
   sol.times = times;
   sol.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(times.size()));
@@ -208,6 +280,11 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
       // projection's mass balance and sign.
       check(CVodeSetStopTime(s.cvode, times[k]), "CVodeSetStopTime", data);
       check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
+      if (sensitivities) {
+        check(CVodeGetSens(s.cvode, &t_reached, s.yS), "CVodeGetSens", data);
+        for (int j = 0; j < s.ns; ++j)
+          sensitivities->out->dm[static_cast<std::size_t>(j)].col(static_cast<Eigen::Index>(k)) = as_eigen(s.yS[j]);
+      }
     }
     sol.m.col(static_cast<Eigen::Index>(k)) = as_eigen(s.y);
     ctx.report(t_end > 0.0 ? times[k] / t_end : 1.0, "CVODE BDF");
@@ -232,9 +309,29 @@ Solution solve_cvode(const Problem& p, const std::vector<double>& times, const S
   sol.stats.method = "cvode-bdf";
   sol.stats.linear_solver = structured ? "structured" : options.linear_solver == LinearSolver::EigenLU ? "eigen-lu" : "sundials-dense";
   sol.stats.jacobian = options.jacobian == JacobianKind::Analytic ? "analytic" : "difference-quotient";
+  if (sensitivities) {
+    finish_sensitivities(s, data, *sensitivities);
+    sol.stats.method = "cvodes-bdf-sensitivities";
+  }
   sol.floor_hit = data.floor_hit;
   sol.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;
+}
+
+}  // namespace
+
+Solution solve_cvode(const Problem& p, const std::vector<double>& times, const SolverOptions& options,
+                     const JobContext& ctx) {
+  return integrate(p, times, options, ctx, nullptr);
+}
+
+SensitivitySolution solve_cvode_sensitivities(const Problem& p, const std::vector<double>& times,
+                                              const SolverOptions& options, const RhsParameterDerivatives& derivatives,
+                                              const SensitivityOptions& sensitivity, const JobContext& ctx) {
+  SensitivitySolution out;
+  const SensitivityRun run{&derivatives, sensitivity, &out};
+  out.solution = integrate(p, times, options, ctx, &run);
+  return out;
 }
 
 }  // namespace millkin::pbm

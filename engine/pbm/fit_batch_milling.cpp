@@ -1,11 +1,14 @@
 #include "pbm/fit_batch_milling.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
 
+#include "pbm/austin_sensitivities.hpp"
+#include "pbm/cvode_solver.hpp"
 #include "pbm/fit_statistics.hpp"
 #include "pbm/solution.hpp"
 
@@ -13,7 +16,7 @@ namespace millkin::pbm {
 
 namespace {
 
-constexpr std::size_t kParameterCount = 9;
+constexpr std::size_t kParameterCount = kAustinParameterCount;
 
 struct Bounds {
   double lo, hi;
@@ -22,22 +25,10 @@ struct Bounds {
 constexpr Bounds kBounds[kParameterCount] = {{1e-12, 1e15}, {0.0, 5.0},  {1e-9, 1.0},  {0.0, 20.0}, {0.0, 1.0},
                                              {1e-3, 10.0},  {1e-3, 20.0}, {-4.0, 4.0}, {0.0, 3.0}};
 
-std::array<double, kParameterCount> pack(const AustinModel& m) {
-  return {m.rate.A, m.rate.alpha, m.rate.mu, m.rate.Lambda, m.distribution.phi, m.distribution.gamma,
-          m.distribution.beta, m.kappa, m.omega};
-}
-
-AustinModel unpack(AustinModel m, const double* const* v) {
-  m.rate.A = *v[0];
-  m.rate.alpha = *v[1];
-  m.rate.mu = *v[2];
-  m.rate.Lambda = *v[3];
-  m.distribution.phi = *v[4];
-  m.distribution.gamma = *v[5];
-  m.distribution.beta = *v[6];
-  m.kappa = *v[7];
-  m.omega = *v[8];
-  return m;
+AustinParameterValues values_of(const double* const* v) {
+  AustinParameterValues out;
+  for (std::size_t k = 0; k < kParameterCount; ++k) out[k] = *v[k];
+  return out;
 }
 
 // The measured cumulative passing at u_2..u_N for every time, stacked time-major.
@@ -48,37 +39,92 @@ Eigen::VectorXd stacked_passing(const Eigen::MatrixXd& m_by_time) {
   return out;
 }
 
+struct SolveCounts {
+  std::atomic<long> solves{0}, sensitivity_solves{0};
+};
+
+// The residuals at one point: modelled minus observed passing. False for an invalid trial point (Ceres then
+// shrinks its step).
+bool passing_residuals(const AustinModel& model, const BatchMillingData& data, const SolverOptions& solver,
+                       const Eigen::VectorXd& observed, double* residuals, SolveCounts& counts) {
+  try {
+    ++counts.solves;
+    const Solution sol = solve(model.problem(), data.times, solver);
+    const Eigen::VectorXd modelled = stacked_passing(sol.m);
+    Eigen::Map<Eigen::VectorXd>(residuals, observed.size()) = modelled - observed;
+    return modelled.allFinite();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// For Ceres' central differences (DynamicNumericDiffCostFunction).
 struct PassingResidual {
   const AustinModel* initial;
   const BatchMillingData* data;
   SolverOptions solver;
   Eigen::VectorXd observed;
+  SolveCounts* counts;
 
   bool operator()(const double* const* parameters, double* residuals) const {
+    return passing_residuals(with_parameter_values(*initial, values_of(parameters)), *data, solver, observed, residuals,
+                             *counts);
+  }
+};
+
+// The analytic cost: residuals as PassingResidual's, and where Ceres asks for the Jacobian, dP/dp_k from one
+// CVODES solve with the sensitivities of every parameter Ceres wants (the free ones). Every cost Ceres compares
+// must be the same function of the parameters whichever evaluation produced it, so the residuals of a Jacobian
+// evaluation are the sensitivity solve's m only where that is the plain solve's m bit for bit (CVODE path, no
+// sensitivity convergence failure: cvode_solver.hpp), else those of a plain solve.
+class PassingSensitivityCost final : public ceres::CostFunction {
+ public:
+  PassingSensitivityCost(const AustinModel* initial, const BatchMillingData* data, SolverOptions solver,
+                         Eigen::VectorXd observed, SolveCounts* counts)
+      : initial_(initial), data_(data), solver_(solver), observed_(std::move(observed)), counts_(counts) {
+    for (std::size_t k = 0; k < kParameterCount; ++k) mutable_parameter_block_sizes()->push_back(1);
+    set_num_residuals(static_cast<int>(observed_.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const AustinModel model = with_parameter_values(*initial_, values_of(parameters));
+    std::vector<AustinParameter> wanted;
+    for (std::size_t k = 0; jacobians && k < kParameterCount; ++k)
+      if (jacobians[k]) wanted.push_back(static_cast<AustinParameter>(k));
+    if (wanted.empty()) return passing_residuals(model, *data_, solver_, observed_, residuals, *counts_);
     try {
-      const AustinModel model = unpack(*initial, parameters);
-      const Solution sol = solve(model.problem(), data->times, solver);
-      const Eigen::VectorXd modelled = stacked_passing(sol.m);
-      Eigen::Map<Eigen::VectorXd>(residuals, observed.size()) = modelled - observed;
+      ++counts_->sensitivity_solves;
+      const Problem problem = model.problem();
+      const AustinRhsDerivatives derivatives(model, problem, wanted);
+      const SensitivitySolution sol = solve_cvode_sensitivities(problem, data_->times, solver_, derivatives);
+      for (std::size_t j = 0; j < wanted.size(); ++j) {
+        const Eigen::VectorXd column = stacked_passing(sol.dm[j]);  // P is linear in m
+        if (!column.allFinite()) return false;
+        Eigen::Map<Eigen::VectorXd>(jacobians[static_cast<std::size_t>(wanted[j])], column.size()) = column;
+      }
+      if (chosen_method(problem, solver_) != Method::Cvode || sol.sensitivity_convergence_failures > 0)
+        return passing_residuals(model, *data_, solver_, observed_, residuals, *counts_);
+      const Eigen::VectorXd modelled = stacked_passing(sol.solution.m);
+      Eigen::Map<Eigen::VectorXd>(residuals, observed_.size()) = modelled - observed_;
       return modelled.allFinite();
     } catch (const std::exception&) {
-      return false;  // an invalid trial point: Ceres shrinks its step
+      return false;
     }
   }
+
+ private:
+  const AustinModel* initial_;
+  const BatchMillingData* data_;
+  SolverOptions solver_;
+  Eigen::VectorXd observed_;
+  SolveCounts* counts_;
 };
 
 }  // namespace
 
-Problem AustinModel::problem() const {
-  std::shared_ptr<const EffectivenessFactor> F;
-  if (kappa != 0.0) F = std::make_shared<PowerLawEffectiveness>(grid.representative_sizes(), kappa, omega, floor);
-  if (F && bounds) F = std::make_shared<BoundedEffectiveness>(F, *bounds);
-  return make_problem(grid, austin_rates(rate, grid), austin_breakage_matrix(distribution, grid), F, m0);
-}
-
 BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMillingData& data,
                                   const std::vector<std::string>& free, const SolverOptions& solver_options,
-                                  int max_iterations) {
+                                  int max_iterations, FitJacobian jacobian) {
   const auto n = static_cast<Eigen::Index>(initial.grid.size());
   if (data.m.rows() != n || data.m.cols() != static_cast<Eigen::Index>(data.times.size()) || data.times.empty())
     throw std::invalid_argument("batch-milling fit: data.m must be N x (number of times), at least one time");
@@ -89,25 +135,32 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
     if (it == names.end()) throw std::invalid_argument("batch-milling fit: unknown parameter " + f);
     is_free[static_cast<std::size_t>(it - names.begin())] = true;
   }
-  std::array<double, kParameterCount> values = pack(initial);
+  AustinParameterValues values = parameter_values(initial);
   if (is_free[2] && !(values[2] > 0.0)) values[2] = initial.grid.upper(0);  // fitting mu needs a finite start
   if (is_free[8] && values[7] == 0.0) values[7] = 0.1;  // omega is invisible at kappa = 0
 
-  auto* functor = new PassingResidual{&initial, &data, solver_options, stacked_passing(data.m)};
-  // Numerical differences need answers much tighter than their step: tighten the ODE tolerances.
-  functor->solver.rtol = std::min(solver_options.rtol, 1e-10);
-  functor->solver.atol = std::min(solver_options.atol, 1e-14);
-  const auto residual_count = static_cast<int>(functor->observed.size());
-  ceres::NumericDiffOptions diff_options;
-  diff_options.relative_step_size = 1e-5;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<PassingResidual, ceres::CENTRAL>(
-      functor, ceres::TAKE_OWNERSHIP, diff_options);
-  std::vector<double*> blocks;
-  for (auto& v : values) {
-    cost->AddParameterBlock(1);
-    blocks.push_back(&v);
+  // Numerical differences need answers much tighter than their step: tighten the ODE tolerances (kept for the
+  // sensitivities too, so that both Jacobians belong to the same residuals).
+  SolverOptions solver = solver_options;
+  solver.rtol = std::min(solver_options.rtol, 1e-10);
+  solver.atol = std::min(solver_options.atol, 1e-14);
+  const Eigen::VectorXd observed = stacked_passing(data.m);
+  const auto residual_count = static_cast<int>(observed.size());
+  SolveCounts counts;
+  ceres::CostFunction* cost = nullptr;
+  if (jacobian == FitJacobian::Sensitivities) {
+    cost = new PassingSensitivityCost(&initial, &data, solver, observed, &counts);
+  } else {
+    ceres::NumericDiffOptions diff_options;
+    diff_options.relative_step_size = 1e-5;
+    auto* numeric = new ceres::DynamicNumericDiffCostFunction<PassingResidual, ceres::CENTRAL>(
+        new PassingResidual{&initial, &data, solver, observed, &counts}, ceres::TAKE_OWNERSHIP, diff_options);
+    for (std::size_t k = 0; k < kParameterCount; ++k) numeric->AddParameterBlock(1);
+    numeric->SetNumResiduals(residual_count);
+    cost = numeric;
   }
-  cost->SetNumResiduals(residual_count);
+  std::vector<double*> blocks;
+  for (auto& v : values) blocks.push_back(&v);
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, blocks);
   for (std::size_t k = 0; k < kParameterCount; ++k) {
@@ -129,7 +182,7 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
 
-  BatchMillingFit out{{}, initial};
+  BatchMillingFit out{{}, initial, {}};
   FitReport& report = out.report;
   for (std::size_t k = 0; k < kParameterCount; ++k) report.parameters.push_back({names[k], values[k], 0.0, is_free[k]});
   report.initial_cost = summary.initial_cost;
@@ -154,9 +207,9 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
   set_standard_errors(J, r, free_parameters);
   set_goodness_of_fit(r, stacked_passing(data.m), report);
 
-  std::array<const double*, kParameterCount> fitted;
-  for (std::size_t k = 0; k < kParameterCount; ++k) fitted[k] = &values[k];
-  out.model = unpack(initial, fitted.data());
+  out.model = with_parameter_values(initial, values);
+  out.effort = {summary.num_residual_evaluations, summary.num_jacobian_evaluations, counts.solves.load(),
+                counts.sensitivity_solves.load()};
   return out;
 }
 

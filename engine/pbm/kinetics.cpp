@@ -70,6 +70,36 @@ void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J
   J += bG - G;
 }
 
+void JacobianInner::prepare(const Problem& p, const Eigen::VectorXd& m) {
+  floor_hit = breakage_rates(p, m, k, F);
+  linear = p.is_linear();
+  rank_one = false;
+  if (linear) return;
+  mS = m.cwiseProduct(p.S);
+  Eigen::VectorXd a;
+  rank_one = p.F->rank_one_jacobian(m, a, c);
+  if (rank_one) w = mS.cwiseProduct(a);
+  else p.F->jacobian(m, dF);
+}
+
+void JacobianInner::apply(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const {
+  out = k.cwiseProduct(v);
+  if (linear) return;
+  if (rank_one) out += c.dot(v) * w;
+  else out += mS.cwiseProduct(dF * v);
+}
+
+void pbm_jacobian_times(const Problem& p, const Eigen::VectorXd& m, const Eigen::MatrixXd& V, Eigen::MatrixXd& JV) {
+  JacobianInner inner;
+  inner.prepare(p, m);
+  JV.resize(V.rows(), V.cols());
+  Eigen::VectorXd g(V.rows());
+  for (Eigen::Index j = 0; j < V.cols(); ++j) {
+    inner.apply(V.col(j), g);
+    apply_b_minus_identity(p, g, JV.col(j).data());
+  }
+}
+
 Eigen::MatrixXd linear_rate_matrix(const Problem& p) {
   Eigen::MatrixXd K = p.b.triangularView<Eigen::StrictlyLower>();
   K -= Eigen::MatrixXd::Identity(p.b.rows(), p.b.cols());

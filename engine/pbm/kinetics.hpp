@@ -29,6 +29,23 @@ bool pbm_rhs(const Problem& p, const Eigen::VectorXd& m, double* dmdt, RhsWorksp
 // O(N^2) when F's Jacobian is rank one, O(N^3) otherwise.
 void pbm_jacobian(const Problem& p, const Eigen::VectorXd& m, Eigen::MatrixXd& J);
 
+// J v without forming J: J v = (b - I) g'(v) with g'(v) = k o v + (m o S) o (dF v) the derivative of g = k o m.
+// prepare() once per state, then apply() is O(N) per vector when dF is rank one (dF v = a (c.v); a dense product
+// otherwise). The J s terms of the forward-sensitivity equations (sensitivity_equations.hpp).
+struct JacobianInner {
+  Eigen::VectorXd k, F;      // at the prepared state
+  Eigen::VectorXd mS, w, c;  // m o S; when dF = a c^T is rank one, w = (m o S) o a
+  Eigen::MatrixXd dF;        // dense dF when F is non-linear and not rank one
+  bool linear = true, rank_one = false;
+  bool floor_hit = false;    // F's floor guard was active at the prepared state
+
+  void prepare(const Problem& p, const Eigen::VectorXd& m);
+  void apply(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const;  // out = g'(v)
+};
+
+// JV = J(m) V for every column of V.
+void pbm_jacobian_times(const Problem& p, const Eigen::VectorXd& m, const Eigen::MatrixXd& V, Eigen::MatrixXd& JV);
+
 // The LTINV rate matrix K = (b - I) diag(S): dm/dt = K m when F == 1.
 Eigen::MatrixXd linear_rate_matrix(const Problem& p);
 
