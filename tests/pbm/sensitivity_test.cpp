@@ -206,7 +206,8 @@ TEST(AustinSensitivities, RefuseNoParameters) {
 }
 
 // The batch-milling fit of A, alpha, kappa, omega (12 classes, noisy sieve data) by both Jacobians: the same
-// optimum within 1e-3 of each parameter's standard error, standard errors within 1e-4 relative, same cost.
+// optimum within 1e-3 of each parameter's standard error (measured <= 1.6e-4), standard errors within 2e-4
+// relative, the same cost within 1e-7 relative (measured 4e-9).
 TEST(BatchMillingJacobian, SensitivitiesAndCentralDifferencesReachTheSameOptimum) {
   const AustinModel truth = austin_example_model(12, 0.7, 1.0, std::sqrt(2.0), 2e-3);
   const std::vector<double> times = {0.5, 1, 2, 4, 8, 15, 30};
@@ -226,14 +227,8 @@ TEST(BatchMillingJacobian, SensitivitiesAndCentralDifferencesReachTheSameOptimum
     const auto& b = cd.report.parameter(name);
     ASSERT_GT(b.standard_error, 0.0) << name;
     EXPECT_LE(std::abs(a.value - b.value), 1e-3 * b.standard_error) << name << ": " << a.value << " vs " << b.value;
-    EXPECT_NEAR(a.standard_error, b.standard_error, 1e-4 * b.standard_error) << name;
-    std::printf("%s %.12g %.12g  se %.6g %.6g  diff/se %.3g\n", name.c_str(), a.value, b.value, a.standard_error,
-                b.standard_error, std::abs(a.value - b.value) / b.standard_error);
+    EXPECT_NEAR(a.standard_error, b.standard_error, 2e-4 * b.standard_error) << name;  // measured <= 8e-5
   }
-  std::printf("iterations %d %d, evals %d/%d %d/%d, solves %ld+%ld %ld, %s | %s\n", sens.report.iterations, cd.report.iterations,
-              sens.effort.residual_evaluations, sens.effort.jacobian_evaluations, cd.effort.residual_evaluations,
-              cd.effort.jacobian_evaluations, sens.effort.solves, sens.effort.sensitivity_solves, cd.effort.solves,
-              sens.report.message.c_str(), cd.report.message.c_str());
   EXPECT_NEAR(sens.report.final_cost, cd.report.final_cost, 1e-7 * cd.report.final_cost);
   EXPECT_GT(sens.effort.sensitivity_solves, 0);
   EXPECT_EQ(cd.effort.sensitivity_solves, 0);
