@@ -110,14 +110,18 @@ void report_fit(const FitCase& c, int repeats) {
   }
   std::printf("### %s\n\n", c.name.c_str());
   std::printf("| Jacobian | median wall (s) | median CPU (s) | CPU min–max (s) | iterations | Ceres residual / Jacobian evaluations | "
-              "PBM solves + sensitivity solves | final cost | converged |\n|---|---|---|---|---|---|---|---|---|\n");
+              "PBM solves + sensitivity solves | steps per solve: plain / sensitivity | final cost | converged |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto* t : {&cd, &sens}) {
     const auto& f = *t->last;
-    std::printf("| %s | %.3f | %.3f | %.3f–%.3f | %d | %d / %d | %ld + %ld | %.10e | %s |\n",
+    const auto per = [](long steps, long solves) { return solves ? static_cast<double>(steps) / static_cast<double>(solves) : 0.0; };
+    std::printf("| %s | %.3f | %.3f | %.3f–%.3f | %d | %d / %d | %ld + %ld | %.0f / %.0f | %.10e | %s |\n",
                 t == &cd ? "central differences" : "CVODES sensitivities", median(t->wall), median(t->cpu),
                 *std::min_element(t->cpu.begin(), t->cpu.end()), *std::max_element(t->cpu.begin(), t->cpu.end()),
                 f.report.iterations, f.effort.residual_evaluations, f.effort.jacobian_evaluations, f.effort.solves,
-                f.effort.sensitivity_solves, f.report.final_cost, f.report.converged ? "yes" : "no");
+                f.effort.sensitivity_solves, per(f.effort.solve_steps, f.effort.solves),
+                per(f.effort.sensitivity_solve_steps, f.effort.sensitivity_solves), f.report.final_cost,
+                f.report.converged ? "yes" : "no");
   }
   std::printf("\nCPU-time ratio central differences / sensitivities: **%.1fx** (wall %.1fx), %d runs each.\n\n",
               median(cd.cpu) / median(sens.cpu), median(cd.wall) / median(sens.wall), repeats);

@@ -7,7 +7,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${1:-$root/build}"
 [ -f "$build/CMakeCache.txt" ] || cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j2 --target pbm-bench >/dev/null
+cmake --build "$build" -j2 --target pbm-bench pbm-fit-bench >/dev/null
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 sizes="${PBM_BENCH_SIZES:-30,60,120,240,480}"
@@ -25,3 +25,8 @@ echo
 echo "## Accuracy versus cost (millkin CVODE, analytic Jacobian, default linear solver)"
 echo
 "$build/bench/pbm/pbm-bench" accuracy
+echo
+echo "## The batch-milling fit: CVODES forward sensitivities vs central differences (issue 12 §1)"
+echo
+"$build/bench/pbm/pbm-fit-bench" fit "$root/examples/pbm-fit.json" "${PBM_FIT_REPEATS:-5}"
+"$build/bench/pbm/pbm-fit-bench" sensitivities "$root/examples/pbm-fit.json" "${PBM_FIT_REPEATS:-5}"

@@ -40,7 +40,7 @@ Eigen::VectorXd stacked_passing(const Eigen::MatrixXd& m_by_time) {
 }
 
 struct SolveCounts {
-  std::atomic<long> solves{0}, sensitivity_solves{0};
+  std::atomic<long> solves{0}, sensitivity_solves{0}, solve_steps{0}, sensitivity_solve_steps{0};
 };
 
 // The residuals at one point: modelled minus observed passing. False for an invalid trial point (Ceres then
@@ -50,6 +50,7 @@ bool passing_residuals(const AustinModel& model, const BatchMillingData& data, c
   try {
     ++counts.solves;
     const Solution sol = solve(model.problem(), data.times, solver);
+    counts.solve_steps += sol.stats.steps;
     const Eigen::VectorXd modelled = stacked_passing(sol.m);
     Eigen::Map<Eigen::VectorXd>(residuals, observed.size()) = modelled - observed;
     return modelled.allFinite();
@@ -97,6 +98,7 @@ class PassingSensitivityCost final : public ceres::CostFunction {
       const Problem problem = model.problem();
       const AustinRhsDerivatives derivatives(model, problem, wanted);
       const SensitivitySolution sol = solve_cvode_sensitivities(problem, data_->times, solver_, derivatives);
+      counts_->sensitivity_solve_steps += sol.solution.stats.steps;
       for (std::size_t j = 0; j < wanted.size(); ++j) {
         const Eigen::VectorXd column = stacked_passing(sol.dm[j]);  // P is linear in m
         if (!column.allFinite()) return false;
@@ -209,7 +211,8 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
 
   out.model = with_parameter_values(initial, values);
   out.effort = {summary.num_residual_evaluations, summary.num_jacobian_evaluations, counts.solves.load(),
-                counts.sensitivity_solves.load()};
+                counts.sensitivity_solves.load(),   counts.solve_steps.load(),
+                counts.sensitivity_solve_steps.load()};
   return out;
 }
 

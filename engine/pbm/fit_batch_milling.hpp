@@ -34,6 +34,7 @@ struct FitEffort {
   int jacobian_evaluations = 0;
   long solves = 0;               // plain PBM solves
   long sensitivity_solves = 0;   // CVODES solves with sensitivities
+  long solve_steps = 0, sensitivity_solve_steps = 0;  // their CVODE steps, summed (0 for an exact solve)
 };
 
 struct BatchMillingFit {
