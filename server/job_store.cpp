@@ -82,15 +82,24 @@ void add_column_if_missing(Database& db, const std::string& column, const std::s
   if (!s.step()) db.exec("ALTER TABLE jobs ADD COLUMN " + column + " " + type);
 }
 
+// Creates or updates the schema through the write connection; returns `file` for the readers to open.
+const std::filesystem::path& with_schema(Database& db, const std::filesystem::path& file) {
+  std::lock_guard lock(db.mutex());
+  WriteTransaction tx(db);
+  db.exec(kSchema);
+  add_column_if_missing(db, "slurm_job_id", "TEXT");
+  tx.commit();
+  return file;
+}
+
+// Read-only connections for status reads and listings: more than the two cores, so that a reader
+// descheduled while it holds one does not stall the others.
+constexpr std::size_t kReadConnections = 4;
+
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& db_file) : db_(db_file) {
-  std::lock_guard lock(db_.mutex());
-  WriteTransaction tx(db_);
-  db_.exec(kSchema);
-  add_column_if_missing(db_, "slurm_job_id", "TEXT");
-  tx.commit();
-}
+JobStore::JobStore(const std::filesystem::path& db_file)
+    : db_(db_file), readers_(with_schema(db_, db_file), kReadConnections) {}
 
 void JobStore::insert(const JobRecord& j, const std::string& idempotency_key) {
   std::lock_guard lock(db_.mutex());
@@ -112,30 +121,35 @@ void JobStore::insert(const JobRecord& j, const std::string& idempotency_key) {
 }
 
 std::optional<JobRecord> JobStore::get(const std::string& id) {
-  std::lock_guard lock(db_.mutex());
-  auto s = db_.prepare(std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
-  s.bind(1, id);
-  if (!s.step()) return std::nullopt;
-  return read_job(s);
+  static const std::string sql = std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?";
+  return readers_.with([&](Database& db) -> std::optional<JobRecord> {
+    auto s = db.prepare(sql);
+    s.bind(1, id);
+    if (!s.step()) return std::nullopt;
+    return read_job(s);
+  });
 }
 
 std::vector<JobRecord> JobStore::list(const JobFilter& f) {
-  std::lock_guard lock(db_.mutex());
-  auto s = db_.prepare(std::string("SELECT ") + kColumns +
-                       " FROM jobs WHERE seq > ?1 AND (?2 IS NULL OR status = ?2) AND (?3 IS NULL OR process = ?3)"
-                       " ORDER BY seq LIMIT ?4");
-  s.bind(1, f.after_seq).bind(2, f.status).bind(3, f.process).bind(4, std::int64_t{f.limit});
-  std::vector<JobRecord> out;
-  while (s.step()) out.push_back(read_job(s));
-  return out;
+  static const std::string sql =
+      std::string("SELECT ") + kColumns +
+      " FROM jobs WHERE seq > ?1 AND (?2 IS NULL OR status = ?2) AND (?3 IS NULL OR process = ?3) ORDER BY seq LIMIT ?4";
+  return readers_.with([&](Database& db) {
+    auto s = db.prepare(sql);
+    s.bind(1, f.after_seq).bind(2, f.status).bind(3, f.process).bind(4, std::int64_t{f.limit});
+    std::vector<JobRecord> out;
+    while (s.step()) out.push_back(read_job(s));
+    return out;
+  });
 }
 
 std::map<std::string, long> JobStore::count_by_status() {
-  std::lock_guard lock(db_.mutex());
-  auto s = db_.prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
-  std::map<std::string, long> out;
-  while (s.step()) out[s.text(0)] = static_cast<long>(s.integer(1));
-  return out;
+  return readers_.with([](Database& db) {
+    auto s = db.prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+    std::map<std::string, long> out;
+    while (s.step()) out[s.text(0)] = static_cast<long>(s.integer(1));
+    return out;
+  });
 }
 
 bool JobStore::transition_locked(const std::string& id, const std::string& now, const std::string& set,
@@ -217,10 +231,11 @@ std::optional<std::string> JobStore::dismiss(const std::string& id) {
 }
 
 bool JobStore::result_path_in_use(const std::string& result_path, const std::string& except_id) {
-  std::lock_guard lock(db_.mutex());
-  auto s = db_.prepare("SELECT 1 FROM jobs WHERE result_path = ?1 AND id != ?2 AND status = 'successful' LIMIT 1");
-  s.bind(1, result_path).bind(2, except_id);
-  return s.step();
+  return readers_.with([&](Database& db) {
+    auto s = db.prepare("SELECT 1 FROM jobs WHERE result_path = ?1 AND id != ?2 AND status = 'successful' LIMIT 1");
+    s.bind(1, result_path).bind(2, except_id);
+    return s.step();
+  });
 }
 
 std::vector<std::pair<std::string, std::string>> JobStore::expire_finished_before(const std::string& cutoff,
@@ -244,14 +259,16 @@ std::vector<std::pair<std::string, std::string>> JobStore::expire_finished_befor
 
 std::optional<JobRecord> JobStore::find_reusable(const std::string& input_hash, const std::string& spec,
                                                  const std::string& engine_version) {
-  std::lock_guard lock(db_.mutex());
   // The hash narrows the search; comparing the spec text itself rules out a hash collision.
-  auto s = db_.prepare(std::string("SELECT ") + kColumns +
-                       " FROM jobs WHERE input_hash = ?1 AND spec = ?2 AND engine_version = ?3 AND "
-                       "status = 'successful' AND result_path IS NOT NULL ORDER BY seq LIMIT 1");
-  s.bind(1, input_hash).bind(2, spec).bind(3, engine_version);
-  if (!s.step()) return std::nullopt;
-  return read_job(s);
+  static const std::string sql = std::string("SELECT ") + kColumns +
+                                 " FROM jobs WHERE input_hash = ?1 AND spec = ?2 AND engine_version = ?3 AND "
+                                 "status = 'successful' AND result_path IS NOT NULL ORDER BY seq LIMIT 1";
+  return readers_.with([&](Database& db) -> std::optional<JobRecord> {
+    auto s = db.prepare(sql);
+    s.bind(1, input_hash).bind(2, spec).bind(3, engine_version);
+    if (!s.step()) return std::nullopt;
+    return read_job(s);
+  });
 }
 
 RecoveryReport JobStore::recover(int max_attempts, bool keep_slurm_jobs) {

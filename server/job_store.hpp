@@ -1,7 +1,8 @@
 #pragma once
 // The persistent queue and job table in SQLite. Every state change is one short write transaction, and
 // each change names the state it expects (WHERE status = ...), so concurrent workers, cancels and
-// recovery cannot overwrite one another.
+// recovery cannot overwrite one another. Reads outside a transaction go to read-only connections (WAL), so
+// they run beside writes and beside one another.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -96,7 +97,8 @@ class JobStore {
   bool transition_locked(const std::string& id, const std::string& now, const std::string& set,
                          const std::string& guard, const std::vector<SqlValue>& values);
 
-  Database db_;
+  Database db_;          // every write, and reads inside a write transaction
+  ReaderPool readers_;  // reads outside one (status, listings, reuse look-ups)
 };
 
 }  // namespace millkin::server

@@ -13,7 +13,7 @@ set(server_test_definitions
   MILLKIN_TEST_SERVER_BIN="$<TARGET_FILE:millkin-test-server>"
   MILLKIN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 
-add_executable(test_server_unit store_test.cpp schema_validator_test.cpp resource_limits_test.cpp result_file_test.cpp
+add_executable(test_server_unit store_test.cpp store_readers_test.cpp schema_validator_test.cpp resource_limits_test.cpp result_file_test.cpp
                slurm_job_executor_test.cpp)
 target_link_libraries(test_server_unit PRIVATE millkin_server_testing GTest::gtest_main)
 target_compile_definitions(test_server_unit PRIVATE ${server_test_definitions})
