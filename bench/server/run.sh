@@ -2,14 +2,16 @@
 # Service benchmark on loopback: submissions/s and status-query latency (p50/p99) under wrk, with the
 # landing page (no job store access) as the HTTP-only peer measured in the same run; then 1,000
 # concurrent submissions, all accounted for. Uses the real server binary over the test processes
-# ("echo" jobs take microseconds, so this measures the service, not an engine).
+# ("echo" jobs take microseconds, so this measures the service, not an engine). Status and landing are
+# measured at 32 and at 64 connections (issue 11's goal: p99 < 10 ms for status reads at 64).
 #   bash bench/server/run.sh [BUILD_DIR] [SECONDS] [REPEATS]   (defaults: build 5 3; needs wrk and python3)
+#   MILLKIN_BENCH_SERVER=path/to/millkin-test-server measures another build of the server (before/after).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 secs=${2:-5}
 reps=${3:-3}
-bin=$build/tests/server/millkin-test-server
+bin=${MILLKIN_BENCH_SERVER:-$build/tests/server/millkin-test-server}
 [[ -x $bin ]] || cmake --build "$build" --target millkin-test-server >/dev/null
 out=bench/out/server
 rm -rf "$out" && mkdir -p "$out"
@@ -34,12 +36,16 @@ run() {  # name, wrk args...: appends "name RESULT ..." to the results file
   local name=$1; shift
   echo "$name $(wrk "$@" | grep '^RESULT')" | tee -a "$out/wrk.txt"
 }
-echo "# $(date -u +%FT%TZ) $(nproc) cores, wrk -t2 -c32 -d${secs}s x $reps, server: 2 workers, 64 HTTP threads"
+echo "# $(date -u +%FT%TZ) $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), wrk -t2 -c32/-c64 -d${secs}s x $reps," \
+  "server: 2 workers, 64 HTTP threads, $bin"
 for _ in $(seq "$reps"); do
   run landing -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/"
   run status -t2 -c32 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
   run submit -t2 -c32 -d"${secs}s" -s "$out/submit.lua" "$url/"
+  run landing64 -t2 -c64 -d"${secs}s" -s "$out/get.lua" "$url/"
+  run status64 -t2 -c64 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
 done
+echo "# load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 python3 bench/server/summarise.py "$out/wrk.txt"
 start_server burst  # a fresh store, so the count covers exactly the burst
 python3 bench/server/burst.py "$port" 1000

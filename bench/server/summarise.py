@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Medians over the repeats of each wrk measurement, with the ratio to the landing page (the HTTP-only
-peer measured in the same run): the cost the job store and the queue add on top of HTTP."""
+peer measured in the same run, at the same number of connections): the cost the job store and the queue
+add on top of HTTP."""
 import statistics
 import sys
 
@@ -10,11 +11,13 @@ for line in open(sys.argv[1]):
     kv = dict(f.split("=") for f in fields)
     runs.setdefault(name, []).append({k: float(v) for k, v in kv.items()})
 med = {n: {k: statistics.median(r[k] for r in rs) for k in rs[0]} for n, rs in runs.items()}
-base = med["landing"]
-print("| endpoint | requests/s (median) | p50 ms | p99 ms | throughput vs landing | errors |")
-print("| --- | --- | --- | --- | --- | --- |")
+print("| endpoint | connections | requests/s (median) | p50 ms | p99 ms | p99 vs landing | throughput vs landing | errors |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- |")
 label = {"landing": "GET / (peer: no store)", "status": "GET /jobs/{id}", "submit": "POST /processes/echo/execution"}
-for n in ("landing", "status", "submit"):
-    m = med[n]
-    print(f"| {label[n]} | {m['rps']:.0f} | {m['p50_ms']:.2f} | {m['p99_ms']:.1f} | "
-          f"{m['rps'] / base['rps']:.2f} | {sum(r['errors'] for r in runs[n]):.0f} |")
+for n in ("landing", "status", "submit", "landing64", "status64"):
+    if n not in med:
+        continue
+    m, base = med[n], med["landing64" if n.endswith("64") else "landing"]
+    print(f"| {label[n.removesuffix('64')]} | {64 if n.endswith('64') else 32} | {m['rps']:.0f} | {m['p50_ms']:.2f} | "
+          f"{m['p99_ms']:.1f} | {m['p99_ms'] / base['p99_ms']:.2f} | {m['rps'] / base['rps']:.2f} | "
+          f"{sum(r['errors'] for r in runs[n]):.0f} |")
