@@ -24,7 +24,7 @@ RUN --mount=type=secret,id=ca_bundle \
 FROM docker.io/library/debian:12 AS runtime
 RUN apt-get update -q \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
-      libstdc++6 libgomp1 libsundials-cvode6 libhdf5-103-1 libsqlite3-0 libcpp-httplib0.11 \
+      libstdc++6 libgomp1 libsundials-cvodes6 libhdf5-103-1 libsqlite3-0 libcpp-httplib0.11 \
       libgoogle-glog0v6 libgflags2.2 libcholmod3 libcxsparse3 libmetis5 libopenblas0 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /usr/local/bin/
