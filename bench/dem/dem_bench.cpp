@@ -1,5 +1,7 @@
 // dem-bench: the DEM engine's own benchmarks (not in CI).
 //   dem-bench scaling [MAX_PARTICLES] [events-off]   particle-steps/s from 1k to 200k particles, 1 and 2 threads
+//   dem-bench tile K [REPS] [events-off]            one scaling row (K x K tiles), each repeat's wall s on a line:
+//                                       for A/B runs of two builds, alternated by bench/dem/ab.sh
 //   dem-bench accuracy [soft-only]      E softening x time-step fraction -> runtime, collisions, spectra
 //                                       (soft-only: E/10 .. E/1000, skipping the slow real-E rows)
 // A periodic settled bed tiles seamlessly, so the large beds of the scaling run are copies of one settled
@@ -112,6 +114,21 @@ int scaling(std::size_t max_particles, bool events) {
   return 0;
 }
 
+// One row of the scaling run, every repeat printed (no median): the unit an A/B comparison alternates.
+int one_tile(int k, int reps, bool events) {
+  Scene s = base_scene(5e8, 0.0);
+  s.record.events = s.record.aggregates = events;
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
+  const BedParticles bed = tile(prepare_bed(s, dt, {}).bed, s.bed.Lx, s.bed.Ly, k);
+  s.bed.Lx *= k;
+  s.bed.Ly *= k;
+  s.end.max_steps = 300;
+  s.ball.gap = 0.0;
+  for (int rep = 0; rep < reps; ++rep)
+    std::printf("%zu %d %.4f\n", bed.size(), omp_get_max_threads(), run_impact(s, bed, dt).performance.wall_s);
+  return 0;
+}
+
 int accuracy(bool with_real_E) {
   // One binary bed (2 mm + 1 mm, 30% fines by mass), settled at rest at each softening's own stiffness
   // (softened settling + relaxation, dem/bed.hpp) and shared by that softening's time steps, so a stiff row
@@ -166,7 +183,9 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "scaling")
     return scaling(argc > 2 ? std::stoul(argv[2]) : 200000, !(argc > 3 && std::string(argv[3]) == "events-off"));
+  if (mode == "tile" && argc > 2)
+    return one_tile(std::stoi(argv[2]), argc > 3 ? std::stoi(argv[3]) : 1, !(argc > 4 && std::string(argv[4]) == "events-off"));
   if (mode == "accuracy") return accuracy(!(argc > 2 && std::string(argv[2]) == "soft-only"));
-  std::fprintf(stderr, "usage: dem-bench scaling [MAX_PARTICLES] | accuracy [soft-only]\n");
+  std::fprintf(stderr, "usage: dem-bench scaling [MAX_PARTICLES] [events-off] | tile K [REPS] [events-off] | accuracy [soft-only]\n");
   return 2;
 }
