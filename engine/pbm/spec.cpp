@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "common/spec_reader.hpp"
 #include "common/validation.hpp"
@@ -89,12 +90,23 @@ std::optional<RateRead> read_rate_table(SpecObject& j, const SizeGrid* grid) {
   return RateRead{tabulated_rates(*S, *grid), std::nullopt};
 }
 
-std::optional<RateRead> read_rates(SpecObject& root, const SizeGrid* grid) {
-  SpecObject j = root.required_object("breakage_rate");
+// The section `name` and its "form", one of `forms` (the first is the default); nullopt, with the error
+// recorded, when the section is missing or the form is not one of them.
+std::optional<std::pair<SpecObject, std::string>> read_form_section(SpecObject& root, const std::string& name,
+                                                                     std::vector<std::string> forms) {
+  SpecObject j = root.required_object(name);
   if (!j.valid()) return std::nullopt;
-  const auto form = j.text("form").one_of({"austin", "table"}).get_or("austin");
+  const std::string fallback = forms.front();
+  const auto form = j.text("form").one_of(std::move(forms)).get_or(fallback);
   if (!form) return std::nullopt;
-  if (*form == "table") return read_rate_table(j, grid);
+  return std::pair{std::move(j), *form};
+}
+
+std::optional<RateRead> read_rates(SpecObject& root, const SizeGrid* grid) {
+  auto section = read_form_section(root, "breakage_rate", {"austin", "table"});
+  if (!section) return std::nullopt;
+  auto& [j, form] = *section;
+  if (form == "table") return read_rate_table(j, grid);
   const auto A = j.number("A").range(0.0, 1e15).required().get();
   const auto alpha = j.number("alpha").range(0.0, 5.0).required().get();
   const auto mu = j.number("mu").range(0.0, 1.0).open_below().get_or(0.0);
@@ -154,11 +166,10 @@ std::optional<DistributionRead> read_distribution_matrix(SpecObject& j, const Si
 }
 
 std::optional<DistributionRead> read_distribution(SpecObject& root, const SizeGrid* grid) {
-  SpecObject j = root.required_object("breakage_distribution");
-  if (!j.valid()) return std::nullopt;
-  const auto form = j.text("form").one_of({"austin", "matrix"}).get_or("austin");
-  if (!form) return std::nullopt;
-  if (*form == "matrix") return read_distribution_matrix(j, grid);
+  auto section = read_form_section(root, "breakage_distribution", {"austin", "matrix"});
+  if (!section) return std::nullopt;
+  auto& [j, form] = *section;
+  if (form == "matrix") return read_distribution_matrix(j, grid);
   const auto phi = j.number("phi").range(0.0, 1.0).required().get();
   const auto gamma = j.number("gamma").range(0.0, 10.0).open_below().required().get();
   const auto beta = j.number("beta").range(0.0, 20.0).open_below().required().get();
