@@ -3,7 +3,9 @@
 # landing page (no job store access) as the HTTP-only peer measured in the same run; then 1,000
 # concurrent submissions, all accounted for. Uses the real server binary over the test processes
 # ("echo" jobs take microseconds, so this measures the service, not an engine). Status and landing are
-# measured at 32 and at 64 connections (issue 11's goal: p99 < 10 ms for status reads at 64).
+# measured at 32 and at 64 connections (issue 11's goal: p99 < 10 ms for status reads at 64), at
+# saturation (closed loop) and paced at ~5,500 req/s offered (paced.lua: the goal's rate, not the most
+# the box can take).
 #   bash bench/server/run.sh [BUILD_DIR] [SECONDS] [REPEATS]   (defaults: build 5 3; needs wrk and python3)
 #   MILLKIN_BENCH_SERVER=path/to/millkin-test-server measures another build of the server (before/after).
 set -euo pipefail
@@ -29,6 +31,9 @@ start_server load
 
 cat bench/server/report.lua >"$out/get.lua"
 cat bench/server/submit.lua bench/server/report.lua >"$out/submit.lua"
+cat bench/server/paced.lua bench/server/report.lua >"$out/paced.lua"
+# 64 connections x one request per 11.6 ms on average: ~5,500 req/s offered, the goal's 5,000 with margin.
+export MILLKIN_PACED_INTERVAL_MS=11.6
 job=$(curl -sf -H 'Content-Type: application/json' -d '{"values": [1]}' "$url/processes/echo/execution" |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["jobID"])')
 
@@ -44,6 +49,8 @@ for _ in $(seq "$reps"); do
   run submit -t2 -c32 -d"${secs}s" -s "$out/submit.lua" "$url/"
   run landing64 -t2 -c64 -d"${secs}s" -s "$out/get.lua" "$url/"
   run status64 -t2 -c64 -d"${secs}s" -s "$out/get.lua" "$url/jobs/$job"
+  run landing64paced -t2 -c64 -d"${secs}s" -s "$out/paced.lua" "$url/"
+  run status64paced -t2 -c64 -d"${secs}s" -s "$out/paced.lua" "$url/jobs/$job"
 done
 echo "# load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 python3 bench/server/summarise.py "$out/wrk.txt"
