@@ -23,6 +23,8 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "server/clock.hpp"
+#include "server/job_store.hpp"
 #include "server/server.hpp"
 #include "test_processes.hpp"
 
@@ -44,6 +46,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A job as a submission stores it (accepted, an echo job unless told), for tests that drive the store.
+inline JobRecord accepted_job(const std::string& id, const std::string& spec = "{}", const std::string& process = "echo") {
+  JobRecord j;
+  j.id = id;
+  j.process = process;
+  j.status = status::kAccepted;
+  j.spec = spec;
+  j.input_hash = "h-" + id;
+  j.engine_version = "0";
+  j.created = j.updated = now_rfc3339();
+  return j;
+}
 
 inline ServerConfig test_config(const std::filesystem::path& data_dir) {
   ServerConfig c;

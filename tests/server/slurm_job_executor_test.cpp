@@ -100,17 +100,8 @@ class FakeSlurm {
   fs::path d_;
 };
 
-JobRecord accepted_job(const std::string& id, const std::string& spec = R"({"n":1})") {
-  JobRecord j;
-  j.id = id;
-  j.process = "echo";
-  j.status = status::kAccepted;
-  j.spec = spec;
-  j.input_hash = "h-" + id;
-  j.engine_version = "0";
-  j.created = j.updated = now_rfc3339();
-  return j;
-}
+// The fake runner's jobs hold a spec it reads ({"n":1} unless a test asks for a failure mode).
+JobRecord slurm_job(const std::string& id, const std::string& spec = R"({"n":1})") { return accepted_job(id, spec); }
 
 template <class F>
 // A liveness deadline, not a timing claim: 30 s, since the sanitizer pass in CI runs these beside other tests on
@@ -143,7 +134,7 @@ TEST(SlurmJobExecutor, SubmitsRunsAndCollectsAJobLikeALocalOne) {
   TempDir dir;
   FakeSlurm slurm(dir.path());
   Service s(dir.path(), slurm);
-  s.store.insert(accepted_job("j1"));
+  s.store.insert(slurm_job("j1"));
   ASSERT_TRUE(s.executor->try_reserve());
   s.executor->submit("j1");
   ASSERT_TRUE(eventually([&] { return slurm.submitted().size() == 1; }));
@@ -217,7 +208,7 @@ TEST(SlurmJobExecutor, AFailedRunFailsTheJobWithTheRunnersMessage) {
   TempDir dir;
   FakeSlurm slurm(dir.path());
   Service s(dir.path(), slurm);
-  s.store.insert(accepted_job("bad", R"({"fail":true})"));
+  s.store.insert(slurm_job("bad", R"({"fail":true})"));
   s.executor->submit("bad");
   ASSERT_TRUE(eventually([&] { return s.store.get("bad")->slurm_job_id.has_value(); }));
   const auto [n, script] = slurm.submitted()[0];
@@ -240,8 +231,8 @@ TEST(SlurmJobExecutor, FailureMessagesNameNoServerPath) {
   FakeSlurm slurm(dir.path());
   {
     Service s(dir.path(), slurm);
-    s.store.insert(accepted_job("leak", R"({"leakpath":true})"));
-    s.store.insert(accepted_job("garbled", R"({"badresult":true})"));
+    s.store.insert(slurm_job("leak", R"({"leakpath":true})"));
+    s.store.insert(slurm_job("garbled", R"({"badresult":true})"));
     s.executor->submit("leak");
     s.executor->submit("garbled");
     ASSERT_TRUE(eventually([&] { return slurm.submitted().size() == 2; }));
@@ -260,7 +251,7 @@ TEST(SlurmJobExecutor, FailureMessagesNameNoServerPath) {
   slurm.break_sbatch();
   TempDir other;
   Service s(other.path(), slurm);
-  s.store.insert(accepted_job("refused"));
+  s.store.insert(slurm_job("refused"));
   s.executor->submit("refused");
   ASSERT_TRUE(eventually([&] { return s.status_of("refused") == status::kFailed; }));
   const std::string refused = s.store.get("refused")->message;
@@ -272,7 +263,7 @@ TEST(SlurmJobExecutor, AJobKilledByTheClusterFailsWithItsState) {
   TempDir dir;
   FakeSlurm slurm(dir.path());
   Service s(dir.path(), slurm);
-  s.store.insert(accepted_job("t"));
+  s.store.insert(slurm_job("t"));
   s.executor->submit("t");
   ASSERT_TRUE(eventually([&] { return s.store.get("t")->slurm_job_id.has_value(); }));
   const std::string n = *s.store.get("t")->slurm_job_id;
@@ -288,7 +279,7 @@ TEST(SlurmJobExecutor, CancelScancelsTheSlurmJob) {
   TempDir dir;
   FakeSlurm slurm(dir.path());
   Service s(dir.path(), slurm);
-  s.store.insert(accepted_job("c"));
+  s.store.insert(slurm_job("c"));
   s.executor->submit("c");
   ASSERT_TRUE(eventually([&] { return s.store.get("c")->slurm_job_id.has_value(); }));
   const std::string n = *s.store.get("c")->slurm_job_id;
@@ -346,7 +337,7 @@ TEST(SlurmJobExecutor, ALocalRestartForgetsSlurmJobIdsAndRunsTheJobsItself) {
   TempDir dir;
   {
     JobStore store(dir.path() / "jobs.sqlite");
-    store.insert(accepted_job("a"));
+    store.insert(slurm_job("a"));
     ASSERT_TRUE(store.set_slurm_job_id("a", "7"));
     EXPECT_FALSE(store.set_slurm_job_id("a", "8"));  // recorded once
     ASSERT_TRUE(store.start("a"));

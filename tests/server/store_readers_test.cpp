@@ -13,25 +13,13 @@
 namespace millkin::server::testing {
 namespace {
 
-JobRecord job(const std::string& id) {
-  JobRecord j;
-  j.id = id;
-  j.process = "echo";
-  j.status = status::kAccepted;
-  j.spec = "{}";
-  j.input_hash = "h-" + id;
-  j.engine_version = "0";
-  j.created = j.updated = now_rfc3339();
-  return j;
-}
-
 // A writer thread submits jobs and moves one job's progress forward; after each write returns it
 // publishes what it wrote. Reader threads, each read starting after they saw the publication, must find
 // the job and at least the published progress (a reader left on an old snapshot would not).
 TEST(JobStoreReaders, AReadSeesEveryWriteCommittedBeforeItFromAnyThread) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
-  s.insert(job("p"));
+  s.insert(accepted_job("p"));
   ASSERT_TRUE(s.start("p"));
   constexpr int kJobs = 300;
   std::atomic<int> submitted{-1}, progress{0};
@@ -50,7 +38,7 @@ TEST(JobStoreReaders, AReadSeesEveryWriteCommittedBeforeItFromAnyThread) {
   for (int i = 0; i < 3; ++i) readers.emplace_back(reader);
   std::thread writer([&] {
     for (int i = 0; i < kJobs; ++i) {
-      s.insert(job("j" + std::to_string(i)));
+      s.insert(accepted_job("j" + std::to_string(i)));
       submitted.store(i);
       const int percent = i * 100 / kJobs;  // never decreases, so a lower one read is an old snapshot
       s.set_progress("p", percent, "step " + std::to_string(i));
@@ -71,7 +59,7 @@ TEST(JobStoreReaders, ASubmittedJobIsAtOnceVisibleToAnotherThread) {
   JobStore s(dir.path() / "jobs.sqlite");
   for (int i = 0; i < 50; ++i) {
     const std::string id = "k" + std::to_string(i);
-    s.insert(job(id));
+    s.insert(accepted_job(id));
     std::optional<JobRecord> seen;
     std::thread([&] { seen = s.get(id); }).join();
     ASSERT_TRUE(seen) << id;
@@ -86,7 +74,7 @@ TEST(JobStoreReaders, RepeatedReadsFollowEveryChange) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
   EXPECT_FALSE(s.get("a"));
-  s.insert(job("a"));
+  s.insert(accepted_job("a"));
   for (int i = 0; i < 20; ++i) {  // more reads than read connections
     ASSERT_TRUE(s.get("a"));
     EXPECT_EQ(s.get("a")->status, "accepted");

@@ -7,22 +7,10 @@
 namespace millkin::server::testing {
 namespace {
 
-JobRecord job(const std::string& id, const std::string& process = "echo") {
-  JobRecord j;
-  j.id = id;
-  j.process = process;
-  j.status = status::kAccepted;
-  j.spec = "{}";
-  j.input_hash = "h-" + id;
-  j.engine_version = "0";
-  j.created = j.updated = now_rfc3339();
-  return j;
-}
-
 TEST(JobStore, StateChangesOnlyFromTheExpectedState) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
-  s.insert(job("a"));
+  s.insert(accepted_job("a"));
   EXPECT_TRUE(s.start("a"));
   EXPECT_FALSE(s.start("a"));  // already running
   s.set_progress("a", 40, "half");
@@ -39,8 +27,8 @@ TEST(JobStore, StateChangesOnlyFromTheExpectedState) {
 TEST(JobStore, DismissCancelsOrDismissesByState) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
-  s.insert(job("q"));
-  s.insert(job("r"));
+  s.insert(accepted_job("q"));
+  s.insert(accepted_job("r"));
   ASSERT_TRUE(s.start("r"));
   EXPECT_EQ(s.dismiss("q"), std::optional<std::string>("accepted"));
   EXPECT_FALSE(s.start("q"));  // a worker finds it dismissed and skips it
@@ -57,7 +45,7 @@ TEST(JobStore, RecoveryRequeuesRunningJobsUntilTheirAttemptsAreUsed) {
   TempDir dir;
   {
     JobStore s(dir.path() / "jobs.sqlite");
-    for (const char* id : {"r1", "r2", "q"}) s.insert(job(id));
+    for (const char* id : {"r1", "r2", "q"}) s.insert(accepted_job(id));
     ASSERT_TRUE(s.start("r1"));
     ASSERT_TRUE(s.start("r2"));
     s.requeue("r2", "x");
@@ -80,7 +68,7 @@ TEST(JobStore, IdempotencyKeys) {
   EXPECT_EQ(s.claim_key("k", "h1").outcome, KeyOutcome::kClaimed);
   EXPECT_EQ(s.claim_key("k", "h1").outcome, KeyOutcome::kInProgress);
   EXPECT_EQ(s.claim_key("k", "h2").outcome, KeyOutcome::kDifferentBody);
-  s.insert(job("job-1", "echo"), "k");  // the job and its key in one transaction
+  s.insert(accepted_job("job-1"), "k");  // the job and its key in one transaction
   const KeyClaim replay = s.claim_key("k", "h1");
   EXPECT_EQ(replay.outcome, KeyOutcome::kReplay);
   EXPECT_EQ(replay.job_id, "job-1");
@@ -92,7 +80,7 @@ TEST(JobStore, IdempotencyKeys) {
 TEST(JobStore, ListFiltersAndPagesInInsertionOrder) {
   TempDir dir;
   JobStore s(dir.path() / "jobs.sqlite");
-  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s.insert(job(id, id[1] % 2 ? "steps" : "echo"));
+  for (const char* id : {"j0", "j1", "j2", "j3", "j4"}) s.insert(accepted_job(id, "{}", id[1] % 2 ? "steps" : "echo"));
   const auto echo = s.list({std::nullopt, "echo", 0, 10});
   ASSERT_EQ(echo.size(), 3u);
   EXPECT_EQ(echo[1].id, "j2");
