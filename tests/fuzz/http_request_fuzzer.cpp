@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <unistd.h>
 
 #include <httplib.h>
@@ -203,8 +204,10 @@ class Fixture {
 }
 
 // The checks on one response (the bytes one process_request call wrote). data_dir: the server's data
-// directory, which no answer may name (issue 11 §3: no server path in any response).
-void check_response(const std::string& out, const std::string& data_dir) {
+// directory, which no answer may name (issue 11 §3: no server path in any response) unless the request
+// itself held it: a 404 names the path it was asked for, and the fuzzer learns the directory's name from
+// the server's own comparisons (seen: GET /dev/shm/millkin-fuzz-http-N/processes/... echoed back).
+void check_response(const std::string& out, const std::string& data_dir, std::string_view request) {
   std::string rest = out;
   while (rest.rfind("HTTP/1.1 100 Continue\r\n\r\n", 0) == 0) rest.erase(0, 25);
   if (rest.rfind("HTTP/1.1 ", 0) != 0 || rest.size() < 12) fail("not an HTTP response", out);
@@ -224,7 +227,8 @@ void check_response(const std::string& out, const std::string& data_dir) {
     fail("a JSON response that does not parse (invalid UTF-8 or truncated)", out);
   if (status >= 500 && body.find(millkin::server::problem::kResultMissing) == std::string::npos)
     fail("a 5xx answer", out);
-  if (out.find(data_dir) != std::string::npos) fail("an answer that names the server's data directory", out);
+  if (out.find(data_dir) != std::string::npos && request.find(data_dir) == std::string_view::npos)
+    fail("an answer that names the server's data directory", out);
 }
 
 }  // namespace
@@ -241,7 +245,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const std::exception& e) {
       fail(e.what(), stream.out);
     }
-    if (!stream.out.empty()) check_response(stream.out, fixture.data_dir());
+    if (!stream.out.empty())
+      check_response(stream.out, fixture.data_dir(), {reinterpret_cast<const char*>(data), size});
     if (fixture.verbose) std::fprintf(stderr, "  -> %s\n", stream.out.substr(0, stream.out.find('\r')).c_str());
     // httplib closes the connection after an answer that says so (a refused body is never read).
     if (!more || stream.out.find("\r\nConnection: close\r\n") != std::string::npos) break;
