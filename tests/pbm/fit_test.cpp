@@ -98,15 +98,7 @@ TEST(FitEffectiveness, SplitPowerLawFitsThePowerLawWithEqualExponents) {
 
 TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   const std::size_t n = 12;
-  AustinModel truth{SizeGrid::geometric(2e-3, std::sqrt(2.0), n), {}, {}, 0.7, 1.0, kDefaultFloor,
-                    testing::feed_in_class(n, 0)};
-  truth.rate.A = 0.8;
-  truth.rate.alpha = 1.0;
-  truth.rate.mu = 3e-3;
-  truth.rate.Lambda = 3.0;
-  truth.distribution.phi = 0.6;
-  truth.distribution.gamma = 1.0;
-  truth.distribution.beta = 3.5;
+  const AustinModel truth = austin_example_model(n, 0.7, 1.0, std::sqrt(2.0), 2e-3);
   const std::vector<double> times = {0.5, 1, 2, 4, 8, 15, 30};
   SolverOptions tight;
   tight.rtol = 1e-10;
