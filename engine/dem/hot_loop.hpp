@@ -10,16 +10,3 @@
 #else
 #define MILLKIN_HOT_LOOP
 #endif
-
-namespace millkin::dem {
-// The value rounded to a double in a register, so that the multiply which made it is not fused into the next
-// add: code shared by a hot loop's clones and by plain functions (the velocity Verlet kick) then rounds the
-// same in both, and moving it between them leaves every trajectory bit for bit as it was. Costs no
-// instruction; only where the clones exist.
-inline double unfused(double v) {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  asm("" : "+x"(v));
-#endif
-  return v;
-}
-}  // namespace millkin::dem

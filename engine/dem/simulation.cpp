@@ -55,11 +55,22 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
   top_moves_.assign(2 * static_cast<std::size_t>(threads_), 0.0);
   boundary_touch_.assign(n, 0);
-  near_ball_.assign(n, 0);
   if (friction_) boundary_xi_.assign(3 * kBoundaries * n, 0.0);
   if (rec) boundary_track_.assign(kBoundaries * n, ContactTrack{});
   rebuild();
-  (this->*force_pass_)(false);
+  (this->*force_pass_)();
+}
+
+void Simulation::kick(double h) {
+  const auto n = static_cast<std::int64_t>(p_.size());
+  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::int64_t i = 0; i < n; ++i) kick_particle(i, h, gx, gy, gz);
+  if (ball_.present)
+    for (int k = 0; k < 3; ++k) {
+      ball_.v[k] += h * (ball_.f[k] * ball_.inv_mass + cfg_.gravity[k]);
+      ball_.w[k] += h * ball_.t[k] * ball_.inv_inertia;
+    }
 }
 
 void Simulation::step() {
@@ -117,7 +128,8 @@ void Simulation::step() {
     const double allowed = ball_margin_ - 2.0 * cfg_.skin;
     if (ball_d2 > allowed * allowed) rebuild_ball_list();
   }
-  (this->*force_pass_)(true);
+  (this->*force_pass_)();
+  kick(0.5 * dt);
   ++steps_;
 }
 
@@ -148,10 +160,6 @@ void Simulation::rebuild_ball_list() {
   if (!ball_.present) return;
   for (int k = 0; k < 3; ++k) ball_ref_[k] = ball_.x[k];
   list_.near_sphere(p_, ball_.x, ball_.radius, ball_margin_, ball_near_, ball_sx_, ball_sy_);
-  for (const std::int32_t j : ball_near_once_) near_ball_[static_cast<std::size_t>(j)] = 0;
-  ball_near_once_.clear();
-  for (const std::int32_t j : ball_near_)  // a particle can be listed with two periodic images
-    if (!near_ball_[static_cast<std::size_t>(j)]) near_ball_[static_cast<std::size_t>(j)] = 1, ball_near_once_.push_back(j);
 }
 
 // Contact of particle i with a boundary (plate, wall or ball) is assembled by the caller; this is the plate
@@ -192,7 +200,7 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
 }
 
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-void Simulation::compute_forces(bool closing_kick) {
+void Simulation::compute_forces() {
   const auto n = static_cast<std::int32_t>(p_.size());
   const int threads = threads_;
   // Static row ranges; the sums do not depend on them (see simulation.hpp).
@@ -203,18 +211,9 @@ void Simulation::compute_forces(bool closing_kick) {
     const auto hi = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (t + 1) / threads);
     pair_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);
 #pragma omp barrier
-    boundary_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi, closing_kick);
+    boundary_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);
   }
   ball_contacts<kModel, kFriction, kRolling, kRecord>();
-  if (!closing_kick) return;
-  // The same operations, in the same per-particle order, as a separate sweep after the pass.
-  const double h = 0.5 * cfg_.dt, gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-  for (const std::int32_t j : ball_near_once_) kick_particle(j, h, gx, gy, gz);
-  if (ball_.present)
-    for (int k = 0; k < 3; ++k) {
-      ball_.v[k] += h * (ball_.f[k] * ball_.inv_mass + cfg_.gravity[k]);
-      ball_.w[k] += h * ball_.t[k] * ball_.inv_inertia;
-    }
 }
 
 // Particle-particle contacts of rows [lo, hi): the row's own sum into the particle's force, the partner's
@@ -325,10 +324,9 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
 }
 
 // Rows [lo, hi): each particle's own row sum plus the shares its partners stored (ascending slot), then the
-// plate and walls of each particle; then, when closing the step, its half kick unless the ball may still
-// push it.
+// plate and walls of each particle.
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int32_t hi, bool closing_kick) {
+MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int32_t hi) {
   const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
@@ -339,8 +337,6 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
   const double* __restrict share = pair_force_.data();
   const std::int32_t* __restrict in_start = list_.in_start.data();
   constexpr std::size_t stride = kFriction || kRolling ? 6 : 3;
-  const double h = 0.5 * cfg_.dt, gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-  const std::uint8_t* __restrict near_ball = near_ball_.data();
     for (std::int32_t i = lo; i < hi; ++i) {
       double f[6] = {p_.fx[i], p_.fy[i], p_.fz[i], p_.tx[i], p_.ty[i], p_.tz[i]};
       // The partners' shares, zero for pairs not touching (adding +0.0 leaves a sum as it is).
@@ -377,7 +373,6 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
         face(3, ri - y[i], 0.0, 1.0, 0.0);
         face(4, ri - (Ly - y[i]), 0.0, -1.0, 0.0);
       }
-      if (closing_kick && !near_ball[i]) kick_particle(i, h, gx, gy, gz);
     }
 }
 
@@ -518,7 +513,7 @@ std::size_t Simulation::bytes() const {
   b += 3 * ref_x_.capacity() * sizeof(double);
   b += pair_force_.capacity() * sizeof(double);
   b += boundary_xi_.capacity() * sizeof(double) + boundary_track_.capacity() * sizeof(ContactTrack) +
-       boundary_touch_.capacity() + near_ball_.capacity();
+       boundary_touch_.capacity();
   b += list_.bytes();
   return b;
 }

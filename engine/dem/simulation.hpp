@@ -16,7 +16,6 @@
 #include "dem/contact/contact_table.hpp"
 #include "dem/contact_event.hpp"
 #include "dem/contact_track.hpp"
-#include "dem/hot_loop.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
 
@@ -65,15 +64,13 @@ class Simulation {
   std::vector<ContactEvent> events(bool close_open) const;
 
  private:
-  // closing_kick: end the step's velocity Verlet inside the pass (each particle's second half kick as soon as
-  // its force is whole) instead of another sweep over the particles; false for the first pass.
-  using ForcePass = void (Simulation::*)(bool closing_kick);
+  using ForcePass = void (Simulation::*)();
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-  void compute_forces(bool closing_kick);
+  void compute_forces();
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
   void pair_rows(int thread, std::int32_t lo, std::int32_t hi);
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
-  void boundary_rows(int thread, std::int32_t lo, std::int32_t hi, bool closing_kick);
+  void boundary_rows(int thread, std::int32_t lo, std::int32_t hi);
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
   void ball_contacts();
   template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
@@ -82,6 +79,7 @@ class Simulation {
   static ForcePass pass();
   void rebuild();
   void rebuild_ball_list();
+  void kick(double half_dt);
   // The force and torque on particle i (f[0..2], f[3..5]).
   void set_force(std::int64_t i, const double f[6]) {
     p_.fx[i] = f[0];
@@ -92,14 +90,14 @@ class Simulation {
     p_.tz[i] = f[5];
   }
   // v += h (F/m + g), w += h tau/I for particle i
-  [[gnu::always_inline]] void kick_particle(std::int64_t i, double h, double gx, double gy, double gz) {
+  void kick_particle(std::int64_t i, double h, double gx, double gy, double gz) {
     const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
-    p_.vx[i] += unfused(h * (unfused(p_.fx[i] * im) + gx));
-    p_.vy[i] += unfused(h * (unfused(p_.fy[i] * im) + gy));
-    p_.vz[i] += unfused(h * (unfused(p_.fz[i] * im) + gz));
-    p_.wx[i] += unfused(h * p_.tx[i] * iI);
-    p_.wy[i] += unfused(h * p_.ty[i] * iI);
-    p_.wz[i] += unfused(h * p_.tz[i] * iI);
+    p_.vx[i] += h * (p_.fx[i] * im + gx);
+    p_.vy[i] += h * (p_.fy[i] * im + gy);
+    p_.vz[i] += h * (p_.fz[i] * im + gz);
+    p_.wx[i] += h * p_.tx[i] * iI;
+    p_.wy[i] += h * p_.ty[i] * iI;
+    p_.wz[i] += h * p_.tz[i] * iI;
   }
 
   SimulationConfig cfg_;
@@ -119,10 +117,6 @@ class Simulation {
   std::vector<double> top_moves_;              // per thread: the two largest squared moves since then
   double ball_ref_[3] = {0, 0, 0};
   std::vector<std::int32_t> ball_near_;
-  // Each particle of ball_near_ once, flagged: their forces are whole only after the ball's contacts, so
-  // their closing half kick waits for those.
-  std::vector<std::int32_t> ball_near_once_;
-  std::vector<std::uint8_t> near_ball_;
   std::vector<std::int8_t> ball_sx_, ball_sy_;
   int ball_contacts_ = 0;
 
