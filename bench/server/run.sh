@@ -32,8 +32,8 @@ start_server load
 cat bench/server/report.lua >"$out/get.lua"
 cat bench/server/submit.lua bench/server/report.lua >"$out/submit.lua"
 cat bench/server/paced.lua bench/server/report.lua >"$out/paced.lua"
-# 64 connections x one request per 11.6 ms on average: ~5,500 req/s offered, the goal's 5,000 with margin.
-export MILLKIN_PACED_INTERVAL_MS=11.6
+# paced.lua's default think time, 11.6 ms on average: 64 connections then offer ~5,500 req/s, the goal's 5,000
+# with margin (MILLKIN_PACED_INTERVAL_MS overrides it).
 job=$(curl -sf -H 'Content-Type: application/json' -d '{"values": [1]}' "$url/processes/echo/execution" |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["jobID"])')
 
