@@ -43,6 +43,7 @@ struct ContactEvent {
   double overlap_max;        // m, maximum normal overlap
   double elastic_work_max;   // J, elastic energy stored at maximum overlap
   double energy_dissipated;  // J, work of damping and friction over the contact
+  bool operator==(const ContactEvent&) const = default;  // exact: a record read back must be the one written
 };
 
 // Everything breakage needs from one impact: the events and the particles they refer to.
@@ -59,6 +60,7 @@ struct ImpactRecord {
   double ball_mass = 0.0;                 // kg
   double ball_impact_speed = 0.0;         // m/s at first touch of the bed
   double simulated_time = 0.0;            // s
+  bool operator==(const ImpactRecord&) const = default;
 };
 
 }  // namespace millkin::dem

@@ -6,6 +6,7 @@ add_library(millkin_study STATIC
   dem_scene.cpp
   effectiveness_fit.cpp
   executor_kinds.cpp
+  impact_cache.cpp
   fidelity.cpp
   local_impact_executor.cpp
   pbm_comparison.cpp

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "study/dem_runner.hpp"
+#include "study/impact_cache.hpp"
 #include "study/local_impact_executor.hpp"
 #include "study/slurm_executor.hpp"
 #include "study/study_runner.hpp"
@@ -34,8 +35,15 @@ fs::path new_work_dir(const fs::path& root) {
 std::string local_unavailable(const HostConfig&) { return ""; }
 
 ProcessResult run_local(StudySpec spec, const HostConfig&, const JobContext& ctx) {
-  LocalImpactExecutor executor(dem_impact_runner(), spec.executor.workers);
-  return study_result(run_study(std::move(spec), executor, ctx));
+  if (!spec.dem.reuse_impacts) {
+    LocalImpactExecutor executor(dem_impact_runner(), spec.executor.workers);
+    return study_result(run_study(std::move(spec), executor, ctx));
+  }
+  const auto cache = std::make_shared<const ImpactCache>(impact_cache_dir(spec));
+  LocalImpactExecutor executor(cached_impact_runner(dem_impact_runner(), cache), spec.executor.workers);
+  StudyOutcome outcome = run_study(std::move(spec), executor, ctx);
+  outcome.impacts_from_cache = cache->hits();
+  return study_result(outcome);
 }
 
 std::string slurm_unavailable(const HostConfig& host) {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "breakage/stopping_rule.hpp"
 #include "dem/bed.hpp"
 #include "dem/scene.hpp"
 #include "study/dem_scene.hpp"
+#include "study/impact_cache.hpp"
 #include "study/pbm_comparison.hpp"
 
 namespace millkin::study {
@@ -31,6 +33,8 @@ StudyCost estimate_study_cost(const StudySpec& given) {
   StudyCost out;
   out.workers = spec.executor.kind == ExecutorKind::Slurm ? static_cast<std::size_t>(std::max(1, spec.executor.slurm_job.max_concurrent))
                                     : spec.executor.workers;
+  std::optional<ImpactCache> impacts_kept;
+  if (spec.executor.kind == ExecutorKind::Local && spec.dem.reuse_impacts) impacts_kept.emplace(impact_cache_dir(spec));
   for (std::size_t b = 0; b < spec.beds.size(); ++b) {
     BedCost c;
     c.name = spec.beds[b].name;
@@ -51,14 +55,25 @@ StudyCost estimate_study_cost(const StudySpec& given) {
       return packings - std::count(cached.begin(), cached.begin() + packings, true);
     };
     c.cached_packings = std::count(cached.begin(), cached.end(), true);
+    // An impact a local study has simulated with this build already (a stopped run of this study) is read back.
+    std::vector<bool> kept;
+    if (impacts_kept)
+      for (std::int64_t r = 0; r < c.impacts.at_most; ++r) {
+        std::error_code ec;
+        kept.push_back(std::filesystem::exists(impacts_kept->path_of(dem_scene_for(spec, spec.beds[b], b, static_cast<std::size_t>(r))), ec));
+      }
+    const auto to_drop = [&](std::int64_t impacts) {
+      return impacts - (kept.empty() ? 0 : std::count(kept.begin(), kept.begin() + impacts, true));
+    };
+    c.cached_impacts = std::count(kept.begin(), kept.end(), true);
     const double n = static_cast<double>(c.particles), rate = c.per_impact.particle_steps_per_s;
     const auto seconds = [&](std::int64_t packings, std::int64_t settle, std::int64_t impacts, std::int64_t drop) {
       return n * (double(packings) * double(settle) + double(impacts) * double(drop)) / rate;
     };
-    c.cpu_seconds = {seconds(to_settle(c.packings.at_least), c.per_impact.settle_steps.at_least, c.impacts.at_least,
-                             c.per_impact.impact_steps.at_least),
-                     seconds(to_settle(c.packings.at_most), c.per_impact.settle_steps.at_most, c.impacts.at_most,
-                             c.per_impact.impact_steps.at_most)};
+    c.cpu_seconds = {seconds(to_settle(c.packings.at_least), c.per_impact.settle_steps.at_least,
+                             to_drop(c.impacts.at_least), c.per_impact.impact_steps.at_least),
+                     seconds(to_settle(c.packings.at_most), c.per_impact.settle_steps.at_most,
+                             to_drop(c.impacts.at_most), c.per_impact.impact_steps.at_most)};
     out.impacts.at_least += c.impacts.at_least;
     out.impacts.at_most += c.impacts.at_most;
     out.packings.at_least += c.packings.at_least;
@@ -81,6 +96,7 @@ nlohmann::json to_json(const StudyCost& c) {
                     {"impacts", range(b.impacts)},
                     {"packings", range(b.packings)},
                     {"cached_packings", b.cached_packings},
+                    {"cached_impacts", b.cached_impacts},
                     {"dt_s", b.per_impact.dt},
                     {"settle_steps_per_packing", range(b.per_impact.settle_steps)},
                     {"impact_steps_per_impact", range(b.per_impact.impact_steps)},
@@ -92,7 +108,8 @@ nlohmann::json to_json(const StudyCost& c) {
           {"workers", c.workers},
           {"peak_memory_bytes", c.peak_memory_bytes},
           {"note", "per bed: packings x settling + impacts x one drop (the dem-impact cost model); the stopping rule "
-                   "ends a bed between the bounds; packings whose settled bed is already in the cache (cached_packings) are not settled again and cost nothing here; wall "
+                   "ends a bed between the bounds; packings whose settled bed is already in the cache (cached_packings) are not settled again, impacts already in "
+                   "the impact cache (cached_impacts) not simulated again, and cost nothing here; wall "
                    "time is about cpu_seconds / workers; the PBM comparison is not counted"}};
 }
 

@@ -3,7 +3,8 @@
 // bed's scene: every bed runs between its fewest and most impacts (the stopping rule's whole packings, at
 // least kMinPackings of them, at most max_replicates), each packing is settled once and each impact is one
 // drop. CPU seconds = sum over beds of packings to settle x settling + impacts x one drop, at the DEM's
-// measured one-core rate; a packing whose settled bed is in the cache costs no settling. The study spreads
+// measured one-core rate; a packing whose settled bed is in the cache costs no settling, an impact whose
+// record is in the impact cache (a local study's, study/impact_cache.hpp) no drop. The study spreads
 // them over its workers. The PBM comparison (milliseconds) is not counted.
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ struct BedCost {
   double memory_bytes = 0.0;
   dem::StepRange impacts, packings;
   std::int64_t cached_packings = 0;  // of the most packings: settled beds already in the cache, not settled again
+  std::int64_t cached_impacts = 0;   // of the most impacts: records already in the impact cache, not simulated again
   dem::ImpactCost per_impact;  // the dem-impact model of its first replicate: settling and one drop
   SecondsRange cpu_seconds;
 };

@@ -196,8 +196,11 @@ std::string text_report(const ProcessResult& result) {
     o << j["pbm"].value("note", "") << "\n";
   }
   const auto& perf = j["performance"];
-  o << "\n" << perf["impacts"].get<int>() << " impacts, sweep " << num(perf["sweep_s"], "%.1f") << " s ("
-    << num(perf["per_impact_s"], "%.2f") << " s per impact), total " << num(perf["total_s"], "%.1f") << " s\n";
+  const int from_cache = perf.value("impacts_from_cache", 0);
+  o << "\n" << perf["impacts"].get<int>() << " impacts";
+  if (from_cache > 0) o << " (" << from_cache << " read from the impact cache, not simulated again)";
+  o << ", sweep " << num(perf["sweep_s"], "%.1f") << " s (" << num(perf["per_impact_s"], "%.2f")
+    << " s per impact simulated), total " << num(perf["total_s"], "%.1f") << " s\n";
   return o.str();
 }
 

@@ -236,8 +236,11 @@ ProcessResult study_result(const StudyOutcome& o) {
   } else if (!o.pbm_note.empty()) {
     j["pbm"] = {{"note", o.pbm_note}};
   }
-  j["performance"] = {{"impacts", o.impacts}, {"sweep_s", o.sweep_seconds}, {"total_s", o.total_seconds},
-                      {"per_impact_s", o.impacts ? o.sweep_seconds / o.impacts : 0.0}};
+  // per_impact_s over the impacts simulated: one read from the cache costs next to nothing.
+  const std::size_t simulated = o.impacts - o.impacts_from_cache;
+  j["performance"] = {{"impacts", o.impacts}, {"impacts_from_cache", o.impacts_from_cache},
+                      {"sweep_s", o.sweep_seconds}, {"total_s", o.total_seconds},
+                      {"per_impact_s", simulated ? o.sweep_seconds / simulated : 0.0}};
 
   res.arrays.push_back({"study/F_mean", {nb, nc}, F_mean, "1", "mechanistic F per bed and class, [bed][class]"});
   res.arrays.push_back({"study/F_se", {nb, nc}, F_se, "1", "standard error of F, [bed][class]"});

@@ -30,6 +30,7 @@ struct StudyOutcome {
   const FormFit& chosen_fit() const { return fit->fits[fit->chosen]; }
   double sweep_seconds = 0.0, total_seconds = 0.0;
   std::size_t impacts = 0;
+  std::size_t impacts_from_cache = 0;  // of them: read from the impact cache, not simulated (study/impact_cache.hpp)
 };
 
 StudyOutcome run_study(StudySpec spec, ImpactExecutor& executor, const JobContext& ctx);

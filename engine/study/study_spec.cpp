@@ -113,6 +113,7 @@ DemSettings parse_dem(SpecObject& o) {
   d.max_time = o.number("max_time").range(0.0, 10.0).or_default(d.max_time);
   d.fidelity = parse_fidelity(o);
   d.bed_cache_dir = o.text("bed_cache_dir").or_default("");
+  d.reuse_impacts = o.boolean("reuse_impacts").or_default(d.reuse_impacts);
   o.finish();
   return d;
 }

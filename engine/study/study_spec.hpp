@@ -43,6 +43,7 @@ struct DemSettings {
   std::uint64_t seed = 1;  // replicate r of bed b uses a seed derived from (seed, b, r)
   double max_time = 0.0;   // s of impact simulated; 0: the DEM's own end criterion
   std::string bed_cache_dir;  // where settled beds are kept ("": the DEM's default)
+  bool reuse_impacts = true;  // impacts already simulated by this build read from the cache (study/impact_cache.hpp)
   Fidelity fidelity;       // preset with the spec's overrides applied
 };
 

@@ -1,5 +1,5 @@
 # Tests of study/ (see tests/CMakeLists.txt for labels).
-add_executable(test_study local_impact_executor_test.cpp slurm_executor_test.cpp executor_spec_test.cpp study_spec_test.cpp
+add_executable(test_study impact_cache_test.cpp local_impact_executor_test.cpp slurm_executor_test.cpp executor_spec_test.cpp study_spec_test.cpp
   bed_sweep_test.cpp effectiveness_fit_test.cpp fit_spec_test.cpp study_runner_test.cpp study_schema_test.cpp
   slurm_dem_end_to_end_test.cpp pbm_bounds_test.cpp bed_analysis_test.cpp)
 target_link_libraries(test_study PRIVATE millkin_study GTest::gtest_main)

@@ -1,20 +1,23 @@
 // The study on the real DEM (no mock), small enough for CI (about 50 s of CPU) and deterministic (fixed
 // seeds, one worker): a 2 mm + 1 mm bed at 50 % fines on 8 packings, against its mono beds.
 // What a user reads from a study — the sign of each effect beyond its error bar, and that the energy
-// accounting adds up — is checked here on the engine itself. The same impacts are then re-read with only
-// ball–particle contacts counted (replayed, not re-simulated): that accounting must show no effect,
-// since both effects come from the particle–particle contacts inside the bed (docs/study.md).
+// accounting adds up — is checked here on the engine itself. The same impacts are then re-read from the impact
+// cache with only ball–particle contacts counted (not re-simulated): that accounting must show no effect,
+// since both effects come from the particle–particle contacts inside the bed (docs/study.md). Last, the study
+// is run again with two impacts lost, as a stopped run leaves it: it must finish with the same numbers.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <map>
 
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include "study/dem_runner.hpp"
+#include "study/impact_cache.hpp"
 #include "study/local_impact_executor.hpp"
 #include "study/study_runner.hpp"
 #include "study/study_spec.hpp"
@@ -39,33 +42,19 @@ nlohmann::json tiny_binary_study() {
   })");
 }
 
-// Runs the real DEM and keeps every record by task id, so another accounting can re-read the same impacts.
-class Recording final : public ImpactExecutor {
- public:
-  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) override {
-    auto records = inner_.run(tasks, ctx);
-    for (std::size_t k = 0; k < tasks.size(); ++k) kept[tasks[k].id] = records[k];
-    return records;
+// The real DEM through the impact cache a local study uses (study/impact_cache.hpp), counting what it simulates:
+// another accounting then re-reads the same impacts, and a study stopped part way goes on from them.
+struct CountingDem {
+  std::shared_ptr<const ImpactCache> cache;
+  std::atomic<int> simulated{0};
+  ImpactRunner runner() {
+    return cached_impact_runner(
+        [this, real = dem_impact_runner()](const nlohmann::json& scene, const JobContext& ctx) {
+          ++simulated;
+          return real(scene, ctx);
+        },
+        cache);
   }
-  std::size_t parallelism() const override { return 1; }
-  std::map<std::string, dem::ImpactRecord> kept;
-
- private:
-  LocalImpactExecutor inner_{dem_impact_runner(), 1};
-};
-
-class Replaying final : public ImpactExecutor {
- public:
-  explicit Replaying(const std::map<std::string, dem::ImpactRecord>& kept) : kept_(kept) {}
-  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext&) override {
-    std::vector<dem::ImpactRecord> out;
-    for (const auto& t : tasks) out.push_back(kept_.at(t.id));  // throws if the sweep asked for another impact
-    return out;
-  }
-  std::size_t parallelism() const override { return 1; }
-
- private:
-  const std::map<std::string, dem::ImpactRecord>& kept_;
 };
 
 const BedResult& binary_of(const StudyOutcome& o) {
@@ -78,8 +67,11 @@ TEST(RealDemStudy, FinesCushionCoarseAndCoarseAccelerateFinesBeyondTwoSe) {
   const auto cache = std::filesystem::temp_directory_path() / ("millkin-real-dem-study-" + std::to_string(::getpid()));
   ::setenv("MILLKIN_DATA_DIR", cache.c_str(), 1);
   omp_set_num_threads(1);
-  Recording dem;
-  const StudyOutcome all = run_study(parse_study_spec(tiny_binary_study()), dem, JobContext());
+  CountingDem dem{std::make_shared<const ImpactCache>((cache / "impacts").string())};
+  LocalImpactExecutor executor(dem.runner(), 1);
+  const StudyOutcome all = run_study(parse_study_spec(tiny_binary_study()), executor, JobContext());
+  EXPECT_EQ(dem.simulated, static_cast<int>(all.impacts));
+  EXPECT_EQ(dem.cache->hits(), 0u);
   const BedResult& bed = binary_of(all);
   ASSERT_EQ(bed.replicates(), 16u);
   ASSERT_EQ(bed.packings(), 8u);
@@ -113,13 +105,40 @@ TEST(RealDemStudy, FinesCushionCoarseAndCoarseAccelerateFinesBeyondTwoSe) {
   // mixture as in its mono bed, so F is 1 within 2 SE for both classes.
   auto ball_only = tiny_binary_study();
   ball_only["breakage"]["contacts"] = {"ball_particle"};
-  Replaying replay(dem.kept);
+  LocalImpactExecutor replay(
+      cached_impact_runner([](const nlohmann::json&, const JobContext&) -> dem::ImpactRecord {
+        throw std::runtime_error("the sweep asked for an impact the first run did not simulate");
+      }, dem.cache), 1);
   const StudyOutcome ball = run_study(parse_study_spec(ball_only), replay, JobContext());
   const BedResult& b = binary_of(ball);
   std::cout << "ball-particle only: F_coarse " << b.F[0].mean << " ± " << b.F[0].se << ", F_fine " << b.F[1].mean
             << " ± " << b.F[1].se << "\n";
   for (std::size_t i = 0; i < 2; ++i)
     EXPECT_LT(std::fabs(b.F[i].mean - 1.0), 2.0 * b.F[i].se) << "ball-only class " << i << ": " << b.F[i].mean << " ± " << b.F[i].se;
+
+  // A study stopped part way: two impacts lost (never stored), the run started again. It simulates those two
+  // only, on their cached packings, and every bed's k and F is the uninterrupted run's, to the bit.
+  std::vector<std::filesystem::path> kept;
+  for (const auto& f : std::filesystem::directory_iterator(cache / "impacts")) kept.push_back(f.path());
+  ASSERT_EQ(kept.size(), all.impacts);
+  std::sort(kept.begin(), kept.end());
+  std::filesystem::remove(kept.front());
+  std::filesystem::remove(kept.back());
+  const int before = dem.simulated;
+  const StudyOutcome resumed = run_study(parse_study_spec(tiny_binary_study()), executor, JobContext());
+  EXPECT_EQ(dem.simulated - before, 2);
+  ASSERT_EQ(resumed.beds.size(), all.beds.size());
+  for (std::size_t bed_index = 0; bed_index < all.beds.size(); ++bed_index)
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto& was = all.beds[bed_index];
+      const auto& now = resumed.beds[bed_index];
+      EXPECT_EQ(now.k.per_class()[i].estimate().mean, was.k.per_class()[i].estimate().mean) << bed_index << "/" << i;
+      EXPECT_EQ(now.k.per_class()[i].estimate().se, was.k.per_class()[i].estimate().se) << bed_index << "/" << i;
+      if (!std::isnan(was.F[i].mean)) {
+        EXPECT_EQ(now.F[i].mean, was.F[i].mean) << bed_index << "/" << i;
+        EXPECT_EQ(now.F[i].se, was.F[i].se) << bed_index << "/" << i;
+      }
+    }
   std::filesystem::remove_all(cache);
 }
 

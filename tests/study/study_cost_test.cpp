@@ -1,6 +1,10 @@
 // The study's cost model (study/study_cost.hpp) against the study it estimates, run on the real DEM: every
 // bed's impacts and packings, particles and each drop's steps must lie inside the estimated ranges.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -11,6 +15,7 @@
 #include "dem/impact.hpp"
 #include "dem/scene.hpp"
 #include "study/dem_scene.hpp"
+#include "study/impact_cache.hpp"
 #include "study/local_impact_executor.hpp"
 #include "study/study_cost.hpp"
 #include "study/study_runner.hpp"
@@ -82,6 +87,31 @@ TEST(StudyCost, TheRunFallsInsideTheEstimatedRanges) {
                                 std::to_string(cost.impacts.at_most) + "]");
   std::cout << to_json(cost).dump() << "\n";
   EXPECT_LE(cost.cpu_seconds.at_least, cost.cpu_seconds.at_most);
+}
+
+// Impacts a stopped run of the study left in the impact cache cost no drop; the DEM is not run here (the
+// cached records are stand-ins: the estimate only asks whether a replicate's record is there).
+TEST(StudyCost, ImpactsAlreadyInTheImpactCacheCostNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / ("millkin-cost-impacts-" + std::to_string(::getpid()));
+  ::setenv("MILLKIN_DATA_DIR", dir.c_str(), 1);
+  std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/examples/study-slurm-tiny.json");
+  nlohmann::json json = nlohmann::json::parse(in);
+  json["executor"] = {{"kind", "local"}, {"workers", 1}};
+  const StudySpec spec = parse_study_spec(json);
+  const StudyCost before = estimate_study_cost(spec);
+  ASSERT_EQ(before.beds.at(0).cached_impacts, 0);
+  const ImpactCache cache(impact_cache_dir(spec));
+  for (std::size_t r = 0; r < 2; ++r) cache.store(dem_scene_for(spec, spec.beds[0], 0, r), dem::ImpactRecord{});
+  const StudyCost after = estimate_study_cost(spec);
+  EXPECT_EQ(after.beds[0].cached_impacts, 2);
+  EXPECT_EQ(after.beds.at(1).cached_impacts, 0);
+  const BedCost& b = before.beds[0];
+  const double drop_s = double(b.particles) * double(b.per_impact.impact_steps.at_most) / b.per_impact.particle_steps_per_s;
+  EXPECT_NEAR(before.cpu_seconds.at_most - after.cpu_seconds.at_most, 2.0 * drop_s, 1e-9 * before.cpu_seconds.at_most);
+  // Without reuse (a timing run), or on Slurm (its tasks run elsewhere), every impact is counted.
+  json["dem"]["reuse_impacts"] = false;
+  EXPECT_EQ(estimate_study_cost(parse_study_spec(json)).beds[0].cached_impacts, 0);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -1,0 +1,105 @@
+#include "study/impact_cache.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <thread>
+
+#include "common/fnv1a64.hpp"
+#include "dem/bed.hpp"
+#include "dem/impact_record_json.hpp"
+
+namespace millkin::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+// 1: the record as impact_record_to_json writes it, in CBOR (exact doubles, about half JSON's size).
+constexpr int kImpactCacheFormat = 1;
+}  // namespace
+
+std::string ImpactCache::this_executable_identity() {
+  static const std::string identity = [] {
+    std::ifstream in("/proc/self/exe", std::ios::binary);
+    if (!in) return std::string();
+    Fnv1a64 h;
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) h.update(std::string_view(buf, static_cast<std::size_t>(in.gcount())));
+    return in.bad() ? std::string() : h.hex();
+  }();
+  return identity;
+}
+
+ImpactCache::ImpactCache(std::string dir, std::string build) : dir_(std::move(dir)), build_(std::move(build)) {}
+
+std::string ImpactCache::definition(const nlohmann::json& scene) const {
+  return nlohmann::json{{"format", kImpactCacheFormat}, {"build", build_}, {"scene", scene}}.dump();
+}
+
+std::string ImpactCache::path_of(const nlohmann::json& scene) const {
+  return (fs::path(dir_) / ("impact-" + fnv1a64_hex(definition(scene)) + ".cbor")).string();
+}
+
+std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) const {
+  if (build_.empty()) return std::nullopt;
+  std::ifstream in(path_of(scene), std::ios::binary);
+  if (!in) return std::nullopt;
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A file that is not a whole entry of this scene and build (another format, a hash collision, damage) is a miss.
+  const nlohmann::json entry = nlohmann::json::from_cbor(bytes, true, false);
+  if (entry.is_discarded() || !entry.is_object() || entry.value("definition", "") != definition(scene) ||
+      !entry.contains("record"))
+    return std::nullopt;
+  try {
+    dem::ImpactRecord record = dem::impact_record_from_json(entry.at("record"));
+    ++hits_;
+    return record;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+void ImpactCache::store(const nlohmann::json& scene, const dem::ImpactRecord& record) const {
+  if (build_.empty()) return;
+  const std::string path = path_of(scene);
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("cannot keep an impact's record: its directory cannot be made (" + ec.message() + ")");
+  const std::vector<std::uint8_t> bytes =
+      nlohmann::json::to_cbor({{"definition", definition(scene)}, {"record", dem::impact_record_to_json(record)}});
+  // A name of this writer's own, then a rename: a reader sees a whole file or none.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out.flush()) {
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot keep an impact's record: writing " + fs::path(path).filename().string() + " failed");
+    }
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot keep an impact's record " + fs::path(path).filename().string() + ": " + ec.message());
+  }
+}
+
+std::string impact_cache_dir(const StudySpec& spec) {
+  return (spec.dem.bed_cache_dir.empty() ? dem::data_dir() : spec.dem.bed_cache_dir) + "/impacts";
+}
+
+ImpactRunner cached_impact_runner(ImpactRunner runner, std::shared_ptr<const ImpactCache> cache) {
+  if (!runner || !cache) throw std::invalid_argument("cached_impact_runner: no runner or no cache");
+  return [runner = std::move(runner), cache = std::move(cache)](const nlohmann::json& scene, const JobContext& ctx) {
+    if (auto kept = cache->find(scene)) return std::move(*kept);
+    dem::ImpactRecord record = runner(scene, ctx);
+    cache->store(scene, record);
+    return record;
+  };
+}
+
+}  // namespace millkin::study
