@@ -51,6 +51,8 @@ def spec_for(example, level, packings, per_packing, definition, partition):
     spec["breakage"]["energy"] = {"definition": definition, "partition": partition}
     spec["dem"]["youngs_modulus_scale"] = level
     spec["dem"]["impacts_per_packing"] = per_packing
+    # Every impact simulated, so that a second definition's CPU column is its impacts' cost (packings reused).
+    spec["dem"]["reuse_impacts"] = False
     return spec
 
 
