@@ -11,6 +11,14 @@ namespace millkin::dem {
 namespace {
 // The periodic image of a candidate: the one its cell was found in, or the nearest when the query box
 // covered the whole period (then every image is in the box and the nearest is the one that can touch).
+// v.resize(n) with room to spare: the pair count drifts up and down between builds, and a vector that grows
+// past its capacity is a fresh allocation, its pages faulted in on one thread (see neighbor_list.hpp).
+template <class V>
+void resize_with_room(V& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+  v.resize(n);
+}
+
 std::int8_t periodic_image(int found_in, double d, double L, bool periodic) {
   if (!periodic) return 0;
   return found_in != CellGrid::kAnyImage ? static_cast<std::int8_t>(found_in) : static_cast<std::int8_t>(std::lround(d / L));
@@ -28,11 +36,7 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     grids_[lv].build(box, p.x.data(), p.y.data(), p.z.data(), levels.members[lv], 2.0 * levels.r_max[lv] + skin);
 
   const auto n = static_cast<std::int32_t>(p.size());
-  struct Chunk {
-    std::vector<std::int32_t> j, count;
-    std::vector<std::uint8_t> image;
-  };
-  std::vector<Chunk> chunks(static_cast<std::size_t>(threads));
+  chunks_.resize(static_cast<std::size_t>(threads));
   // Plain pointers: the compiler cannot tell that the row being filled does not alias the positions.
   const double* __restrict px = p.x.data();
   const double* __restrict py = p.y.data();
@@ -43,7 +47,10 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     const int t = omp_get_thread_num();
     const std::int32_t lo = static_cast<std::int32_t>(static_cast<long>(n) * t / threads);
     const std::int32_t hi = static_cast<std::int32_t>(static_cast<long>(n) * (t + 1) / threads);
-    Chunk& ch = chunks[static_cast<std::size_t>(t)];
+    Chunk& ch = chunks_[static_cast<std::size_t>(t)];
+    ch.j.clear();
+    ch.count.clear();
+    ch.image.clear();
     std::vector<std::pair<std::int32_t, std::uint8_t>> row;
     for (std::int32_t i = lo; i < hi; ++i) {
       row.clear();
@@ -72,16 +79,20 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
       }
     }
   }
-  std::vector<std::int32_t> new_start(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<std::int32_t> new_j;
-  std::vector<std::uint8_t> new_image;
+  std::vector<std::int32_t>& new_start = next_start_;
+  std::vector<std::int32_t>& new_j = next_j_;
+  std::vector<std::uint8_t>& new_image = next_image_;
+  new_start.resize(static_cast<std::size_t>(n) + 1);
+  new_start[0] = 0;
+  new_j.clear();
+  new_image.clear();
   {
     std::size_t total = 0;
-    for (const auto& ch : chunks) total += ch.j.size();
-    new_j.reserve(total);
-    new_image.reserve(total);
+    for (const auto& ch : chunks_) total += ch.j.size();
+    if (new_j.capacity() < total) new_j.reserve(total + total / 4);
+    if (new_image.capacity() < total) new_image.reserve(total + total / 4);
     std::size_t row = 0;
-    for (const auto& ch : chunks) {
+    for (const auto& ch : chunks_) {
       for (const auto c : ch.count) {
         new_start[row + 1] = new_start[row] + c;
         ++row;
@@ -90,31 +101,33 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
       new_image.insert(new_image.end(), ch.image.begin(), ch.image.end());
     }
   }
-  // Carry the spring history and open events of pairs present in both lists (rows sorted by partner).
-  std::vector<std::uint8_t> new_touching(new_j.size(), 0);
-  std::vector<double> new_xi(with_history ? 3 * new_j.size() : 0, 0.0);
-  std::vector<ContactTrack> new_track(with_tracks ? new_j.size() : 0);
+  // Carry the spring history and open events of pairs present in both lists (rows sorted by partner); every
+  // slot is written here, a new pair's state as zero, so the kept buffers need no clearing first.
+  std::vector<std::uint8_t>& new_touching = next_touching_;
+  std::vector<double>& new_xi = next_xi_;
+  std::vector<ContactTrack>& new_track = next_track_;
+  resize_with_room(new_touching, new_j.size());
+  resize_with_room(new_xi, with_history ? 3 * new_j.size() : 0);
+  resize_with_room(new_track, with_tracks ? new_j.size() : 0);
   const bool had = row_start.size() == static_cast<std::size_t>(n) + 1;
-  if (had) {
+  const bool carry_xi = with_history && had && !xi.empty(), carry_track = with_tracks && had && !track.empty();
 #pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int32_t i = 0; i < n; ++i) {
-      std::int32_t a = row_start[i];
-      const std::int32_t a_end = row_start[i + 1];
-      for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
-        while (a < a_end && j[a] < new_j[b]) ++a;
-        if (a < a_end && j[a] == new_j[b]) {
-          new_touching[b] = touching[a];
-          if (with_history && !xi.empty())
-            for (int k = 0; k < 3; ++k) new_xi[3 * b + k] = xi[3 * a + k];
-          if (with_tracks && !track.empty()) new_track[b] = track[a];
-        }
-      }
+  for (std::int32_t i = 0; i < n; ++i) {
+    std::int32_t a = had ? row_start[i] : 0;
+    const std::int32_t a_end = had ? row_start[i + 1] : 0;
+    for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
+      while (a < a_end && j[a] < new_j[b]) ++a;
+      const bool kept = a < a_end && j[a] == new_j[b];
+      new_touching[b] = kept ? touching[a] : 0;
+      if (with_history)
+        for (int k = 0; k < 3; ++k) new_xi[3 * b + k] = kept && carry_xi ? xi[3 * a + k] : 0.0;
+      if (with_tracks) new_track[b] = kept && carry_track ? track[a] : ContactTrack{};
     }
   }
   // The pair's effective radius and mass do not change between rebuilds: two divisions per pair here
   // instead of two per touching pair and step.
-  r_star.resize(new_j.size());
-  m_star.resize(new_j.size());
+  resize_with_room(r_star, new_j.size());
+  resize_with_room(m_star, new_j.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t b = new_start[i]; b < new_start[i + 1]; ++b) {
@@ -137,9 +150,9 @@ void NeighborList::build_transpose(std::int32_t n) {
   in_start.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const std::int32_t jj : j) ++in_start[static_cast<std::size_t>(jj) + 1];
   for (std::int32_t p = 0; p < n; ++p) in_start[p + 1] += in_start[p];
-  transposed.resize(j.size());
-  std::vector<std::int32_t> next(in_start.begin(), in_start.end() - 1);
-  for (std::size_t s = 0; s < j.size(); ++s) transposed[s] = next[static_cast<std::size_t>(j[s])]++;
+  resize_with_room(transposed, j.size());
+  next_in_.assign(in_start.begin(), in_start.end() - 1);
+  for (std::size_t s = 0; s < j.size(); ++s) transposed[s] = next_in_[static_cast<std::size_t>(j[s])]++;
 }
 
 void NeighborList::near_sphere(const Particles& p, const double c[3], double r, double margin,
@@ -182,6 +195,10 @@ std::size_t NeighborList::bytes() const {
                   (in_start.capacity() + transposed.capacity()) * 4 +
                   (xi.capacity() + r_star.capacity() + m_star.capacity()) * 8 +
                   track.capacity() * sizeof(ContactTrack);
+  // The list being built, kept between builds (peak memory: the old and the new list meet in a build).
+  b += (next_start_.capacity() + next_j_.capacity() + next_in_.capacity()) * 4 + next_image_.capacity() +
+       next_touching_.capacity() + next_xi_.capacity() * 8 + next_track_.capacity() * sizeof(ContactTrack);
+  for (const auto& ch : chunks_) b += (ch.j.capacity() + ch.count.capacity()) * 4 + ch.image.capacity();
   return b;
 }
 

@@ -47,6 +47,21 @@ class NeighborList {
  private:
   void build_transpose(std::int32_t n);
 
+  // The list being built, kept from one build to the next (swapped with the live one), and each thread's
+  // rows: a rebuild then writes into memory it already holds. Fresh vectors of this size come from mmap
+  // (glibc), so every rebuild faulted in and zeroed its pages on one thread — 12 % of a step's time at
+  // 14k particles, most of what kept two threads from 2x (docs/dem.md). The old and the new list coexist
+  // during a build anyway, so the peak memory is what it was.
+  struct Chunk {
+    std::vector<std::int32_t> j, count;
+    std::vector<std::uint8_t> image;
+  };
+  std::vector<Chunk> chunks_;
+  std::vector<std::int32_t> next_start_, next_j_, next_in_;
+  std::vector<std::uint8_t> next_image_, next_touching_;
+  std::vector<double> next_xi_;
+  std::vector<ContactTrack> next_track_;
+
   Box box_;
   double skin_ = 0.0;
   std::vector<CellGrid> grids_;

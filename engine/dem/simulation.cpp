@@ -151,7 +151,9 @@ void Simulation::rebuild() {
   ref_z_ = p_.z;
   list_.build(p_, cfg_.box, levels_, cfg_.skin, friction_, cfg_.record_events, threads_);
   // Zero for every pair; the pair loop writes the touching ones before the gather reads them.
-  pair_force_.assign(static_cast<std::size_t>(pair_stride_) * list_.pairs(), 0.0);
+  const std::size_t shares = static_cast<std::size_t>(pair_stride_) * list_.pairs();
+  if (pair_force_.capacity() < shares) pair_force_.reserve(shares + shares / 4);  // as the list's buffers
+  pair_force_.assign(shares, 0.0);
   rebuild_ball_list();
   ++rebuilds_;
 }
