@@ -13,14 +13,13 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <hdf5.h>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "common/fnv1a64.hpp"
 #include "common/hdf5_section.hpp"
+#include "common/writer_private_path.hpp"
 #include "dem/contact/contact_models.hpp"
 #include "dem/simulation.hpp"
 #include "dem/time_step.hpp"
@@ -436,9 +435,8 @@ void save_bed_hdf5(const std::string& path, const BedParticles& b, const std::st
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   if (ec) throw std::runtime_error("cannot store the settled bed " + cache_name(path) + ": its directory cannot be made (" + ec.message() + ")");
   // A name of this writer's own: Slurm array tasks (or workers) sharing a packing settle it at the same time,
-  // and HDF5 refuses to create a file another process holds open. Same content, so the last rename wins.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+  // and HDF5 refuses to create a file another process holds open.
+  const std::string tmp = writer_private_path(path);
   {
     const Hdf5Section hdf5;
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};

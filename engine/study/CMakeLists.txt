@@ -6,8 +6,8 @@ add_library(millkin_study STATIC
   dem_scene.cpp
   effectiveness_fit.cpp
   executor_kinds.cpp
-  impact_cache.cpp
   fidelity.cpp
+  impact_cache.cpp
   local_impact_executor.cpp
   pbm_comparison.cpp
   packing_groups.cpp

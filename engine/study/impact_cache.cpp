@@ -1,14 +1,12 @@
 #include "study/impact_cache.hpp"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
-#include <thread>
 
 #include "common/fnv1a64.hpp"
+#include "common/writer_private_path.hpp"
 #include "dem/bed.hpp"
 #include "dem/impact_record_json.hpp"
 
@@ -39,18 +37,23 @@ std::string ImpactCache::definition(const nlohmann::json& scene) const {
   return nlohmann::json{{"format", kImpactCacheFormat}, {"build", build_}, {"scene", scene}}.dump();
 }
 
+namespace {
+std::string file_name(const std::string& definition) { return "impact-" + fnv1a64_hex(definition) + ".cbor"; }
+}  // namespace
+
 std::string ImpactCache::path_of(const nlohmann::json& scene) const {
-  return (fs::path(dir_) / ("impact-" + fnv1a64_hex(definition(scene)) + ".cbor")).string();
+  return (fs::path(dir_) / file_name(definition(scene))).string();
 }
 
 std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) const {
   if (build_.empty()) return std::nullopt;
-  std::ifstream in(path_of(scene), std::ios::binary);
+  const std::string key = definition(scene);
+  std::ifstream in((fs::path(dir_) / file_name(key)).string(), std::ios::binary);
   if (!in) return std::nullopt;
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // A file that is not a whole entry of this scene and build (another format, a hash collision, damage) is a miss.
   const nlohmann::json entry = nlohmann::json::from_cbor(bytes, true, false);
-  if (entry.is_discarded() || !entry.is_object() || entry.value("definition", "") != definition(scene) ||
+  if (entry.is_discarded() || !entry.is_object() || entry.value("definition", "") != key ||
       !entry.contains("record"))
     return std::nullopt;
   try {
@@ -64,15 +67,14 @@ std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) 
 
 void ImpactCache::store(const nlohmann::json& scene, const dem::ImpactRecord& record) const {
   if (build_.empty()) return;
-  const std::string path = path_of(scene);
+  const std::string key = definition(scene);
+  const std::string path = (fs::path(dir_) / file_name(key)).string();
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot keep an impact's record: its directory cannot be made (" + ec.message() + ")");
   const std::vector<std::uint8_t> bytes =
-      nlohmann::json::to_cbor({{"definition", definition(scene)}, {"record", dem::impact_record_to_json(record)}});
-  // A name of this writer's own, then a rename: a reader sees a whole file or none.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+      nlohmann::json::to_cbor({{"definition", key}, {"record", dem::impact_record_to_json(record)}});
+  const std::string tmp = writer_private_path(path);  // then a rename: a reader sees a whole file or none
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
