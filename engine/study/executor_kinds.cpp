@@ -41,8 +41,9 @@ ProcessResult run_local(StudySpec spec, const HostConfig&, const JobContext& ctx
   }
   const auto cache = std::make_shared<const ImpactCache>(impact_cache_dir(spec));
   LocalImpactExecutor executor(cached_impact_runner(dem_impact_runner(), cache), spec.executor.workers);
-  StudyOutcome outcome = run_study(std::move(spec), executor, ctx);
+  StudyOutcome outcome = run_study(std::move(spec), executor, ctx);  // a stopped study keeps its records
   outcome.impacts_from_cache = cache->hits();
+  cache->remove_used();
   return study_result(outcome);
 }
 

@@ -59,6 +59,7 @@ std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) 
   try {
     dem::ImpactRecord record = dem::impact_record_from_json(entry.at("record"));
     ++hits_;
+    used((fs::path(dir_) / file_name(key)).string());
     return record;
   } catch (const std::exception&) {
     return std::nullopt;
@@ -88,6 +89,19 @@ void ImpactCache::store(const nlohmann::json& scene, const dem::ImpactRecord& re
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot keep an impact's record " + fs::path(path).filename().string() + ": " + ec.message());
   }
+  used(path);
+}
+
+void ImpactCache::used(const std::string& path) const {
+  std::lock_guard<std::mutex> lock(used_mutex_);
+  used_.insert(path);
+}
+
+void ImpactCache::remove_used() const {
+  std::lock_guard<std::mutex> lock(used_mutex_);
+  std::error_code ec;  // a record another study removed first is gone all the same
+  for (const auto& path : used_) fs::remove(path, ec);
+  used_.clear();
 }
 
 std::string impact_cache_dir(const StudySpec& spec) {

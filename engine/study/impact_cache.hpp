@@ -1,8 +1,8 @@
 #pragma once
 // Impacts a study has simulated, kept on disk by their scene, so that a study stopped part way (a killed
-// process, a restarted server, a cancelled job submitted again) goes on from the impacts it has, and a study
-// rerun with other breakage or accounting settings on the same DEM reads its impacts instead of simulating
-// them again. Settled beds are cached the same way (dem/bed.cpp); an impact costs the rest.
+// process, a restarted server, a cancelled job submitted again) goes on from the impacts it has; a finished
+// study removes them (remove_used). Settled beds are cached the same way (dem/bed.cpp); an impact costs the
+// rest.
 //
 // An impact is a deterministic function of its dem-impact scene and of the engine's code (1 and 2 threads
 // give the same record, tests/dem/threads_test.cpp). The key is therefore the scene and the executable that
@@ -11,7 +11,9 @@
 // that cannot be read whole (a crash while writing leaves none: writes are a rename), is a miss.
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -34,13 +36,20 @@ class ImpactCache {
 
   std::size_t hits() const { return hits_; }  // finds that returned a record
 
+  // Removes every record this cache found or stored: what a finished study does, since a paper-scale impact
+  // takes up to 135 MB (docs/study.md) and the record is there to resume a stopped study, not to archive.
+  void remove_used() const;
+
   // FNV-1a of /proc/self/exe, hex; empty where it cannot be read (the cache then never hits nor stores).
   static std::string this_executable_identity();
 
  private:
   std::string definition(const nlohmann::json& scene) const;
+  void used(const std::string& path) const;
   std::string dir_, build_;
   mutable std::atomic<std::size_t> hits_{0};
+  mutable std::mutex used_mutex_;
+  mutable std::set<std::string> used_;
 };
 
 // Where a study keeps its impacts: "impacts/" beside its settled beds (the data directory, or bed_cache_dir).

@@ -2,7 +2,8 @@
 """A study job on the real millkin-server, SIGKILLed part way and run again after a restart on the same data
 directory (the server re-runs a job it was running, tests/server/crash_recovery_test.cpp), must go on from
 the impacts it had kept (engine/study/impact_cache.hpp) and end with the answer of an uninterrupted run:
-the same summary as `millkin-run study` on a fresh data directory, the performance section aside.
+the same summary as `millkin-run study` on a fresh data directory, the performance section aside, and,
+finished, leave none of its impact records behind.
 
   tests/soak/study_resume.py SERVER_BIN MILLKIN_RUN SPEC.json"""
 import json, os, shutil, signal, subprocess, sys, tempfile, time, urllib.request
@@ -71,6 +72,8 @@ def main():
         perf = summary.get("performance", {})
         if not (at_kill <= perf.get("impacts_from_cache", -1) < perf.get("impacts", 0)):
             problems.append("%d impacts kept at the kill, performance after the restart %s" % (at_kill, perf))
+        if kept(data):
+            problems.append("%d impact records left after the study finished (a finished study removes its own)" % kept(data))
         for s in (summary, whole):
             s.pop("performance", None)
         if summary != whole:

@@ -143,6 +143,27 @@ TEST(ImpactCache, AFailedImpactIsNotStored) {
   EXPECT_FALSE(fs::exists(cache->path_of(kScene)));
 }
 
+TEST(ImpactCache, RemovesTheRecordsItFoundOrStoredAndNoOther) {
+  TempDir dir;
+  nlohmann::json found = kScene, stored = kScene, other = kScene;
+  found["ball"]["impact_seed"] = 1;
+  stored["ball"]["impact_seed"] = 2;
+  other["ball"]["impact_seed"] = 3;
+  {
+    const ImpactCache earlier(dir.path.string(), "build-a");  // a stopped run's records, and another study's
+    earlier.store(found, awkward_record());
+    earlier.store(other, awkward_record());
+  }
+  const ImpactCache cache(dir.path.string(), "build-a");
+  ASSERT_TRUE(cache.find(found));
+  cache.store(stored, awkward_record());
+  cache.remove_used();
+  EXPECT_FALSE(fs::exists(cache.path_of(found)));
+  EXPECT_FALSE(fs::exists(cache.path_of(stored)));
+  EXPECT_TRUE(fs::exists(cache.path_of(other)));
+  cache.remove_used();  // twice: nothing left to remove, no error
+}
+
 TEST(ImpactCache, WithoutABuildIdentityNothingIsKept) {
   TempDir dir;
   const ImpactCache cache(dir.path.string(), "");
