@@ -8,6 +8,8 @@ Needs root (to mount the tmpfs); exits 77 (ctest's skip) only when the mount is 
   tests/soak/disk_full.py SERVER_BIN EXAMPLES_DIR"""
 import json, os, signal, subprocess, sys, tempfile, time, urllib.error, urllib.request
 
+from server_process import start_server
+
 TOKEN = "full-token"
 
 
@@ -23,18 +25,7 @@ def request(port, method, path, body=None):
 
 
 def start(binary, data, log):
-    p = subprocess.Popen([binary, "--port", "0", "--data-dir", data, "--token", TOKEN, "--workers", "2",
-                          "--min-free-bytes", str(1 << 20)],
-                         stdout=open(log, "w"), stderr=subprocess.STDOUT)
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        text = open(log).read()
-        if "http://127.0.0.1:" in text:
-            return p, int(text.split("http://127.0.0.1:")[1].split()[0])
-        if p.poll() is not None:
-            break
-        time.sleep(0.05)
-    raise SystemExit("server did not start: " + open(log).read())
+    return start_server(binary, ["--data-dir", data, "--token", TOKEN, "--workers", "2", "--min-free-bytes", str(1 << 20)], log)
 
 
 def main():

@@ -8,6 +8,8 @@ finished, leave none of its impact records behind.
   tests/soak/study_resume.py SERVER_BIN MILLKIN_RUN SPEC.json"""
 import json, os, shutil, signal, subprocess, sys, tempfile, time, urllib.request
 
+from server_process import start_server
+
 TOKEN = "resume-token"
 
 
@@ -20,17 +22,7 @@ def request(port, method, path, body=None):
 
 
 def start(binary, data, log):
-    p = subprocess.Popen([binary, "--port", "0", "--data-dir", data, "--token", TOKEN, "--workers", "1"],
-                         stdout=open(log, "w"), stderr=subprocess.STDOUT)
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        text = open(log).read()
-        if "http://127.0.0.1:" in text:
-            return p, int(text.split("http://127.0.0.1:")[1].split()[0])
-        if p.poll() is not None:
-            break
-        time.sleep(0.05)
-    raise SystemExit("server did not start: " + open(log).read())
+    return start_server(binary, ["--data-dir", data, "--token", TOKEN, "--workers", "1"], log)
 
 
 def kept(data):
