@@ -49,9 +49,9 @@ class NeighborList {
 
   // The list being built, kept from one build to the next (swapped with the live one), and each thread's
   // rows: a rebuild then writes into memory it already holds. Fresh vectors of this size come from mmap
-  // (glibc), so every rebuild faulted in and zeroed its pages on one thread — 12 % of a step's time at
-  // 14k particles, most of what kept two threads from 2x (docs/dem.md). The old and the new list coexist
-  // during a build anyway, so the peak memory is what it was.
+  // (glibc), so every rebuild faulted in and zeroed its pages on one thread; the rebuilds took 12 % of the
+  // run at 14k particles (docs/dem.md, which also says what it gained: one and two threads alike). The old
+  // and the new list coexist during a build anyway, so the peak memory is about what it was (+4 %).
   struct Chunk {
     std::vector<std::int32_t> j, count;
     std::vector<std::uint8_t> image;
