@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -137,6 +138,25 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   EXPECT_DOUBLE_EQ(r.ball_compliance, (1.0 - 0.3 * 0.3) / 2.1e11);
   EXPECT_EQ(r.particle_class.back(), 2);
   EXPECT_EQ(r.events.front().class_a, 0);
+}
+
+// examples/study-paper-standard-binary.json is the first beds of study-paper-standard.json so that its run and
+// the whole example's share packings and impacts (the bed and impact caches key on the scene): every bed it
+// keeps must get the very scenes, seeds included, that the whole spec gives it.
+TEST(DemScene, ThePaperScaleSubsetExampleGivesItsBedsTheWholeExamplesScenes) {
+  auto load = [](const char* name) {
+    std::ifstream in(std::string(MILLKIN_SOURCE_DIR) + "/examples/" + name);
+    return parse_study_spec(nlohmann::json::parse(in));
+  };
+  const StudySpec whole = load("study-paper-standard.json");
+  const StudySpec subset = load("study-paper-standard-binary.json");
+  ASSERT_EQ(subset.beds.size(), 11u);  // 3 monos, 7 binary, 1 ternary
+  ASSERT_GT(whole.beds.size(), subset.beds.size());
+  for (std::size_t b = 0; b < subset.beds.size(); ++b) {
+    EXPECT_EQ(subset.beds[b].name, whole.beds[b].name);
+    for (std::size_t r : {std::size_t{0}, std::size_t{1}, std::size_t{7}})
+      EXPECT_EQ(dem_scene_for(subset, subset.beds[b], b, r), dem_scene_for(whole, whole.beds[b], b, r)) << subset.beds[b].name;
+  }
 }
 
 }  // namespace

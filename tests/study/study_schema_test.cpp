@@ -45,7 +45,8 @@ class StudySchema : public ::testing::Test {
 };
 
 TEST_F(StudySchema, ExamplesAreValidForBothTheSchemaAndTheEngine) {
-  for (const char* name : {"study-example.json", "study-paper.json", "study-paper-standard.json", "study-slurm-tiny.json"}) {
+  for (const char* name : {"study-example.json", "study-paper.json", "study-paper-standard.json",
+                           "study-paper-standard-binary.json", "study-slurm-tiny.json"}) {
     const auto doc = load(std::string(MILLKIN_SOURCE_DIR) + "/examples/" + name);
     EXPECT_TRUE(valid(doc)) << name;
     EXPECT_TRUE(engine_accepts(doc)) << name;
