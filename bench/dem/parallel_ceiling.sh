@@ -10,26 +10,27 @@ set -euo pipefail
 bin=$1 k=${2:-4} runs=${3:-7} reps=${4:-3}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-med() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+row() { OMP_NUM_THREADS=$1 "$bin" tile "$k" "$reps"; }  # lines "particles threads wall_s", one per repeat
 for r in $(seq "$runs"); do
-  OMP_NUM_THREADS=1 "$bin" tile "$k" "$reps" | awk '{print $3}' | med >>"$out/alone"
-  OMP_NUM_THREADS=1 "$bin" tile "$k" "$reps" | awk '{print $3}' | med >"$out/a.$r" &
-  OMP_NUM_THREADS=1 "$bin" tile "$k" "$reps" | awk '{print $3}' | med >"$out/b.$r" &
+  row 1 >"$out/alone.$r"
+  row 1 >"$out/a.$r" &
+  row 1 >"$out/b.$r" &
   wait
-  awk '{s += $1} END {print s / NR}' "$out/a.$r" "$out/b.$r" >>"$out/pair"
-  OMP_NUM_THREADS=2 "$bin" tile "$k" "$reps" | awk '{print $3}' | med >>"$out/two"
+  row 2 >"$out/two.$r"
 done
-n=$(OMP_NUM_THREADS=1 "$bin" tile "$k" 1 | awk '{print $1}')
-paste "$out/alone" "$out/pair" "$out/two" >"$out/rounds"
-python3 - "$out/rounds" "$n" <<'PY'
+python3 - "$out" "$runs" <<'PY'
 import statistics, sys
-rows = [[float(v) for v in l.split()] for l in open(sys.argv[1])]
-med = lambda xs: statistics.median(xs)
+d, runs = sys.argv[1], int(sys.argv[2])
+med = statistics.median
+def wall(name):  # the median repeat of one run
+    return med(float(l.split()[2]) for l in open(f"{d}/{name}"))
+n = open(f"{d}/alone.1").readline().split()[0]
+rows = [(wall(f"alone.{r}"), (wall(f"a.{r}") + wall(f"b.{r}")) / 2, wall(f"two.{r}")) for r in range(1, runs + 1)]
 a, p, t = (med([r[c] for r in rows]) for c in range(3))
 ceil = [2 * r[0] / r[1] for r in rows]
 two = [r[0] / r[2] for r in rows]
 share = [y / x for x, y in zip(ceil, two)]
-print(f"{sys.argv[2]} particles, {len(rows)} rounds, medians: one thread alone {a:.4f} s; each of two one-thread "
+print(f"{n} particles, {len(rows)} rounds, medians: one thread alone {a:.4f} s; each of two one-thread "
       f"copies at once {p:.4f} s; two threads {t:.4f} s")
 print(f"per round, median [min, max]: ceiling (two independent copies) {med(ceil):.2f}x [{min(ceil):.2f}, {max(ceil):.2f}]; "
       f"two threads {med(two):.2f}x [{min(two):.2f}, {max(two):.2f}]; two threads / ceiling {med(share):.2f}")
