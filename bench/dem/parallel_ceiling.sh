@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # What two cores of this machine can give one dem-bench row at best, beside what two threads give it.
-#   bash bench/dem/parallel_ceiling.sh DEM_BENCH [K=4] [RUNS=7] [REPS=3]
+#   bash bench/dem/parallel_ceiling.sh [DEM_BENCH=build/bench/dem/dem-bench, built if missing] [K=4] [RUNS=7] [REPS=3]
 # Each round runs, one after the other: the row on one thread alone; two one-thread copies at once (no shared
 # data, no barriers: what the code cannot do better than, whatever its threading); the row on two threads.
 # Ceiling = 2 x alone / (the pair's mean wall); thread speed-up = alone / two threads, both per round (the
 # machine's speed drifts between rounds), then the median over the rounds; each run's time is the median of its
 # repeats; and the same from the fastest run of each kind (K = 4 is 14,080 particles; see dem-bench tile).
 set -euo pipefail
-bin=$1 k=${2:-4} runs=${3:-7} reps=${4:-3}
+bin=${1:-build/bench/dem/dem-bench} k=${2:-4} runs=${3:-7} reps=${4:-3}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+if [[ $bin == build/bench/dem/dem-bench && ! -x $root/$bin ]]; then  # the repository's own build: made if missing
+  cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$root/build" -j2 --target dem-bench >/dev/null
+fi
+[[ $bin == build/bench/dem/dem-bench ]] && bin=$root/$bin
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 row() { OMP_NUM_THREADS=$1 "$bin" tile "$k" "$reps"; }  # lines "particles threads wall_s", one per repeat
