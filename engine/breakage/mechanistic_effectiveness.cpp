@@ -36,6 +36,17 @@ std::vector<RunningStats> ClassRateStats::per_class() const {
   return stats;
 }
 
+std::vector<ClassRateStats::PackingMean> ClassRateStats::packing_means() const {
+  std::vector<PackingMean> out;
+  for (const auto& p : packings_) {
+    PackingMean m{p.label, p.impacts, p.sum};
+    for (double& k : m.k) k /= static_cast<double>(p.impacts);
+    out.push_back(std::move(m));
+  }
+  std::sort(out.begin(), out.end(), [](const PackingMean& a, const PackingMean& b) { return a.packing < b.packing; });
+  return out;
+}
+
 std::vector<Estimate> ClassRateStats::estimates() const {
   std::vector<Estimate> e;
   for (const auto& s : per_class()) e.push_back(s.estimate());

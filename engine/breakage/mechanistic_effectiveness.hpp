@@ -28,6 +28,14 @@ class ClassRateStats {
   // Over the packing means, per class.
   std::vector<RunningStats> per_class() const;
   std::vector<Estimate> estimates() const;
+  // Each packing's own mean k per class, in label order: what pairs two runs of one study packing by
+  // packing (the same label is the same seed), and shows how far packings scatter.
+  struct PackingMean {
+    std::size_t packing;
+    std::size_t impacts;
+    std::vector<double> k;
+  };
+  std::vector<PackingMean> packing_means() const;
   std::size_t impacts() const { return impacts_; }
   std::size_t packings() const { return packings_.size(); }
 

@@ -124,6 +124,14 @@ ProcessResult study_result(const StudyOutcome& o) {
     nlohmann::json k = stats_json(k_stats);
     for (std::size_t i = 0; i < nc; ++i)
       if (!(bed.mass_fractions[i] > 0.0) || r.fewest_particles[i] == 0) k[i] = nullptr;  // no particle: no rate
+    // Each packing's mean k: a second run of the study can be compared packing by packing (same label, same
+    // seeds), far tighter than the two SEs allow when a setting changes the packings only a little.
+    nlohmann::json k_per_packing = nlohmann::json::array();
+    for (const auto& p : r.k.packing_means()) {
+      nlohmann::json row = nlohmann::json::array();
+      for (std::size_t i = 0; i < nc; ++i) row.push_back(k[i].is_null() ? nlohmann::json(nullptr) : nlohmann::json(p.k[i]));
+      k_per_packing.push_back({{"packing", p.packing}, {"impacts", p.impacts}, {"k", row}});
+    }
     const auto energy_spectra = r.analysis.impact_energy_spectra(), force_spectra = r.analysis.normal_force_spectra();
     energy_tables.add(energy_spectra, bed);
     force_tables.add(force_spectra, bed);
@@ -146,6 +154,7 @@ ProcessResult study_result(const StudyOutcome& o) {
         {"fewest_particles", r.fewest_particles},
         {"stop", breakage::to_string(r.stop)},
         {"k", k},
+        {"k_per_packing", k_per_packing},
         {"F", F},
         {"ln_F", ln_F},
         {"energy_balance", breakage::to_json(r.energy_balance.mean())},

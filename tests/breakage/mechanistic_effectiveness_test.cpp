@@ -75,6 +75,14 @@ TEST(ClassRateStats, TheSeIsOverPackingMeansNotImpacts) {
   EXPECT_NEAR(e.mean, 2.0, 1e-12);
   EXPECT_NEAR(e.se, 1.0, 1e-12);
   EXPECT_LT(naive.standard_error(), 0.11);  // what the old per-impact SE said: ten times too sure
+  // Each packing's own mean, in label order whatever the order of arrival.
+  const auto means = stats.packing_means();
+  ASSERT_EQ(means.size(), 2u);
+  EXPECT_EQ(means[0].packing, 3u);
+  EXPECT_EQ(means[0].impacts, 50u);
+  EXPECT_NEAR(means[0].k[0], 3.0, 1e-12);
+  EXPECT_EQ(means[1].packing, 7u);
+  EXPECT_NEAR(means[1].k[0], 1.0, 1e-12);
 }
 
 // Equal-sized packings: the mean of packing means is the mean of all impacts.

@@ -124,6 +124,12 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   ASSERT_EQ(scene.at("classes").size(), 2u);
   EXPECT_EQ(scene["classes"][1]["diameter"], 0.001);
   EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-4);  // draft softening
+  // Draft settles unsoftened, until the rms speed is below 2 mm/s; the spec's overrides reach the scene's bed.
+  EXPECT_EQ(scene["bed"]["settle"], nlohmann::json({{"stiffness_scale", 1.0}, {"rest_speed", 2e-3}}));
+  nlohmann::json overridden = testing::small_study();
+  overridden["dem"]["settle_stiffness_scale"] = 0.3, overridden["dem"]["settle_rest_speed"] = 5e-3;
+  const StudySpec o = parse_study_spec(overridden);
+  EXPECT_EQ(dem_scene_for(o, o.beds[3], 3, 0)["bed"]["settle"], nlohmann::json({{"stiffness_scale", 0.3}, {"rest_speed", 5e-3}}));
   // Draft: 2 impacts per packing, so replicates 0-1 share a bed and differ in the impact point.
   EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
   EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 1)["ball"]["impact_seed"]);

@@ -51,6 +51,29 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
     for (auto d : a.shape) n *= d;
     EXPECT_EQ(n, a.values.size()) << a.name;
   }
+  // Each bed's per-packing k: one row per packing, in label order, whose mean is the bed's k (the packing is
+  // the unit of the mean), null where the bed's k is null.
+  for (const auto& b : res.summary["beds"]) {
+    const auto& rows = b["k_per_packing"];
+    ASSERT_EQ(rows.size(), b["packings"].get<std::size_t>()) << b["name"];
+    std::size_t impacts = 0;
+    for (std::size_t p = 0; p < rows.size(); ++p) {
+      EXPECT_EQ(rows[p]["packing"].get<std::size_t>(), p) << b["name"];
+      impacts += rows[p]["impacts"].get<std::size_t>();
+    }
+    EXPECT_EQ(impacts, b["impacts"].get<std::size_t>()) << b["name"];
+    for (std::size_t i = 0; i < b["k"].size(); ++i) {
+      if (b["k"][i].is_null()) {
+        for (const auto& row : rows) EXPECT_TRUE(row["k"][i].is_null()) << b["name"];
+        continue;
+      }
+      double sum = 0.0;
+      for (const auto& row : rows) sum += row["k"][i].get<double>();
+      EXPECT_NEAR(sum / static_cast<double>(rows.size()), b["k"][i]["mean"].get<double>(),
+                  1e-12 * std::abs(b["k"][i]["mean"].get<double>()))
+          << b["name"] << " class " << i;
+    }
+  }
   const std::string report = text_report(res);
   EXPECT_NE(report.find("κ = "), std::string::npos) << report;
   // Classes with a handful of particles are pointed out under the table, and only those.
