@@ -1,24 +1,27 @@
 #!/usr/bin/env python3
-"""Does a looser at-rest criterion for settling move F? (issue 12 §3; docs/study.md "Settling: the at-rest criterion").
+"""Does a cheaper settling move F? (issue 12 §3; docs/study.md "What settling costs, and two cuts").
 
 The 50 % binary bed of examples/study-example.json (2 mm coarse + 1 mm fine glass, 1.5 g on 16 x 16 mm,
 10 mm steel ball at 2 m/s) and its two mono references at the **standard** preset (E x 1e-2, beds settled
-at E x 1e-3 then relaxed at E x 1e-2), run through `millkin-run study` once per `dem.settle_rest_speed`,
-everything else equal: the same study seed, so the same packing seeds (the same random insertion, settled
-to a looser or tighter criterion) and the same impact points. Every bed gets exactly --packings x 2 impacts.
+at E x 1e-3 then relaxed at E x 1e-2), run through `millkin-run study` once per run NAME:REST_SPEED[:BINARY]
+(`dem.settle_rest_speed`, and the millkin-run that runs it: another build settles another way), everything
+else equal: the same study seed, so the same packing seeds (the same random insertion, settled another way)
+and the same impact points. Every bed gets exactly --packings x 2 impacts.
 
-Two readings per rest speed against the first (the reference, 2 mm/s by default):
+Two readings per run against the first (the reference):
 - unpaired: ln F of each run ± its own SE over packings (what a user of either run reads);
 - paired: the difference of ln k of each bed packing by packing (`k_per_packing`, same label = same seeds),
   Δ ln k = ln mean(k_new) − ln mean(k_ref) with its SE from the per-packing differences of k/mean (delta
   method), and Δ ln F = Δ ln k(bed) − Δ ln k(mono) with the two SEs combined (the beds are independent).
   Packings settled from the same insertion are alike, so this SE is far below the unpaired one: it asks
   whether the criterion moves F at all, not only within the error bars.
-Cost: user CPU of each run (`/usr/bin/time`, one thread) and the settle steps are in the report.
+Cost: the user CPU of each run (`/usr/bin/time`, one thread: settling and impacts together).
 
-    python3 bench/study/rest_speed_check.py --rest-speeds 0.002,0.005,0.01 --packings 12
-    python3 bench/study/rest_speed_check.py --table-only
-Runs the levels one after the other (one core each); `--parallel 2` runs two at once.
+    python3 bench/study/settling_check.py --runs r2:0.002 r5:0.005 r10:0.01 --packings 12 --parallel 2
+    python3 bench/study/settling_check.py --runs old:0.002:/path/to/older/millkin-run new:0.002
+    python3 bench/study/settling_check.py --runs r2:0.002 r5:0.005 --table-only
+Runs one after the other (one core each); `--parallel 2` runs two at once. A run whose JSON is in the work
+directory is not run again (--force does).
 """
 import argparse
 import concurrent.futures
@@ -49,12 +52,20 @@ def spec_for(example, rest_speed, packings):
     return spec
 
 
-def tag_of(rest_speed, packings):
-    return f"rest{rest_speed:g}__{packings}x2"
+def parse_run(text, default_binary):
+    parts = text.split(":", 2)
+    if len(parts) < 2:
+        sys.exit(f"--runs: NAME:REST_SPEED[:BINARY], got {text}")
+    return parts[0], float(parts[1]), parts[2] if len(parts) == 3 else default_binary
 
 
-def run_one(args, rest_speed):
-    tag = tag_of(rest_speed, args.packings)
+def tag_of(name, packings):
+    return f"{name}__{packings}x2"
+
+
+def run_one(args, run):
+    name, rest_speed, binary = run
+    tag = tag_of(name, args.packings)
     out_path = os.path.join(args.work_dir, f"study-{tag}.json")
     cpu_path = os.path.join(args.work_dir, f"cpu-{tag}.txt")
     if os.path.exists(out_path) and os.path.exists(cpu_path) and not args.force:
@@ -64,9 +75,9 @@ def run_one(args, rest_speed):
     spec_path = os.path.join(args.work_dir, f"spec-{tag}.json")
     with open(spec_path, "w") as f:
         json.dump(spec_for(example, rest_speed, args.packings), f, indent=1)
-    # Each level its own bed cache: every packing is settled by the run that uses it.
-    env = dict(os.environ, OMP_NUM_THREADS="1", MILLKIN_DATA_DIR=os.path.join(args.work_dir, f"data-{tag}"))
-    cmd = ["/usr/bin/time", "-f", "%U %S %e", "-o", cpu_path, args.millkin_run, "study", spec_path,
+    # Each run its own bed cache (by name: a run with more packings settles only the new ones).
+    env = dict(os.environ, OMP_NUM_THREADS="1", MILLKIN_DATA_DIR=os.path.join(args.work_dir, f"data-{name}"))
+    cmd = ["/usr/bin/time", "-f", "%U %S %e", "-o", cpu_path, binary, "study", spec_path,
            "--json", out_path + ".part", "--quiet"]
     print("+", " ".join(cmd), file=sys.stderr, flush=True)
     with open(os.path.join(args.work_dir, f"report-{tag}.txt"), "w") as report:
@@ -77,8 +88,8 @@ def run_one(args, rest_speed):
     return tag
 
 
-def load(args, rest_speed):
-    tag = tag_of(rest_speed, args.packings)
+def load(args, name):
+    tag = tag_of(name, args.packings)
     with open(os.path.join(args.work_dir, f"study-{tag}.json")) as f:
         s = json.load(f)
     with open(os.path.join(args.work_dir, f"cpu-{tag}.txt")) as f:
@@ -102,26 +113,26 @@ def paired_log_ratio(new_bed, ref_bed, cls):
     return math.log(a / b), math.sqrt(var / n), n
 
 
-def table(args, speeds):
-    ref_speed = speeds[0]
-    ref_beds, ref_cpu = load(args, ref_speed)
-    print("| rest speed m/s | user CPU s (3 beds) | CPU vs reference | ln F_coarse (2 mm) | ln F_fine (1 mm) |")
-    print("|---|---:|---:|---|---|")
+def table(args, runs):
+    ref = runs[0][0]
+    ref_beds, ref_cpu = load(args, ref)
+    print("| run | rest speed m/s | user CPU s (3 beds) | CPU vs reference | ln F_coarse (2 mm) | ln F_fine (1 mm) |")
+    print("|---|---|---:|---:|---|---|")
     rows = {}
-    for v in speeds:
-        beds, cpu = load(args, v)
-        rows[v] = beds
+    for name, v, _ in runs:
+        beds, cpu = load(args, name)
+        rows[name] = beds
         b = beds["binary"]
         cells = [f"{e['mean']:+.3f} ± {e['se']:.3f}" for e in b["ln_F"]]
-        print(f"| {v:g} | {cpu:.0f} | {cpu / ref_cpu:.2f} | {cells[0]} | {cells[1]} |")
+        print(f"| {name} | {v:g} | {cpu:.0f} | {cpu / ref_cpu:.2f} | {cells[0]} | {cells[1]} |")
     print()
-    print(f"Against {ref_speed:g} m/s, packing by packing (same seeds): Δ ln k per bed and class, Δ ln F = "
+    print(f"Against {ref}, packing by packing (same seeds): Δ ln k per bed and class, Δ ln F = "
           "Δ ln k(binary) − Δ ln k(mono); ± paired SE; in brackets the unpaired difference of ln F in combined SE.")
     print()
-    print("| rest speed m/s | class | Δ ln k binary | Δ ln k mono | **Δ ln F (paired)** | in paired SE | "
+    print("| run | class | Δ ln k binary | Δ ln k mono | **Δ ln F (paired)** | in paired SE | "
           "Δ ln F unpaired (combined SE) |")
     print("|---|---|---|---|---|---:|---|")
-    for v in speeds[1:]:
+    for v, _, _ in runs[1:]:
         for cls, name, mono in ((0, "coarse 2 mm", "mono-0"), (1, "fine 1 mm", "mono-1")):
             db = paired_log_ratio(rows[v]["binary"], ref_beds["binary"], cls)
             dm = paired_log_ratio(rows[v][mono], ref_beds[mono], cls)
@@ -130,26 +141,27 @@ def table(args, speeds):
             dF, se = db[0] - dm[0], math.hypot(db[1], dm[1])
             u_new, u_ref = rows[v]["binary"]["ln_F"][cls], ref_beds["binary"]["ln_F"][cls]
             du, use = u_new["mean"] - u_ref["mean"], math.hypot(u_new["se"], u_ref["se"])
-            print(f"| {v:g} | {name} | {db[0]:+.3f} ± {db[1]:.3f} | {dm[0]:+.3f} ± {dm[1]:.3f} | "
+            print(f"| {v} | {name} | {db[0]:+.3f} ± {db[1]:.3f} | {dm[0]:+.3f} ± {dm[1]:.3f} | "
                   f"**{dF:+.3f} ± {se:.3f}** | {dF / se:+.1f} | {du:+.3f} ({du / use:+.1f}) |")
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--millkin-run", default=os.path.join(ROOT, "build", "engine", "millkin-run"))
-    p.add_argument("--rest-speeds", default="0.002,0.005,0.01", help="m/s, comma-separated; the first is the reference")
+    p.add_argument("--runs", nargs="+", default=["r2:0.002", "r5:0.005", "r10:0.01"],
+                   help="NAME:REST_SPEED[:MILLKIN_RUN] each; the first is the reference")
     p.add_argument("--packings", type=int, default=12)
-    p.add_argument("--work-dir", default="/tmp/millkin-rest-speed")
+    p.add_argument("--work-dir", default="/tmp/millkin-settling-check")
     p.add_argument("--parallel", type=int, default=1, help="runs at once (each on one thread)")
     p.add_argument("--force", action="store_true", help="rerun levels whose JSON exists")
     p.add_argument("--table-only", action="store_true")
     args = p.parse_args()
-    speeds = [float(x) for x in args.rest_speeds.split(",")]
+    runs = [parse_run(r, args.millkin_run) for r in args.runs]
     os.makedirs(args.work_dir, exist_ok=True)
     if not args.table_only:
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.parallel) as pool:
-            list(pool.map(lambda v: run_one(args, v), speeds))
-    table(args, speeds)
+            list(pool.map(lambda r: run_one(args, r), runs))
+    table(args, runs)
 
 
 if __name__ == "__main__":
