@@ -17,7 +17,7 @@ struct Fidelity {
   int impacts_per_packing;      // replicates sharing one settled packing (at other impact points)
   breakage::StoppingRule replicates;
   double settle_stiffness_scale = 1.0;  // beds settle at E used × this, then relax at E used (dem bed.settle)
-  double settle_rest_speed = 2e-3;      // m/s: a bed is settled when its rms particle speed is below this
+  double settle_rest_speed = 2e-3;      // m/s: a bed is settled when its rms particle speed is below this (dem bed.settle)
 };
 
 // "draft" | "standard" | "reference"; nullopt otherwise.

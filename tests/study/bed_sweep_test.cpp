@@ -130,6 +130,11 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   overridden["dem"]["settle_stiffness_scale"] = 0.3, overridden["dem"]["settle_rest_speed"] = 5e-3;
   const StudySpec o = parse_study_spec(overridden);
   EXPECT_EQ(dem_scene_for(o, o.beds[3], 3, 0)["bed"]["settle"], nlohmann::json({{"stiffness_scale", 0.3}, {"rest_speed", 5e-3}}));
+  // Standard settles softened, to 5 mm/s (issue 12 §3: F did not move, docs/study.md "What settling costs").
+  nlohmann::json standard = testing::small_study();
+  standard["dem"]["fidelity"] = "standard";
+  const StudySpec st = parse_study_spec(standard);
+  EXPECT_EQ(dem_scene_for(st, st.beds[3], 3, 0)["bed"]["settle"], nlohmann::json({{"stiffness_scale", 0.1}, {"rest_speed", 5e-3}}));
   // Draft: 2 impacts per packing, so replicates 0-1 share a bed and differ in the impact point.
   EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
   EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 1)["ball"]["impact_seed"]);
