@@ -25,30 +25,18 @@ directory is not run again (--force does).
 """
 import argparse
 import concurrent.futures
-import json
 import math
 import os
-import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
+from binary_bed_runs import ROOT, binary_bed_spec, load_example, load_run, run_study
 
 
 def spec_for(example, rest_speed, packings):
-    d = example["class_diameters"]
-    spec = {
-        "description": f"at-rest criterion check (issue 12 §3): 50 % binary bed of study-example.json, standard "
-                       f"preset, beds settled until rms speed < {rest_speed:g} m/s, {packings} packings x 2 impacts",
-        "class_diameters": [d[0], d[-1]],
-        "breakage": dict(example["breakage"]),
-        "dem": dict(example["dem"]),
-        "replicates": {"target_se_relative": 1e-6, "min": 2 * packings, "max": 2 * packings},
-        "beds": {"binary": [{"coarse": 0, "fine": 1, "fines_fractions": [0.5]}]},
-        "executor": {"kind": "local", "workers": 1},
-    }
-    spec["dem"].update({"fidelity": "standard", "impacts_per_packing": 2, "settle_rest_speed": rest_speed,
-                        "reuse_impacts": False})
+    spec = binary_bed_spec(example, packings, 2,
+                           f"settling check (issue 12 §3): 50 % binary bed of study-example.json, standard preset, "
+                           f"beds settled until rms speed < {rest_speed:g} m/s, {packings} packings x 2 impacts")
+    spec["dem"].update({"fidelity": "standard", "settle_rest_speed": rest_speed})
     return spec
 
 
@@ -65,36 +53,16 @@ def tag_of(name, packings):
 
 def run_one(args, run):
     name, rest_speed, binary = run
-    tag = tag_of(name, args.packings)
-    out_path = os.path.join(args.work_dir, f"study-{tag}.json")
-    cpu_path = os.path.join(args.work_dir, f"cpu-{tag}.txt")
-    if os.path.exists(out_path) and os.path.exists(cpu_path) and not args.force:
-        return tag
-    with open(os.path.join(ROOT, "examples", "study-example.json")) as f:
-        example = json.load(f)
-    spec_path = os.path.join(args.work_dir, f"spec-{tag}.json")
-    with open(spec_path, "w") as f:
-        json.dump(spec_for(example, rest_speed, args.packings), f, indent=1)
     # Each run its own bed cache (by name: a run with more packings settles only the new ones).
-    env = dict(os.environ, OMP_NUM_THREADS="1", MILLKIN_DATA_DIR=os.path.join(args.work_dir, f"data-{name}"))
-    cmd = ["/usr/bin/time", "-f", "%U %S %e", "-o", cpu_path, binary, "study", spec_path,
-           "--json", out_path + ".part", "--quiet"]
-    print("+", " ".join(cmd), file=sys.stderr, flush=True)
-    with open(os.path.join(args.work_dir, f"report-{tag}.txt"), "w") as report:
-        r = subprocess.run(cmd, env=env, stdout=report)
-    if r.returncode != 0:
-        sys.exit(f"millkin-run failed ({r.returncode}) for {tag}")
-    os.replace(out_path + ".part", out_path)
-    return tag
+    run_study(binary, spec_for(load_example(), rest_speed, args.packings), args.work_dir,
+              tag_of(name, args.packings), os.path.join(args.work_dir, f"data-{name}"), force=args.force)
 
 
 def load(args, name):
-    tag = tag_of(name, args.packings)
-    with open(os.path.join(args.work_dir, f"study-{tag}.json")) as f:
-        s = json.load(f)
-    with open(os.path.join(args.work_dir, f"cpu-{tag}.txt")) as f:
-        user, system, wall = (float(x) for x in f.read().split()[-3:])
-    beds = {b["family"] if b["family"] != "mono" else f"mono-{b['mass_fractions'].index(1.0)}": b for b in s["beds"]}
+    run = load_run(args.work_dir, tag_of(name, args.packings))
+    if run is None:
+        sys.exit(f"no run {name} with {args.packings} packings in {args.work_dir}")
+    _, beds, user, _, _ = run
     return beds, user
 
 

@@ -24,62 +24,28 @@ level whose JSON already exists in the work dir is not rerun (delete it, or use 
 Smaller run (a check that it works: ~1 min of CPU): --levels 1e-4 --packings 4.
 """
 import argparse
-import json
 import math
 import os
-import subprocess
-import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
+from binary_bed_runs import ROOT, binary_bed_spec, load_example, load_run, run_study
 
 
 def spec_for(example, level, packings, per_packing, definition, partition):
-    """The example's scene, reduced to the 50 % binary bed (classes 2 mm and 1 mm) and its monos."""
-    d = example["class_diameters"]
-    spec = {
-        "description": f"softening convergence (issue 10 §4): 50 % binary bed of study-example.json, "
-                       f"E x {level:g}, {packings} packings x {per_packing} impacts, energy {definition}",
-        "class_diameters": [d[0], d[-1]],
-        "breakage": dict(example["breakage"]),
-        "dem": dict(example["dem"]),
-        "replicates": {"target_se_relative": 1e-6, "min": packings * per_packing,
-                       "max": packings * per_packing},
-        "beds": {"binary": [{"coarse": 0, "fine": 1, "fines_fractions": [0.5]}]},
-        "executor": {"kind": "local", "workers": 1},
-    }
+    """The example's 50 % binary bed and its monos at E x level, energy by definition and partition."""
+    spec = binary_bed_spec(example, packings, per_packing,
+                           f"softening convergence (issue 10 §4): 50 % binary bed of study-example.json, "
+                           f"E x {level:g}, {packings} packings x {per_packing} impacts, energy {definition}")
     spec["breakage"]["energy"] = {"definition": definition, "partition": partition}
     spec["dem"]["youngs_modulus_scale"] = level
-    spec["dem"]["impacts_per_packing"] = per_packing
-    # Every impact simulated, so that a second definition's CPU column is its impacts' cost (packings reused).
-    spec["dem"]["reuse_impacts"] = False
     return spec
 
 
 def run_one(args, level, definition):
     tag = f"E{level:g}__{definition}__{args.packings}x{args.impacts_per_packing}"
-    spec_path = os.path.join(args.work_dir, f"spec-{tag}.json")
-    out_path = os.path.join(args.work_dir, f"study-{tag}.json")
-    cpu_path = os.path.join(args.work_dir, f"cpu-{tag}.txt")
-    if os.path.exists(out_path) and os.path.exists(cpu_path) and not args.force:
-        return tag
-    with open(os.path.join(ROOT, "examples", "study-example.json")) as f:
-        example = json.load(f)
-    with open(spec_path, "w") as f:
-        json.dump(spec_for(example, level, args.packings, args.impacts_per_packing, definition,
-                           args.partition), f, indent=1)
-    env = dict(os.environ, OMP_NUM_THREADS="1",
-               MILLKIN_DATA_DIR=os.path.join(args.work_dir, f"data-{level:g}"))
-    cmd = ["/usr/bin/time", "-f", "%U %S %e", "-o", cpu_path]
-    if args.nice:
-        cmd += ["nice", "-n", str(args.nice)]
-    cmd += [args.millkin_run, "study", spec_path, "--json", out_path + ".part", "--quiet"]
-    print("+", " ".join(cmd), file=sys.stderr, flush=True)
-    with open(os.path.join(args.work_dir, f"report-{tag}.txt"), "w") as report:
-        r = subprocess.run(cmd, env=env, stdout=report)
-    if r.returncode != 0:
-        sys.exit(f"millkin-run failed ({r.returncode}) for {tag}")
-    os.replace(out_path + ".part", out_path)
+    spec = spec_for(load_example(), level, args.packings, args.impacts_per_packing, definition, args.partition)
+    # One bed cache per level: a second definition reuses the level's packings and costs its impacts only.
+    run_study(args.millkin_run, spec, args.work_dir, tag, os.path.join(args.work_dir, f"data-{level:g}"),
+              nice=args.nice, force=args.force)
     return tag
 
 
@@ -93,17 +59,9 @@ def fmt(e, digits=3):
 def table(args, tags):
     rows = []
     for tag in tags:
-        out_path = os.path.join(args.work_dir, f"study-{tag}.json")
-        cpu_path = os.path.join(args.work_dir, f"cpu-{tag}.txt")
-        if not os.path.exists(out_path):
-            continue
-        with open(out_path) as f:
-            s = json.load(f)
-        with open(cpu_path) as f:
-            user, system, wall = (float(x) for x in f.read().split()[-3:])
-        beds = {b["family"] if b["family"] != "mono" else f"mono-{b['mass_fractions'].index(1.0)}": b
-                for b in s["beds"]}
-        rows.append((tag, s, beds, user, system, wall))
+        run = load_run(args.work_dir, tag)
+        if run:
+            rows.append((tag, *run))
 
     print("| E × | energy | packings (bin / mono c / mono f) | impacts per bed | user CPU s | F_coarse (2 mm) | "
           "F_fine (1 mm) | ln F_coarse | ln F_fine |")
