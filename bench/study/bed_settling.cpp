@@ -103,10 +103,10 @@ int main(int argc, char** argv) {
     bed.family = study::BedFamily::Polydisperse;
     bed.mass_fractions = fractions;
 
-    std::printf("| variant | seed | particles | insert CPU s | settle CPU s | simulated s (soft + relax) | steps | at rest | rms v m/s "
-                "| max v m/s | height mm | solid fraction | coordination | max overlap µm |%s\n",
+    std::printf("| variant | seed | particles | insert CPU s | settle CPU s | simulated s (soft + relax) | steps | dt µs: impact, soft, relax "
+                "| at rest | rms v m/s | max v m/s | height mm | solid fraction | coordination | max overlap µm |%s\n",
                 impact ? " impact CPU s | impact steps |" : "");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", impact ? "---|---|" : "");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", impact ? "---|---|" : "");
     struct Sum {
       double settle = 0, sim = 0, height = 0, phi = 0, z = 0, overlap = 0;
       int n = 0;
@@ -129,10 +129,10 @@ int main(int argc, char** argv) {
         const dem::SettleResult r = dem::settle_bed(scene, std::move(loose), dt, {});
         const double settle_s = (cpu_seconds() - t0);
         const dem::PackingStatistics p = dem::packing_statistics(scene, r.bed);
-        std::printf("| %s | %llu | %zu | %.2f | %.1f | %.4f (%.4f + %.4f) | %lld | %s | %.1e | %.1e | %.3f | %.4f | %.3f | %.2f |",
+        std::printf("| %s | %llu | %zu | %.2f | %.1f | %.4f (%.4f + %.4f) | %lld | %.3f, %.3f, %.3f | %s | %.1e | %.1e | %.3f | %.4f | %.3f | %.2f |",
                     v.name.c_str(), static_cast<unsigned long long>(seed), p.particles, insert_s, settle_s,
                     r.simulated_time, r.soft_time, r.simulated_time - r.soft_time, static_cast<long long>(r.steps),
-                    r.at_rest ? "yes" : "no", r.rms_speed, r.max_speed, 1e3 * p.height, p.solid_fraction,
+                    1e6 * dt, 1e6 * r.time_steps.softened, 1e6 * r.time_steps.relax, r.at_rest ? "yes" : "no", r.rms_speed, r.max_speed, 1e3 * p.height, p.solid_fraction,
                     p.coordination, 1e6 * p.max_overlap);
         if (impact) {
           t0 = cpu_seconds();

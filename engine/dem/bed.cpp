@@ -242,19 +242,29 @@ BedParticles positions_of(const Particles& p, const Scene& scene, BedParticles o
 
 }  // namespace
 
+SettleTimeSteps settle_time_steps(const Scene& scene, double dt, double top) {
+  const SettleSpec& st = scene.bed.settle;
+  SettleTimeSteps out;
+  out.fall_speed = std::sqrt(2.0 * scene.gravity_magnitude() * std::max(top, scene.min_diameter()));
+  const double fraction = dt / scene_time_step_limit(scene).limit;  // of the impact's limit
+  out.relax = fraction * time_step_limit_at_speed(scene, out.fall_speed).limit;
+  out.softened = st.stiffness_scale < 1.0
+                     ? fraction * time_step_limit_at_speed(softened_scene(scene, st.stiffness_scale), out.fall_speed).limit
+                     : out.relax;
+  return out;
+}
+
 SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx) {
   SettleResult out;
   const SettleSpec& st = scene.bed.settle;
   loose = spatially_sorted(loose, scene.min_diameter());
-  const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));
-  const double fall_time = std::sqrt(2.0 * std::max(loose.top(), 1e-9) / g);  // nothing settles before this
+  const double fall_time = std::sqrt(2.0 * std::max(loose.top(), 1e-9) / scene.gravity_magnitude());  // nothing settles before this
+  out.time_steps = settle_time_steps(scene, dt, loose.top());
   Ball none;
   const bool soften = st.stiffness_scale < 1.0;
-  // Phase 1: fall and come to rest, softened if asked, at the same fraction of the softened stability
-  // limit as dt is of the scene's.
+  // Phase 1: fall and come to rest, softened if asked.
   const Scene first = soften ? softened_scene(scene, st.stiffness_scale) : scene;
-  const double dt_first = soften ? rescaled_time_step(dt, scene, first) : dt;
-  Simulation sim(make_simulation_config(first, dt_first, false), make_particles(first, loose), none);
+  Simulation sim(make_simulation_config(first, out.time_steps.softened, false), make_particles(first, loose), none);
   out.at_rest = run_to_rest(sim, fall_time, st.max_time, st.rest_speed, out.rms_speed, ctx);
   out.simulated_time = sim.time();
   out.steps = sim.steps();
@@ -270,9 +280,10 @@ SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const
     Particles relaxed = make_particles(scene, packed);
     relaxed.vx = state.vx, relaxed.vy = state.vy, relaxed.vz = state.vz;
     relaxed.wx = state.wx, relaxed.wy = state.wy, relaxed.wz = state.wz;
-    Simulation relax(make_simulation_config(scene, dt, false), std::move(relaxed), none);
-    const double limit = std::max(st.max_time - out.simulated_time, 2.0 * kRelaxSteps * dt);
-    const bool rested = run_to_rest(relax, kRelaxSteps * dt, limit, st.rest_speed, out.rms_speed, ctx);
+    const double dt_relax = out.time_steps.relax;
+    Simulation relax(make_simulation_config(scene, dt_relax, false), std::move(relaxed), none);
+    const double limit = std::max(st.max_time - out.simulated_time, 2.0 * kRelaxSteps * dt_relax);
+    const bool rested = run_to_rest(relax, kRelaxSteps * dt_relax, limit, st.rest_speed, out.rms_speed, ctx);
     out.at_rest = out.at_rest && rested;
     out.simulated_time += relax.time();
     out.steps += relax.steps();
@@ -348,8 +359,9 @@ std::string bed_definition(const Scene& s, double dt) {
   d["skin"] = s.skin_fraction;
   // 2: insertion density and softened settling + relaxation; 3: force sums fixed by the list; 4: the standard
   // FNV-1a offset basis in bed_hash (format 3 and older started one digit short of it), so no bed cached
-  // under an old name is taken for one of the new ones.
-  d["format"] = 4;
+  // under an old name is taken for one of the new ones; 5: settling at the step of the fall speed
+  // (settle_time_steps), not the impact's dt.
+  d["format"] = 5;
   return d.dump();
 }
 

@@ -39,6 +39,18 @@ Scene softened_scene(const Scene& scene, double scale);
 // Random sequential insertion without overlaps in a loose box above the plate.
 BedParticles insert_random(const Scene& scene, const JobContext& ctx = {});
 
+// The steps a bed settles at (issue 12 §3). No ball is present while a bed settles: its fastest collision is
+// a particle landing from the top of the loose bed at v = sqrt(2 g top), not the ball's impact speed that sets
+// dt, and a contact-limited step grows as v^(-1/5) (Hertz). Each phase runs at the same fraction of its own
+// limit at that speed as dt is of the scene's limit: the softened phase at the softened stiffness, the
+// relaxation at the scene's. Never longer than the limit at that speed allows (Rayleigh included).
+struct SettleTimeSteps {
+  double fall_speed = 0.0;  // m/s
+  double softened = 0.0;    // s, the fall and first rest (at E x settle.stiffness_scale)
+  double relax = 0.0;       // s, the relaxation at the scene's E (= softened without softening)
+};
+SettleTimeSteps settle_time_steps(const Scene& scene, double dt, double top);
+
 struct SettleResult {
   BedParticles bed;
   bool at_rest = false;
@@ -48,6 +60,7 @@ struct SettleResult {
   std::int64_t soft_steps = 0;
   double rms_speed = 0.0;       // m/s at the end, at the scene's stiffness
   double max_speed = 0.0;       // m/s, fastest particle at the end
+  SettleTimeSteps time_steps;   // what each phase ran at
 };
 // Settles `loose` under gravity at the scene's stiffness until at rest (settle.rest_speed after the
 // free-fall time, or settle.max_time). With settle.stiffness_scale < 1 the fall and rest run with E x scale

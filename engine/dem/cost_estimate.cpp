@@ -49,22 +49,20 @@ ImpactCost estimate_impact_cost(const Scene& scene) {
   c.bed_is_given = !scene.bed.particles.empty() || !scene.bed.from_file.empty();
 
   if (!c.bed_is_given) {
-    // As settle_bed runs it: a softened phase at the softened limit's share of dt, at least the fall from
-    // the loose insertion box's height, at most settle.max_time of simulated time; then (when softened) a
-    // relaxation of at least 2000 steps at dt.
+    // As settle_bed runs it (settle_time_steps from the loose insertion box's height): a softened phase of
+    // at least the fall from that height, at most settle.max_time of simulated time; then (when softened) a
+    // relaxation of at least 2000 steps.
     const SettleSpec& st = scene.bed.settle;
-    const double dt_first =
-        st.stiffness_scale < 1.0 ? rescaled_time_step(c.dt, scene, softened_scene(scene, st.stiffness_scale)) : c.dt;
     double volume = 0.0;
     const auto counts = class_counts(scene);
     for (std::size_t k = 0; k < counts.size(); ++k)
       volume += static_cast<double>(counts[k]) * std::numbers::pi / 6.0 * std::pow(scene.classes[k].diameter, 3);
     const double box = volume / (st.insertion_solid_fraction * scene.bed.Lx * scene.bed.Ly) + scene.max_diameter();
-    const double g = std::max(1e-9, std::hypot(scene.gravity[0], scene.gravity[1], scene.gravity[2]));
-    const double fall = std::sqrt(2.0 * box / g);
+    const SettleTimeSteps dts = settle_time_steps(scene, c.dt, box);
+    const double fall = std::sqrt(2.0 * box / scene.gravity_magnitude());
     const std::int64_t relax = st.stiffness_scale < 1.0 ? 2000 : 0;
-    c.settle_steps = {ceil_steps(std::min(fall, st.max_time), dt_first) + relax,
-                      ceil_steps(st.max_time, dt_first) + std::max(relax, ceil_steps(st.max_time, c.dt))};
+    c.settle_steps = {ceil_steps(std::min(fall, st.max_time), dts.softened) + relax,
+                      ceil_steps(st.max_time, dts.softened) + std::max(relax, ceil_steps(st.max_time, dts.relax))};
   }
   const std::int64_t impact_max =
       scene.end.max_steps > 0 ? scene.end.max_steps : ceil_steps(scene.end.max_time, c.dt);

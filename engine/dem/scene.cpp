@@ -358,6 +358,8 @@ double Scene::min_diameter() const {
   for (const auto& c : classes) d = std::min(d, c.diameter * (1.0 - c.spread));
   return d;
 }
+double Scene::gravity_magnitude() const { return std::max(1e-9, std::hypot(gravity[0], gravity[1], gravity[2])); }
+
 double Scene::max_diameter() const {
   double d = 0.0;
   for (const auto& c : classes) d = std::max(d, c.diameter * (1.0 + c.spread));

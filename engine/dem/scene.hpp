@@ -129,6 +129,7 @@ struct Scene {
   }
   double min_diameter() const;
   double max_diameter() const;
+  double gravity_magnitude() const;  // m/s², at least 1e-9 (so that fall times stay finite)
 };
 
 // Throws ValidationError listing every bad field (JSON pointer + reason with the allowed range).

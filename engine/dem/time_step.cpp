@@ -19,11 +19,13 @@ double rayleigh_time(double radius, const MaterialProps& m) {
 
 namespace {
 
-// r_min: smallest particle radius present (0: from the classes).
-TimeStepLimit limit_for_radius(const Scene& scene, double r_min) {
+// Settling and slow scenes: the ball's speed, at least 1 m/s.
+double expected_speed(const Scene& scene) { return std::max(scene.ball.speed, 1.0); }
+
+// r_min: smallest particle radius present (0: from the classes); v: the fastest collision expected.
+TimeStepLimit limit_for(const Scene& scene, double r_min, double v) {
   TimeStepLimit L;
   const ContactModelEntry& law = kContactModels.of(scene.contact.model);
-  const double v = std::max(scene.ball.speed, 1.0);  // settling and slow scenes: at least 1 m/s
   L.speed = v;
   double tR = 1e300, tc = 1e300;
   double tc_scaled = 1e300;  // min over pairs of restitution_step_factor(e) t_c
@@ -72,13 +74,11 @@ TimeStepLimit limit_for_radius(const Scene& scene, double r_min) {
 
 }  // namespace
 
-TimeStepLimit scene_time_step_limit(const Scene& scene) { return limit_for_radius(scene, 0.0); }
+TimeStepLimit scene_time_step_limit(const Scene& scene) { return limit_for(scene, 0.0, expected_speed(scene)); }
 
-TimeStepLimit bed_time_step_limit(const Scene& scene, double r_min) { return limit_for_radius(scene, r_min); }
+TimeStepLimit time_step_limit_at_speed(const Scene& scene, double speed) { return limit_for(scene, 0.0, speed); }
 
-double rescaled_time_step(double dt, const Scene& from, const Scene& to) {
-  return dt * scene_time_step_limit(to).limit / scene_time_step_limit(from).limit;
-}
+TimeStepLimit bed_time_step_limit(const Scene& scene, double r_min) { return limit_for(scene, r_min, expected_speed(scene)); }
 
 double choose_time_step(const Scene& scene, const TimeStepLimit& L) {
   if (scene.time_step.dt <= 0.0) return L.limit;

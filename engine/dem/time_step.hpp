@@ -32,13 +32,13 @@ struct TimeStepLimit {
 // chooses the step (choose_time_step) for settling and impacts.
 TimeStepLimit scene_time_step_limit(const Scene& scene);
 
+// The limit when the fastest collision is at `speed` (m/s, > 0; no 1 m/s floor): a settling bed's, whose
+// fastest collision is a particle landing from the top of the loose bed (settle_time_steps, dem/bed.hpp).
+TimeStepLimit time_step_limit_at_speed(const Scene& scene, double speed);
+
 // The limit of a bed whose smallest particle has radius r_min (> 0), as an impact's result reports it: a
 // class's radius is min(r_min, the scene's). A stored or given bed may hold particles below the spread.
 TimeStepLimit bed_time_step_limit(const Scene& scene, double r_min);
-
-// dt carried to another scene (the softened settling phase) at the same fraction of that scene's
-// scene_time_step_limit: dt x limit(to) / limit(from).
-double rescaled_time_step(double dt, const Scene& from, const Scene& to);
 
 // The step to use: the scene's dt if given (refused with the numbers when above the limit and checked),
 // else the limit. Throws ValidationError naming /time_step/dt.

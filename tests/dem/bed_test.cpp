@@ -224,6 +224,32 @@ TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesSti
   EXPECT_GT(packing_statistics(s, unrelaxed.bed).max_overlap, 3.0 * delta_g);
 }
 
+// The settling steps (issue 12 §3): the impact's dt carried to the fall speed from the loose bed's top. Hertz
+// contact time t_c ∝ v^(−1/5) E*^(−2/5), so where the contact limit governs, relax/dt = (v_ball / v_fall)^(1/5) and
+// softened/relax = scale^(−2/5) exactly (softening scales every E, the ball's and the plate's too); a bed whose
+// fall is faster than the ball settles at a shorter step.
+TEST(SettledBed, SettlesAtTheContactLimitOfItsFallSpeed) {
+  Scene s = soft_settling_scene();
+  s.ball.speed = 3.0;
+  const TimeStepLimit L = scene_time_step_limit(s);
+  ASSERT_EQ(L.governed_by, "contact");
+  const double dt = 0.8 * L.limit, top = 0.012;
+  const SettleTimeSteps st = settle_time_steps(s, dt, top);
+  const double v_fall = std::sqrt(2.0 * 9.81 * top);
+  EXPECT_NEAR(st.fall_speed, v_fall, 1e-12);
+  ASSERT_EQ(time_step_limit_at_speed(s, v_fall).governed_by, "contact");
+  EXPECT_NEAR(st.relax / dt, std::pow(3.0 / v_fall, 0.2), 1e-12);
+  EXPECT_NEAR(st.softened / st.relax, std::pow(0.1, -0.4), 1e-12);
+  EXPECT_NEAR(settle_time_steps(s, dt, 1.0).relax / dt, std::pow(3.0 / std::sqrt(2.0 * 9.81), 0.2), 1e-12)
+      << "a fall faster than the ball: a shorter step";
+  // Without softening both phases are one.
+  s.bed.settle.stiffness_scale = 1.0;
+  EXPECT_EQ(settle_time_steps(s, dt, top).softened, settle_time_steps(s, dt, top).relax);
+  // A top below one diameter (a monolayer) is taken as one diameter.
+  const double v_min = std::sqrt(2.0 * 9.81 * s.min_diameter());
+  EXPECT_NEAR(settle_time_steps(s, dt, 1e-6).relax, 0.8 * time_step_limit_at_speed(s, v_min).limit, 1e-18);
+}
+
 TEST(SettledBed, SoftenedSettlingIsDeterministicPerSeed) {
   Scene s = soft_settling_scene();
   const double dt = choose_time_step(s, scene_time_step_limit(s));
