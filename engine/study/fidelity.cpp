@@ -14,8 +14,8 @@ std::optional<Fidelity> fidelity_preset(std::string_view name) {
   // the stiffest level measured; reference is E x 1e-1, a cluster job. Draft overstates both effects.
   if (name == "draft") return Fidelity{"draft", 1e-4, 1.0, 1.0, 2, {0.10, 0.0, 8, 16}, 1.0};
   // At rest (issue 12 §3, docs/study.md "What settling costs"): standard calls a bed settled below an rms
-  // speed of 5 mm/s instead of 2: 0.65x the CPU of a 24-packing check study, Δ ln F −0.001 ± 0.054 and
-  // +0.046 ± 0.089 packing by packing. Draft and reference keep 2 mm/s (not measured there).
+  // speed of 5 mm/s instead of 2: 0.73x the CPU of a 24-packing check study, Δ ln F −0.009 ± 0.052 and
+  // +0.073 ± 0.063 packing by packing. Draft and reference keep 2 mm/s (not measured there).
   if (name == "standard") return Fidelity{"standard", 1e-2, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1, 5e-3};
   if (name == "reference") return Fidelity{"reference", 1e-1, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
   return std::nullopt;
