@@ -43,7 +43,7 @@ BedParticles insert_random(const Scene& scene, const JobContext& ctx = {});
 // a particle landing from the top of the loose bed at v = sqrt(2 g top), not the ball's impact speed that sets
 // dt, and a contact-limited step grows as v^(-1/5) (Hertz). Each phase runs at the same fraction of its own
 // limit at that speed as dt is of the scene's limit: the softened phase at the softened stiffness, the
-// relaxation at the scene's. Never longer than the limit at that speed allows (Rayleigh included).
+// relaxation at the scene's (each limit the smaller of Rayleigh's and the contact's at that speed).
 struct SettleTimeSteps {
   double fall_speed = 0.0;  // m/s
   double softened = 0.0;    // s, the fall and first rest (at E x settle.stiffness_scale)
@@ -64,7 +64,8 @@ struct SettleResult {
 };
 // Settles `loose` under gravity at the scene's stiffness until at rest (settle.rest_speed after the
 // free-fall time, or settle.max_time). With settle.stiffness_scale < 1 the fall and rest run with E x scale
-// (longer dt), then the packing relaxes at the scene's E until at rest again.
+// (longer dt), then the packing relaxes at the scene's E until at rest again; the steps from dt by
+// settle_time_steps.
 SettleResult settle_bed(const Scene& scene, BedParticles loose, double dt, const JobContext& ctx);
 
 // What a packing looks like: height = 2 x the mean particle centre height (exact for a uniform bed),

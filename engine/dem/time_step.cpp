@@ -19,7 +19,7 @@ double rayleigh_time(double radius, const MaterialProps& m) {
 
 namespace {
 
-// Settling and slow scenes: the ball's speed, at least 1 m/s.
+// The fastest collision an impact expects: the ball's speed, at least 1 m/s (slow scenes).
 double expected_speed(const Scene& scene) { return std::max(scene.ball.speed, 1.0); }
 
 // r_min: smallest particle radius present (0: from the classes); v: the fastest collision expected.

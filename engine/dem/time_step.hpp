@@ -29,7 +29,7 @@ struct TimeStepLimit {
 };
 
 // The limit before any bed exists: each class's smallest particle is its diameter less the spread. What
-// chooses the step (choose_time_step) for settling and impacts.
+// chooses the step (choose_time_step) for impacts; settling takes its steps from it (settle_time_steps).
 TimeStepLimit scene_time_step_limit(const Scene& scene);
 
 // The limit when the fastest collision is at `speed` (m/s, > 0; no 1 m/s floor): a settling bed's, whose
