@@ -55,8 +55,12 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
   top_moves_.assign(2 * static_cast<std::size_t>(threads_), 0.0);
   boundary_touch_.assign(n, 0);
-  if (friction_) boundary_xi_.assign(3 * kBoundaries * n, 0.0);
-  if (rec) boundary_track_.assign(kBoundaries * n, ContactTrack{});
+  for (int w = 0; w < kBoundaries; ++w) {
+    const bool present = w == kPlate ? cfg_.plate : w == kBallSlot ? ball_.present : !cfg_.box.periodic;
+    if (!present) continue;
+    if (friction_) boundary_xi_[static_cast<std::size_t>(w)].assign(3 * n, 0.0);
+    if (rec) boundary_track_[static_cast<std::size_t>(w)].assign(n, ContactTrack{});
+  }
   rebuild();
   (this->*force_pass_)();
 }
@@ -186,7 +190,7 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
   in.r_i = ri;
   in.r_j = 0.0;
   double dummy[3] = {0, 0, 0};
-  double* xi = kFriction ? &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + wall) * 3] : dummy;
+  double* xi = kFriction ? boundary_spring(wall, static_cast<std::size_t>(i)) : dummy;
   ContactOutput out;
   evaluate_contact<kModel, kFriction, kRolling, kRecord>(c, in, cfg_.dt, cfg_.table.clip_normal_force(), xi, out);
   p_.fx[i] += out.f[0];
@@ -197,8 +201,7 @@ void Simulation::boundary_contact(std::int32_t i, int wall, const double n[3], d
   p_.tz[i] += out.t_i[2];
   boundary_touch_[i] |= static_cast<std::uint8_t>(1u << wall);
   if constexpr (kRecord)
-    track_contact(boundary_track_[static_cast<std::size_t>(i) * kBoundaries + wall], time_, in.m_star, out, delta,
-                  cfg_.dt);
+    track_contact(boundary_track(wall, static_cast<std::size_t>(i)), time_, in.m_star, out, delta, cfg_.dt);
 }
 
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
@@ -357,11 +360,11 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
           boundary_contact<kModel, kFriction, kRolling, kRecord>(i, wall, nrm, delta);
         } else if (touched & (1u << wall)) {
           if constexpr (kFriction) {
-            double* h = &boundary_xi_[(static_cast<std::size_t>(i) * kBoundaries + static_cast<std::size_t>(wall)) * 3];
+            double* h = boundary_spring(wall, static_cast<std::size_t>(i));
             h[0] = h[1] = h[2] = 0.0;
           }
           if constexpr (kRecord) {
-            ContactTrack& tr = boundary_track_[static_cast<std::size_t>(i) * kBoundaries + static_cast<std::size_t>(wall)];
+            ContactTrack& tr = boundary_track(wall, static_cast<std::size_t>(i));
             if (tr.active)
               events.push_back(finish_contact(tr, wall == kPlate ? ContactKind::ParticlePlate : ContactKind::ParticleWall, i,
                                               kNotAParticle, p_.klass[i], kNotAParticle, time_));
@@ -405,17 +408,17 @@ void Simulation::ball_contacts() {
     const double dx = x[j] - ball_.x[0] - ball_sx_[q] * Lx, dy = y[j] - ball_.x[1] - ball_sy_[q] * Ly,
                  dz = z[j] - ball_.x[2];
     const double rj = rad[j], rs = rb + rj, d2 = dx * dx + dy * dy + dz * dz;
-    const std::size_t slot = static_cast<std::size_t>(j) * kBoundaries + kBallSlot;
+    const auto pj = static_cast<std::size_t>(j);
     if (d2 >= rs * rs) {
       if (boundary_touch_[j] & (1u << kBallSlot)) {
         boundary_touch_[j] &= static_cast<std::uint8_t>(~(1u << kBallSlot));
         if constexpr (kFriction) {
-          double* h = &boundary_xi_[slot * 3];
+          double* h = boundary_spring(kBallSlot, pj);
           h[0] = h[1] = h[2] = 0.0;
         }
         if constexpr (kRecord) {
-          if (boundary_track_[slot].active)
-            events.push_back(finish_contact(boundary_track_[slot], ContactKind::BallParticle, j, kNotAParticle,
+          if (boundary_track(kBallSlot, pj).active)
+            events.push_back(finish_contact(boundary_track(kBallSlot, pj), ContactKind::BallParticle, j, kNotAParticle,
                                             p_.klass[j], kNotAParticle, time_));
         }
       }
@@ -442,7 +445,7 @@ void Simulation::ball_contacts() {
     in.r_i = rj;
     in.r_j = rb;
     double dummy[3] = {0, 0, 0};
-    double* h = kFriction ? &boundary_xi_[slot * 3] : dummy;
+    double* h = kFriction ? boundary_spring(kBallSlot, pj) : dummy;
     ContactOutput out;
     evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(mat[j], ball_.material), in, dt, clip, h, out);
     p_.fx[j] += out.f[0];
@@ -455,7 +458,7 @@ void Simulation::ball_contacts() {
       ball_.f[k] -= out.f[k];
       ball_.t[k] += out.t_j[k];
     }
-    if constexpr (kRecord) track_contact(boundary_track_[slot], time_, in.m_star, out, in.delta, dt);
+    if constexpr (kRecord) track_contact(boundary_track(kBallSlot, pj), time_, in.m_star, out, in.delta, dt);
   }
   // Ball on the plate (a deep bed never lets it get there, a thin one might).
   const double delta = cfg_.plate ? rb - ball_.x[2] : -1.0;
@@ -514,8 +517,10 @@ std::size_t Simulation::bytes() const {
   b += 19 * p_.x.capacity() * sizeof(double) + 2 * p_.klass.capacity() * sizeof(std::int32_t);
   b += 3 * ref_x_.capacity() * sizeof(double);
   b += pair_force_.capacity() * sizeof(double);
-  b += boundary_xi_.capacity() * sizeof(double) + boundary_track_.capacity() * sizeof(ContactTrack) +
-       boundary_touch_.capacity();
+  for (int w = 0; w < kBoundaries; ++w)
+    b += boundary_xi_[static_cast<std::size_t>(w)].capacity() * sizeof(double) +
+         boundary_track_[static_cast<std::size_t>(w)].capacity() * sizeof(ContactTrack);
+  b += boundary_touch_.capacity();
   b += list_.bytes();
   return b;
 }
@@ -534,7 +539,8 @@ std::vector<ContactEvent> Simulation::events(bool close_open) const {
         }
     for (std::size_t i = 0; i < p_.size(); ++i)
       for (int w = 0; w < kBoundaries; ++w) {
-        ContactTrack tr = boundary_track_[i * kBoundaries + static_cast<std::size_t>(w)];
+        if (boundary_track_[static_cast<std::size_t>(w)].empty()) continue;  // a boundary the scene does not have
+        ContactTrack tr = boundary_track_[static_cast<std::size_t>(w)][i];
         if (!tr.active) continue;
         const ContactKind kind = w == kPlate ? ContactKind::ParticlePlate
                                  : w == kBallSlot ? ContactKind::BallParticle

@@ -9,6 +9,7 @@
 // and ball in a fixed order. Every particle's force is so summed in one order that the neighbour list alone
 // fixes (LAMMPS's newton-off and GPU DEM codes get the same by computing each pair twice; here it is
 // computed once and stored).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -125,11 +126,17 @@ class Simulation {
   // gather reads each particle's run straight through.
   std::vector<double> pair_force_;
   int pair_stride_ = 6;
-  // Boundary springs and open events, per particle: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball.
+  // Boundary springs and open events: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball, one array per
+  // boundary indexed by particle, held only for the boundaries the scene has (no walls in a periodic bed, no
+  // ball slot without a ball). Per boundary, so the plate's springs of neighbouring particles share cache
+  // lines: interleaved per particle (6 x 64 B tracks, 6 x 24 B springs) each plate contact touched two lines
+  // of its own, and past the L3 cache the plate contacts took 26 % of a step at 198k particles (docs/dem.md).
   static constexpr int kBoundaries = 6;
-  std::vector<double> boundary_xi_;            // 3 * kBoundaries per particle
+  double* boundary_spring(int wall, std::size_t i) { return boundary_xi_[static_cast<std::size_t>(wall)].data() + 3 * i; }
+  ContactTrack& boundary_track(int wall, std::size_t i) { return boundary_track_[static_cast<std::size_t>(wall)][i]; }
+  std::array<std::vector<double>, kBoundaries> boundary_xi_;          // 3 per particle (when friction)
+  std::array<std::vector<ContactTrack>, kBoundaries> boundary_track_;  // 1 per particle (when recording)
   std::vector<std::uint8_t> boundary_touch_;   // bit w set while touching boundary w
-  std::vector<ContactTrack> boundary_track_;   // kBoundaries per particle (when recording)
   ContactTrack ball_plate_track_;
   double ball_plate_xi_[3] = {0, 0, 0};
   mutable std::vector<std::vector<ContactEvent>> thread_events_;

@@ -63,6 +63,40 @@ TEST(HertzImpact, SphereOnPlateMatchesAnalyticWithin1Percent) {
   expect_hertz(e, c);
 }
 
+// The four side walls of a walled box, each met head-on: the same Hertz impact as on the plate (R* = r,
+// m* = m), recorded as a wall contact, and an elastic pair (e = 1) sends the sphere back at its speed.
+TEST(HertzImpact, SphereOnEachSideWallMatchesAnalyticWithin1Percent) {
+  TwoBody tb;
+  const double m = test::sphere_mass(tb.radius, tb.material.rho), v = 10.0, gap = 1e-6;
+  const HertzCase c{effective_modulus(4.8e10, 0.2, 4.8e10, 0.2), tb.radius, m, v};
+  const double t_c = hertz_contact_time(c.E_star, c.R_star, c.m_star, c.v);
+  struct Side {
+    const char* name;
+    double x, y, vx, vy;
+  };
+  const double near = tb.radius + gap, far = 1.0 - tb.radius - gap;
+  for (const Side side : {Side{"x-", near, 0.5, -v, 0.0}, Side{"x+", far, 0.5, v, 0.0}, Side{"y-", 0.5, near, 0.0, -v},
+                          Side{"y+", 0.5, far, 0.0, v}}) {
+    SCOPED_TRACE(side.name);
+    Particles p;
+    p.resize(1);
+    p.set_body(0, tb.radius, tb.material.rho);
+    p.x[0] = side.x;
+    p.y[0] = side.y;
+    p.z[0] = 0.5;
+    p.vx[0] = side.vx;
+    p.vy[0] = side.vy;
+    SimulationConfig cfg = test::config_for(tb, false, t_c / 1000.0);
+    cfg.box.periodic = false;
+    Simulation sim(cfg, p, Ball{});
+    const ContactEvent e = impact_event(sim, 10 * t_c);
+    EXPECT_EQ(e.kind, ContactKind::ParticleWall);
+    expect_hertz(e, c);
+    EXPECT_NEAR(sim.particles().vx[0], -side.vx, 0.01 * v);
+    EXPECT_NEAR(sim.particles().vy[0], -side.vy, 0.01 * v);
+  }
+}
+
 double rebound_ratio(const TwoBody& tb, double v) {
   const double m = test::sphere_mass(tb.radius, tb.material.rho);
   const double t_c = tb.model == NormalModel::Hertz
