@@ -7,8 +7,13 @@
 
 namespace millkin::dem {
 
+// The records (approach speed, m*, peaks) are single precision: they are outputs, read once when the
+// contact ends, while a touching pair's track is read and written every step, so its size is memory traffic
+// (40 bytes instead of 64; docs/dem.md "Scaling" has what it gained and what it changes). Double stay the time of
+// first touch (an event's order and duration) and the dissipated energy, a sum over the contact's steps.
 struct ContactTrack {
-  double t_first = 0.0, v_n = 0.0, m_eff = 0.0, f_max = 0.0, delta_max = 0.0, w_max = 0.0, e_diss = 0.0;
+  double t_first = 0.0, e_diss = 0.0;
+  float v_n = 0.0f, m_eff = 0.0f, f_max = 0.0f, delta_max = 0.0f, w_max = 0.0f;
   bool active = false;
 };
 
@@ -19,13 +24,14 @@ inline void track_contact(ContactTrack& tr, double t, double m_eff, const Contac
     tr = ContactTrack{};
     tr.active = true;
     tr.t_first = t;
-    tr.v_n = std::max(0.0, out.approach_speed);
-    tr.m_eff = m_eff;
+    tr.v_n = static_cast<float>(std::max(0.0, out.approach_speed));
+    tr.m_eff = static_cast<float>(m_eff);
   }
-  tr.f_max = std::max(tr.f_max, out.f_n);
-  if (delta > tr.delta_max) {
-    tr.delta_max = delta;
-    tr.w_max = out.elastic_energy;
+  tr.f_max = std::max(tr.f_max, static_cast<float>(out.f_n));
+  // Compared as stored, so the peak overlap and the energy beside it come from the same step.
+  if (const float d = static_cast<float>(delta); d > tr.delta_max) {
+    tr.delta_max = d;
+    tr.w_max = static_cast<float>(out.elastic_energy);
   }
   tr.e_diss += out.dissipation_power * dt;
 }

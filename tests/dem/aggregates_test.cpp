@@ -107,7 +107,8 @@ TEST(Aggregates, RealHeadOnImpactOfEqualSpheresGivesEachVSquaredOverEight) {
   ASSERT_EQ(r.events[0].kind, ContactKind::ParticleParticle);
   const ClassAggregate c = aggregate_events(r, 5, {}).classes[0];
   EXPECT_EQ(c.stressings, 2);
-  EXPECT_NEAR(c.impact_energy_sum / 2.0, v * v / 8.0, 1e-9 * v * v);
+  // Within 1e-7: the event's v_n and m* are recorded in single precision (contact_track.hpp; 6e-8 relative).
+  EXPECT_NEAR(c.impact_energy_sum / 2.0, v * v / 8.0, 1e-7 * v * v);
   EXPECT_EQ(c.impact_energy.counts[bin_of(c.impact_energy, v * v / 8.0)], 2.0);
 }
 

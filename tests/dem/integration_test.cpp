@@ -97,8 +97,8 @@ TEST(Memory, TwoHundredThousandParticlesFitAndStep) {
   std::printf("200k particles: %.0f bytes/particle held by the simulation (events on), RSS +%.0f bytes/particle\n",
               per_particle, 1024.0 * static_cast<double>(after - before) / static_cast<double>(b.size()));
   EXPECT_EQ(sim.particles().size(), 200000u);
-  // 914 bytes per particle when measured (15 Dec 2026 layout: 1,354, when every particle held springs and
-  // event tracks for all six boundaries; a periodic bed without a ball now holds the plate's only).
+  // 801 bytes per particle when measured (24 Dec 2026; 1,354 when every particle held springs and 64-byte
+  // event tracks for all six boundaries: a periodic bed without a ball holds the plate's only, tracks are 40 B).
   EXPECT_LT(per_particle, 1100.0);
 }
 
