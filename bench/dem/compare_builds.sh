@@ -15,7 +15,7 @@ for i in $(seq "$n"); do
     MILLKIN_DATA_DIR="$out/data-$v" OMP_NUM_THREADS=1 "$bin" dem-impact "$scene" --json "$out/$v-$i.json" "${result[@]}" --quiet >/dev/null
   done
 done
-python3 - "$out" "$n" <<'PY'
+python3 - "$out" "$n" "$PWD" <<'PY'
 import json, statistics, sys
 out, n = sys.argv[1], int(sys.argv[2])
 load = lambda v, i: json.load(open(f"{out}/{v}-{i}.json"))
@@ -33,6 +33,11 @@ if not records and len(ta["values"]) == len(tb["values"]):
     worst = [max((abs(pb[r + c] - pa[r + c]) / abs(pa[r + c]) if pa[r + c] else abs(pb[r + c])) for r in range(0, len(pa), k))
              for c in range(k)]
     print("event table, max relative difference by column:", ", ".join(f"{n} {w:.2g}" for n, w in zip(columns, worst)))
+if a.get("aggregates") != b.get("aggregates"):
+    import subprocess
+    print("aggregates:", subprocess.run([sys.executable, __import__("os").path.join(sys.argv[3], "bench/compare_json.py"),
+                                         f"{out}/old-1.json", f"{out}/new-1.json", "--key", "aggregates", "--top", "3"],
+                                        capture_output=True, text=True, check=True).stdout.strip())
 med = {v: statistics.median(load(v, i)["performance"]["wall_s"] for i in range(1, n + 1)) for v in ["old", "new"]}
 print(f"impact wall, median of {n}: old {med['old']:.4f} s, new {med['new']:.4f} s, new/old {med['new'] / med['old']:.3f}")
 PY
