@@ -1,6 +1,7 @@
 #include "pbm/vectorised_serial_ops.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 #include <Eigen/Dense>
 
@@ -12,13 +13,41 @@ using Vector = Eigen::Map<Eigen::ArrayXd>;
 
 Vector array(N_Vector v) { return {NV_DATA_S(v), static_cast<Eigen::Index>(NV_LENGTH_S(v))}; }  // macros: no library call
 
+// Element-wise ops are plain loops compiled twice, for the portable baseline and for AVX2, the CPU picking
+// one at load time (as axpy.hpp): at N = 30 CVODE calls them ~19 + 2 times a step and the baseline's two-wide
+// SSE2 code was ~170 instructions a call (callgrind, docs/pbm.md). AVX2 without FMA: each element gets the
+// same multiplies and adds in the same order in both versions, so the results are identical.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define MILLKIN_VECTOR_OP __attribute__((target_clones("avx2", "default")))
+#else
+#define MILLKIN_VECTOR_OP
+#endif
+
+double* data(N_Vector v) { return NV_DATA_S(v); }
+std::ptrdiff_t length(N_Vector v) { return static_cast<std::ptrdiff_t>(NV_LENGTH_S(v)); }
+
+// z may be x or y (CVODE calls it in place): element i reads x[i] and y[i] before it writes z[i].
+MILLKIN_VECTOR_OP void linear_sum_loop(std::ptrdiff_t n, double a, const double* x, double b, const double* y, double* z) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = a * x[i] + b * y[i];
+}
+MILLKIN_VECTOR_OP void scale_loop(std::ptrdiff_t n, double c, const double* x, double* z) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = c * x[i];
+}
+MILLKIN_VECTOR_OP void product_loop(std::ptrdiff_t n, const double* x, const double* y, double* z) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = x[i] * y[i];
+}
+// z += c x, x never z (distinct vectors of a combination)
+MILLKIN_VECTOR_OP void add_scaled_loop(std::ptrdiff_t n, double c, const double* __restrict x, double* __restrict z) {
+  for (std::ptrdiff_t i = 0; i < n; ++i) z[i] += c * x[i];
+}
+
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
-  array(z) = a * array(x) + b * array(y);
+  linear_sum_loop(length(z), a, data(x), b, data(y), data(z));
 }
 void constant(sunrealtype c, N_Vector z) { array(z).setConstant(c); }
-void product(N_Vector x, N_Vector y, N_Vector z) { array(z) = array(x) * array(y); }
+void product(N_Vector x, N_Vector y, N_Vector z) { product_loop(length(z), data(x), data(y), data(z)); }
 void quotient(N_Vector x, N_Vector y, N_Vector z) { array(z) = array(x) / array(y); }
-void scale(sunrealtype c, N_Vector x, N_Vector z) { array(z) = c * array(x); }
+void scale(sunrealtype c, N_Vector x, N_Vector z) { scale_loop(length(z), c, data(x), data(z)); }
 void absolute(N_Vector x, N_Vector z) { array(z) = array(x).abs(); }
 void inverse(N_Vector x, N_Vector z) { array(z) = array(x).inverse(); }
 void add_constant(N_Vector x, sunrealtype b, N_Vector z) { array(z) = array(x) + b; }
@@ -30,17 +59,16 @@ sunrealtype wrms_norm(N_Vector x, N_Vector w) {
 
 // z = sum_i c_i X_i; z may be X_0 (as in SUNDIALS' own implementation, never another X_i).
 int linear_combination(int n, sunrealtype* c, N_Vector* X, N_Vector z) {
-  Vector out = array(z);
-  if (X[0] == z) out *= c[0];
-  else out = c[0] * array(X[0]);
-  for (int i = 1; i < n; ++i) out += c[i] * array(X[i]);
+  const std::ptrdiff_t len = length(z);
+  scale_loop(len, c[0], data(X[0]), data(z));
+  for (int i = 1; i < n; ++i) add_scaled_loop(len, c[i], data(X[i]), data(z));
   return 0;
 }
 
 // Z_i = a_i x + Y_i; Z_i may be Y_i.
 int scale_add_multi(int n, sunrealtype* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
-  const Vector xs = array(x);
-  for (int i = 0; i < n; ++i) array(Z[i]) = a[i] * xs + array(Y[i]);
+  const std::ptrdiff_t len = length(x);
+  for (int i = 0; i < n; ++i) linear_sum_loop(len, a[i], data(x), 1.0, data(Y[i]), data(Z[i]));
   return 0;
 }
 
