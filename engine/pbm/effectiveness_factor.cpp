@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pbm/power_avx2.hpp"
+
 namespace millkin::pbm {
 
 namespace {
@@ -49,8 +51,9 @@ void weighted_sums_into(const Eigen::VectorXd& step_coarser, const Eigen::Vector
 }
 
 // F_i = max(s_i, floor)^kappa; true when the floor was active for some class. The power is taken as
-// exp(kappa ln s) by Eigen's vectorised exp and log (agrees with std::pow to a few ulp): one pow per class per
-// right-hand side was the largest single cost of a step on the O(N) path (callgrind, docs/pbm.md).
+// exp(kappa ln s) by Eigen's vectorised exp and log (agrees with std::pow to a few ulp), four wide where the CPU
+// has AVX2 (power_avx2.hpp, same bits): one pow per class per right-hand side was the largest single cost of a
+// step on the O(N) path (callgrind, docs/pbm.md).
 // F holds s on entry (in place: no temporary).
 bool floored_power_in_place(double kappa, double floor, Eigen::VectorXd& F) {
   bool floor_hit = false;
@@ -60,7 +63,8 @@ bool floored_power_in_place(double kappa, double floor, Eigen::VectorXd& F) {
       floor_hit = true;
     }
   }
-  F.array() = (kappa * F.array().log()).exp();
+  if (avx2_power_available()) power_in_place_avx2(kappa, F.data(), F.size());
+  else F.array() = (kappa * F.array().log()).exp();
   return floor_hit;
 }
 
