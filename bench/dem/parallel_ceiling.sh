@@ -6,17 +6,20 @@
 # Ceiling = 2 x alone / (the pair's mean wall); thread speed-up = alone / two threads, both per round (the
 # machine's speed drifts between rounds), then the median over the rounds; each run's time is the median of its
 # repeats; and the same from the fastest run of each kind (K = 4 is 14,080 particles; see dem-bench tile).
+# Before and after, core-latency (beside dem-bench) gives the round trip of a cache line between the two CPUs.
 set -euo pipefail
 bin=${1:-build/bench/dem/dem-bench} k=${2:-4} runs=${3:-7} reps=${4:-3}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 if [[ $bin == build/bench/dem/dem-bench && ! -x $root/$bin ]]; then  # the repository's own build: made if missing
   cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$root/build" -j2 --target dem-bench >/dev/null
+  cmake --build "$root/build" -j2 --target dem-bench core-latency >/dev/null
 fi
 [[ $bin == build/bench/dem/dem-bench ]] && bin=$root/$bin
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 row() { OMP_NUM_THREADS=$1 "$bin" tile "$k" "$reps"; }  # lines "particles threads wall_s", one per repeat
+latency=$(dirname "$bin")/core-latency  # built beside dem-bench; how far apart the two CPUs are, before and after
+if [[ -x $latency ]]; then echo "before: $("$latency")"; fi
 for r in $(seq "$runs"); do
   row 1 >"$out/alone.$r"
   row 1 >"$out/a.$r" &
@@ -44,3 +47,4 @@ ma, mp, mt = (min(r[c] for r in rows) for c in range(3))
 print(f"fastest of each: alone {ma:.4f} s, pair {mp:.4f} s, two threads {mt:.4f} s: ceiling {2 * ma / mp:.2f}x, "
       f"two threads {ma / mt:.2f}x")
 PY
+if [[ -x $latency ]]; then echo "after: $("$latency")"; fi
