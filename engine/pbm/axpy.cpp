@@ -9,4 +9,20 @@ void axpy(std::ptrdiff_t n, double a, const double* __restrict x, double* __rest
   for (std::ptrdiff_t i = 0; i < n; ++i) y[i] += a * x[i];
 }
 
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void axpy4(std::ptrdiff_t n, const double a[4], const double* __restrict x0, const double* __restrict x1,
+           const double* __restrict x2, const double* __restrict x3, double* __restrict y) {
+  const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double t = y[i];
+    t += a0 * x0[i];
+    t += a1 * x1[i];
+    t += a2 * x2[i];
+    t += a3 * x3[i];
+    y[i] = t;
+  }
+}
+
 }  // namespace millkin::pbm

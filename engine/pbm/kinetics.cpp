@@ -11,10 +11,19 @@ void apply_b_minus_identity(const Problem& p, const Eigen::VectorXd& v, double* 
   if (p.b_recurrence) {
     p.b_recurrence->multiply(v.data(), out);
   } else {
-    // Column by column (b is column-major): out += v_j b(:, j) below the diagonal. Plain loops: at N = 30
-    // Eigen's triangular product cost more in set-up than in arithmetic (callgrind).
+    // Column by column (b is column-major): out += v_j b(:, j) below the diagonal, four columns per pass over
+    // out (axpy4; each element still adds its columns in ascending order, so the same bits as one at a time).
+    // Plain loops: at N = 30 Eigen's triangular product cost more in set-up than in arithmetic (callgrind).
     std::fill(out, out + n, 0.0);
-    for (Eigen::Index j = 0; j + 1 < n; ++j) axpy(n - 1 - j, v[j], p.b.col(j).data() + j + 1, out + j + 1);
+    Eigen::Index j = 0;
+    for (; j + 4 < n; j += 4) {
+      for (Eigen::Index r = j + 1; r < j + 4; ++r)  // the block's triangle: row r takes columns j..r-1
+        for (Eigen::Index c = j; c < r; ++c) out[r] += v[c] * p.b(r, c);
+      const double a[4] = {v[j], v[j + 1], v[j + 2], v[j + 3]};
+      axpy4(n - (j + 4), a, p.b.col(j).data() + j + 4, p.b.col(j + 1).data() + j + 4, p.b.col(j + 2).data() + j + 4,
+            p.b.col(j + 3).data() + j + 4, out + j + 4);
+    }
+    for (; j + 1 < n; ++j) axpy(n - 1 - j, v[j], p.b.col(j).data() + j + 1, out + j + 1);
   }
   for (Eigen::Index i = 0; i < n; ++i) out[i] -= v[i];
 }

@@ -68,9 +68,23 @@ void solve_newton_lower(const Problem& p, double gamma, const Eigen::VectorXd& k
   // Column-oriented forward substitution on b itself (no L formed): z_j is final once the columns left of it
   // are subtracted; then column j's contribution gamma k_j z_j b(:, j) goes to the rows below.
   // Plain loops: at N = 30 Eigen's per-column expression set-up cost more than the arithmetic (callgrind).
+  // Four columns per pass over the rows below them (axpy4): inside a block of four, each z_c is finished and its
+  // column applied to the block's later rows first, then the four columns go to the rows below the block in
+  // ascending order, so every element gets the same operations in the same order as one column at a time.
   const Eigen::Index n = z.size();
   double* zd = z.data();
-  for (Eigen::Index j = 0; j < n; ++j) {
+  Eigen::Index j = 0;
+  for (; j + 4 < n; j += 4) {
+    double a[4];
+    for (Eigen::Index c = j; c < j + 4; ++c) {
+      zd[c] /= 1.0 + gamma * k[c];
+      a[c - j] = gamma * k[c] * zd[c];
+      for (Eigen::Index r = c + 1; r < j + 4; ++r) zd[r] += a[c - j] * p.b(r, c);
+    }
+    axpy4(n - (j + 4), a, p.b.col(j).data() + j + 4, p.b.col(j + 1).data() + j + 4, p.b.col(j + 2).data() + j + 4,
+          p.b.col(j + 3).data() + j + 4, zd + j + 4);
+  }
+  for (; j < n; ++j) {
     zd[j] /= 1.0 + gamma * k[j];
     axpy(n - 1 - j, gamma * k[j] * zd[j], p.b.col(j).data() + j + 1, zd + j + 1);
   }
