@@ -1,17 +1,15 @@
 #include "pbm/axpy.hpp"
 
+#include "pbm/avx2_clone.hpp"
+
 namespace millkin::pbm {
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+MILLKIN_AVX2_CLONE
 void axpy(std::ptrdiff_t n, double a, const double* __restrict x, double* __restrict y) {
   for (std::ptrdiff_t i = 0; i < n; ++i) y[i] += a * x[i];
 }
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+MILLKIN_AVX2_CLONE
 void axpy4(std::ptrdiff_t n, const double a[4], const double* __restrict x0, const double* __restrict x1,
            const double* __restrict x2, const double* __restrict x3, double* __restrict y) {
   const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];

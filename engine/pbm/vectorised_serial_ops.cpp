@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "pbm/avx2_clone.hpp"
+
 namespace millkin::pbm {
 
 namespace {
@@ -13,31 +15,25 @@ using Vector = Eigen::Map<Eigen::ArrayXd>;
 
 Vector array(N_Vector v) { return {NV_DATA_S(v), static_cast<Eigen::Index>(NV_LENGTH_S(v))}; }  // macros: no library call
 
-// Element-wise ops are plain loops compiled twice, for the portable baseline and for AVX2, the CPU picking
-// one at load time (as axpy.hpp): at N = 30 CVODE calls them ~19 + 2 times a step and the baseline's two-wide
-// SSE2 code was ~170 instructions a call (callgrind, docs/pbm.md). AVX2 without FMA: each element gets the
-// same multiplies and adds in the same order in both versions, so the results are identical.
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define MILLKIN_VECTOR_OP __attribute__((target_clones("avx2", "default")))
-#else
-#define MILLKIN_VECTOR_OP
-#endif
+// Element-wise ops are plain loops with an AVX2 clone (avx2_clone.hpp: the same results on any CPU): at N = 30
+// CVODE calls them ~19 + 2 times a step and Eigen's two-wide SSE2 code of the portable build took ~170
+// instructions a call (callgrind, docs/pbm.md).
 
 double* data(N_Vector v) { return NV_DATA_S(v); }
 std::ptrdiff_t length(N_Vector v) { return static_cast<std::ptrdiff_t>(NV_LENGTH_S(v)); }
 
 // z may be x or y (CVODE calls it in place): element i reads x[i] and y[i] before it writes z[i].
-MILLKIN_VECTOR_OP void linear_sum_loop(std::ptrdiff_t n, double a, const double* x, double b, const double* y, double* z) {
+MILLKIN_AVX2_CLONE void linear_sum_loop(std::ptrdiff_t n, double a, const double* x, double b, const double* y, double* z) {
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = a * x[i] + b * y[i];
 }
-MILLKIN_VECTOR_OP void scale_loop(std::ptrdiff_t n, double c, const double* x, double* z) {
+MILLKIN_AVX2_CLONE void scale_loop(std::ptrdiff_t n, double c, const double* x, double* z) {
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = c * x[i];
 }
-MILLKIN_VECTOR_OP void product_loop(std::ptrdiff_t n, const double* x, const double* y, double* z) {
+MILLKIN_AVX2_CLONE void product_loop(std::ptrdiff_t n, const double* x, const double* y, double* z) {
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = x[i] * y[i];
 }
 // z += c x, x never z (distinct vectors of a combination)
-MILLKIN_VECTOR_OP void add_scaled_loop(std::ptrdiff_t n, double c, const double* __restrict x, double* __restrict z) {
+MILLKIN_AVX2_CLONE void add_scaled_loop(std::ptrdiff_t n, double c, const double* __restrict x, double* __restrict z) {
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] += c * x[i];
 }
 
