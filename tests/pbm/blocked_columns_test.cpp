@@ -16,7 +16,9 @@ namespace millkin::pbm {
 namespace {
 
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  if (a.size() != b.size()) return false;
+  // An empty vector's data() is null, which memcmp must not get even for 0 bytes (UBSan).
+  return a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
 Problem random_lower_b(Eigen::Index n, std::mt19937_64& rng) {
