@@ -34,20 +34,26 @@ Eigen::VectorXd finer_weighted_sums(const Eigen::VectorXd& step, const Eigen::Ve
   return D;
 }
 
-// s_i = C_i + D_i written straight into s (no temporaries: this runs at every right-hand side), D as above with
-// the finer weights and C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i with the
-// coarser ones: O(N), never overflows.
+// s_i = C_i + D_i (this runs at every right-hand side), D as above with the finer weights and
+// C_i = sum_{q<=i} (x_q/x_i)^omega m_q by C_i = C_{i-1} / step_{i-1} + m_i with the coarser ones: O(N), never
+// overflows. The two recurrences are independent chains (C's a division deep per class), so they run in one loop,
+// C forwards into c, D backwards into s, their latencies overlapping; then s += c: the same operations as one
+// chain after the other, so the same bits. c is kept per thread: no allocation per right-hand side.
 void weighted_sums_into(const Eigen::VectorXd& step_coarser, const Eigen::VectorXd& step_finer, const Eigen::VectorXd& m,
                         Eigen::VectorXd& s) {
+  thread_local Eigen::VectorXd c;
   const Eigen::Index n = m.size();
   s.resize(n);
+  c.resize(n);
   s[n - 1] = 0.0;
-  for (Eigen::Index i = n - 2; i >= 0; --i) s[i] = (s[i + 1] + m[i + 1]) * step_finer[i];
-  double C = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    C = (i == 0 ? 0.0 : C / step_coarser[i - 1]) + m[i];
-    s[i] += C;
+  double C = 0.0, D = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    C = (k == 0 ? 0.0 : C / step_coarser[k - 1]) + m[k];
+    c[k] = C;
+    const Eigen::Index i = n - 2 - k;
+    if (i >= 0) s[i] = D = (D + m[i + 1]) * step_finer[i];
   }
+  s += c;
 }
 
 // F_i = max(s_i, floor)^kappa; true when the floor was active for some class. The power is taken as
