@@ -111,6 +111,14 @@ int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N
   return 0;
 }
 
+// An interpolated output onto the same simplex as the steps: the interpolant of projected steps keeps unit mass
+// to round-off but may dip below zero by the tolerance where a class is near empty.
+void project_onto_simplex(Eigen::Map<Eigen::VectorXd> y) {
+  const Eigen::VectorXd positive = y.cwiseMax(0.0);
+  const double mass = positive.sum();
+  if (mass > 0.0) y = positive / mass;
+}
+
 // The linear system for the structured linear solver (CVodeSetLinSysFn): the Jacobian's pieces, evaluated
 // when CVODE says the saved ones are stale (jok false); the SUNMatrix stays untouched (see
 // structured_linear_solver.hpp) and gamma is read by the solver's setup.
@@ -272,14 +280,15 @@ Solution integrate(const Problem& p, const std::vector<double>& times, const Sol
   sol.times = times;
   sol.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(times.size()));
   const double t_end = times.empty() ? 0.0 : times.back();
+  // CVODE steps past the earlier outputs and interpolates them (its Nordsieck polynomial, accurate to the
+  // tolerance, as scipy's dense output is); only the last is a stop time, so nothing is integrated beyond it.
+  if (t_end > t0) check(CVodeSetStopTime(s.cvode, t_end), "CVodeSetStopTime", data);
   for (std::size_t k = 0; k < times.size(); ++k) {
     ctx.throw_if_cancelled();
     if (times[k] > t0) {
       double t_reached = t0;
-      // Step exactly to the output time: outputs are step values, not interpolants, so they keep the
-      // projection's mass balance and sign.
-      check(CVodeSetStopTime(s.cvode, times[k]), "CVodeSetStopTime", data);
       check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
+      if (options.positivity == Positivity::Projection) project_onto_simplex(as_eigen(s.y));
       if (sensitivities) {
         check(CVodeGetSens(s.cvode, &t_reached, s.yS), "CVodeGetSens", data);
         for (int j = 0; j < s.ns; ++j)
