@@ -37,6 +37,27 @@ TEST(ExactSolver, ReidAgreesWithCvodeAtTightTolerance) {
   EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-8), 1e-7);
 }
 
+// CVODE steps past the outputs and interpolates them (cvode_solver.cpp): dense outputs, far more than the steps,
+// are as accurate as the tolerance asks and stay on the simplex.
+TEST(ExactSolver, CvodeOutputsBetweenItsStepsMatchReidToTheTolerance) {
+  const Problem p = austin_problem(20);
+  std::vector<double> times;
+  for (int k = 1; k <= 1000; ++k) times.push_back(0.05 * k);  // to t = 50
+  const Solution exact = solve(p, times);
+  ASSERT_EQ(exact.stats.method, "exact-reid");
+  SolverOptions forced;
+  forced.method = Method::Cvode;
+  forced.rtol = 1e-8;
+  forced.atol = 1e-14;
+  const Solution cvode = solve(p, times, forced);
+  ASSERT_EQ(cvode.stats.method, "cvode-bdf");
+  EXPECT_LT(cvode.stats.steps, static_cast<long>(times.size()));  // outputs fall between steps, not stepped to
+  EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-6), 2e-6)  // measured 8.3e-7
+      << cvode.stats.steps << " steps";
+  EXPECT_GE(cvode.m.minCoeff(), 0.0);
+  for (Eigen::Index t = 0; t < cvode.m.cols(); ++t) EXPECT_NEAR(cvode.m.col(t).sum(), 1.0, 1e-14);
+}
+
 TEST(ExactSolver, EqualRatesFallBackToTheMatrixExponential) {
   // Classes 1 and 2 share a rate: Reid's 1/(S_i - S_j) is singular; the confluent closed form for
   // dm1 = -S m1, dm2 = -S m2 + S m1 (b_21 = 1 - b_31) is m2 = (m2(0) + b21 S t m1(0)) e^{-St}.
