@@ -111,12 +111,17 @@ int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N
   return 0;
 }
 
-// An interpolated output onto the same simplex as the steps: the interpolant of projected steps keeps unit mass
-// to round-off but may dip below zero by the tolerance where a class is near empty.
-void project_onto_simplex(Eigen::Map<Eigen::VectorXd> y) {
+// An output between steps (CVODE's interpolant) held to what the steps keep: the interpolant of projected steps
+// keeps unit mass to round-off, of constrained steps their sign only roughly; either may dip below zero by
+// round-off where a class is emptied. Projected onto the simplex, or clipped at zero, as the steps are.
+void hold_output_as_the_steps(Positivity positivity, Eigen::Map<Eigen::VectorXd> y) {
+  if (positivity == Positivity::None) return;
   const Eigen::VectorXd positive = y.cwiseMax(0.0);
   const double mass = positive.sum();
-  if (mass > 0.0) y = positive / mass;
+  if (positivity == Positivity::Projection && mass > 0.0)
+    y = positive / mass;
+  else
+    y = positive;
 }
 
 // The linear system for the structured linear solver (CVodeSetLinSysFn): the Jacobian's pieces, evaluated
@@ -288,7 +293,7 @@ Solution integrate(const Problem& p, const std::vector<double>& times, const Sol
     if (times[k] > t0) {
       double t_reached = t0;
       check(CVode(s.cvode, times[k], s.y, &t_reached, CV_NORMAL), "CVode", data);
-      if (options.positivity == Positivity::Projection) project_onto_simplex(as_eigen(s.y));
+      hold_output_as_the_steps(options.positivity, as_eigen(s.y));
       if (sensitivities) {
         check(CVodeGetSens(s.cvode, &t_reached, s.yS), "CVodeGetSens", data);
         for (int j = 0; j < s.ns; ++j)

@@ -36,6 +36,23 @@ TEST(Conservation, MassBalanceAndNonNegativityAllAlong) {
   for (Eigen::Index t = 0; t < s.m.cols(); ++t) EXPECT_NEAR(s.m.col(t).sum(), 1.0, 1e-10);
 }
 
+// CVODE's inequality constraints keep its steps >= 0; the outputs between steps (interpolated) too. The second
+// case grinds everything into the sink, where the emptied classes' interpolants dip below zero by round-off.
+TEST(Conservation, ConstraintsKeepEveryOutputNonNegativeAndAgreeWithTheProjection) {
+  const Problem grinding = with_effectiveness(austin_problem(30), power_law(austin_problem(30), 1.5, 1.0));
+  const Problem to_the_sink = with_effectiveness(austin_problem(16), power_law(austin_problem(16), 1.0, 1.0));
+  for (const auto& [p, times] : {std::pair{grinding, log_times(1e-3, 1e3, 200)},
+                                 std::pair{to_the_sink, log_times(1e-2, 1e7, 200)}}) {
+    SolverOptions constrained;
+    constrained.positivity = Positivity::Constraints;
+    const Solution s = solve(p, times, constrained);
+    ASSERT_TRUE(s.m.allFinite());
+    EXPECT_GE(s.m.minCoeff(), 0.0);
+    EXPECT_LE(s.mass_balance_error, 1e-6);  // no projection: BDF keeps sum m to about the tolerance
+    EXPECT_LE((s.m - solve(p, times).m).cwiseAbs().maxCoeff(), 1e-5);
+  }
+}
+
 TEST(Extremes, TwoClasses) {
   const Problem base = austin_problem(2);
   const Problem p = with_effectiveness(base, power_law(base, 2.0, 1.0));
