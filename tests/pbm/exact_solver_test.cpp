@@ -22,16 +22,21 @@ TEST(ExactSolver, TwoClassesIsASingleExponential) {
   for (int t = 0; t < 3; ++t) EXPECT_NEAR(s.m(0, t), std::exp(-0.7 * s.times[static_cast<std::size_t>(t)]), 1e-15);
 }
 
+// The same linear problem through CVODE instead of the exact path.
+Solution solved_by_cvode(const Problem& p, const std::vector<double>& times, double rtol, double atol) {
+  SolverOptions forced;
+  forced.method = Method::Cvode;
+  forced.rtol = rtol;
+  forced.atol = atol;
+  return solve(p, times, forced);
+}
+
 TEST(ExactSolver, ReidAgreesWithCvodeAtTightTolerance) {
   const Problem p = austin_problem(20);
   const std::vector<double> times = {0.1, 0.5, 1, 2, 5, 10, 20, 50};
   const Solution exact = solve(p, times);
   ASSERT_EQ(exact.stats.method, "exact-reid");
-  SolverOptions forced;
-  forced.method = Method::Cvode;
-  forced.rtol = 1e-10;
-  forced.atol = 1e-16;
-  const Solution cvode = solve(p, times, forced);
+  const Solution cvode = solved_by_cvode(p, times, 1e-10, 1e-16);
   ASSERT_EQ(cvode.stats.method, "cvode-bdf");
   // Relative error in every class above 1e-8 of the mass (below that the absolute tolerance governs).
   EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-8), 1e-7);
@@ -45,11 +50,7 @@ TEST(ExactSolver, CvodeOutputsBetweenItsStepsMatchReidToTheTolerance) {
   for (int k = 1; k <= 1000; ++k) times.push_back(0.05 * k);  // to t = 50
   const Solution exact = solve(p, times);
   ASSERT_EQ(exact.stats.method, "exact-reid");
-  SolverOptions forced;
-  forced.method = Method::Cvode;
-  forced.rtol = 1e-8;
-  forced.atol = 1e-14;
-  const Solution cvode = solve(p, times, forced);
+  const Solution cvode = solved_by_cvode(p, times, 1e-8, 1e-14);
   ASSERT_EQ(cvode.stats.method, "cvode-bdf");
   EXPECT_LT(cvode.stats.steps, static_cast<long>(times.size()));  // outputs fall between steps, not stepped to
   EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-6), 2e-6)  // measured 8.3e-7
