@@ -38,49 +38,65 @@ BedAnalysis::BedAnalysis(std::size_t classes)
       energy_counts_(classes * impact_energy_bins()), force_counts_(classes * normal_force_bins()),
       energy_outside_(classes * 2), force_outside_(classes * 2), stressings_(classes), energy_sums_(classes) {}
 
-void BedAnalysis::add(std::size_t packing, const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage,
-                      const breakage::EnergyAccounting& accounting) {
+ImpactDigest digest_impact(const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage,
+                           const breakage::EnergyAccounting& accounting) {
+  const std::size_t classes = record.class_diameter.size();
+  ImpactDigest d;
+  d.accounting = accounting;
+  d.energy = breakage.energy;
+  d.particles = breakage.particles;
+  d.class_mass.assign(classes, 0.0);
+  for (std::size_t p = 0; p < record.particle_class.size(); ++p) d.class_mass.at(record.particle_class[p]) += record.particle_mass[p];
+  d.simulated_time = record.simulated_time;
+  for (const auto& e : record.events) {
+    d.collisions[collision_label(e)] += 1.0;
+    d.dissipated[dem::contact_kind_name(e.kind)] += e.energy_dissipated;
+    d.dissipated_total += e.energy_dissipated;
+  }
+  d.ball_energy = 0.5 * record.ball_mass * record.ball_impact_speed * record.ball_impact_speed;
+
+  const dem::Aggregates ag = dem::aggregate_events(record, kSpectrumBinsPerDecade, accounting);
+  const std::size_t eb = BedAnalysis::impact_energy_bins(), fb = BedAnalysis::normal_force_bins();
+  d.energy_counts.resize(classes * eb), d.force_counts.resize(classes * fb);
+  d.energy_outside.resize(classes * 2), d.force_outside.resize(classes * 2);
+  d.stressings.resize(classes), d.energy_sums.resize(classes);
+  for (std::size_t i = 0; i < classes; ++i) {
+    const dem::ClassAggregate& c = ag.classes[i];
+    std::copy(c.impact_energy.counts.begin(), c.impact_energy.counts.end(), d.energy_counts.begin() + static_cast<std::ptrdiff_t>(i * eb));
+    std::copy(c.normal_force.counts.begin(), c.normal_force.counts.end(), d.force_counts.begin() + static_cast<std::ptrdiff_t>(i * fb));
+    d.energy_outside[2 * i] = c.impact_energy.underflow, d.energy_outside[2 * i + 1] = c.impact_energy.overflow;
+    d.force_outside[2 * i] = c.normal_force.underflow, d.force_outside[2 * i + 1] = c.normal_force.overflow;
+    d.stressings[i] = static_cast<double>(c.stressings);
+    d.energy_sums[i] = c.impact_energy_sum;
+  }
+  return d;
+}
+
+void BedAnalysis::add(std::size_t packing, const ImpactDigest& impact) {
+  const breakage::EnergyAccounting& accounting = impact.accounting;
   if (replicates_ > 0 && (accounting.definition != accounting_.definition || accounting.partition != accounting_.partition))
     throw std::logic_error("BedAnalysis: the impacts of one bed must share one energy accounting");
+  if (impact.class_mass.size() != classes_)
+    throw std::invalid_argument("BedAnalysis: the record has " + std::to_string(impact.class_mass.size()) +
+                                " classes, the study " + std::to_string(classes_));
   accounting_ = accounting;
   ++replicates_;
-  std::vector<double> class_mass(classes_, 0.0);
-  for (std::size_t p = 0; p < record.particle_class.size(); ++p) class_mass[record.particle_class[p]] += record.particle_mass[p];
-  for (std::size_t i = 0; i < classes_ && i < breakage.energy.size(); ++i) {
-    if (breakage.particles[i] == 0) continue;
-    energy_[i].add(breakage.energy[i]);
-    specific_energy_[i].add(breakage.energy[i] / class_mass[i]);
-    if (record.simulated_time > 0.0) energy_rate_[i].add(breakage.energy[i] / record.simulated_time);
+  for (std::size_t i = 0; i < classes_ && i < impact.energy.size(); ++i) {
+    if (impact.particles[i] == 0) continue;
+    energy_[i].add(impact.energy[i]);
+    specific_energy_[i].add(impact.energy[i] / impact.class_mass[i]);
+    if (impact.simulated_time > 0.0) energy_rate_[i].add(impact.energy[i] / impact.simulated_time);
   }
-  for (const auto& e : record.events) {
-    collisions_[collision_label(e)] += 1.0;
-    dissipated_[dem::contact_kind_name(e.kind)] += e.energy_dissipated;
-    dissipated_total_ += e.energy_dissipated;
-  }
-  ball_energy_ += 0.5 * record.ball_mass * record.ball_impact_speed * record.ball_impact_speed;
-
-  if (record.class_diameter.size() != classes_)
-    throw std::invalid_argument("BedAnalysis: the record has " + std::to_string(record.class_diameter.size()) +
-                                " classes, the study " + std::to_string(classes_));
-  const dem::Aggregates ag = dem::aggregate_events(record, kSpectrumBinsPerDecade, accounting);
-  const std::size_t eb = impact_energy_bins(), fb = normal_force_bins();
-  std::vector<double> energy(classes_ * eb), force(classes_ * fb), energy_out(classes_ * 2), force_out(classes_ * 2),
-      stressings(classes_), sums(classes_);
-  for (std::size_t i = 0; i < classes_; ++i) {
-    const dem::ClassAggregate& c = ag.classes[i];
-    std::copy(c.impact_energy.counts.begin(), c.impact_energy.counts.end(), energy.begin() + static_cast<std::ptrdiff_t>(i * eb));
-    std::copy(c.normal_force.counts.begin(), c.normal_force.counts.end(), force.begin() + static_cast<std::ptrdiff_t>(i * fb));
-    energy_out[2 * i] = c.impact_energy.underflow, energy_out[2 * i + 1] = c.impact_energy.overflow;
-    force_out[2 * i] = c.normal_force.underflow, force_out[2 * i + 1] = c.normal_force.overflow;
-    stressings[i] = static_cast<double>(c.stressings);
-    sums[i] = c.impact_energy_sum;
-  }
-  energy_counts_.add(packing, energy);
-  force_counts_.add(packing, force);
-  energy_outside_.add(packing, energy_out);
-  force_outside_.add(packing, force_out);
-  stressings_.add(packing, stressings);
-  energy_sums_.add(packing, sums);
+  for (const auto& [label, n] : impact.collisions) collisions_[label] += n;
+  for (const auto& [kind, e] : impact.dissipated) dissipated_[kind] += e;
+  dissipated_total_ += impact.dissipated_total;
+  ball_energy_ += impact.ball_energy;
+  energy_counts_.add(packing, impact.energy_counts);
+  force_counts_.add(packing, impact.force_counts);
+  energy_outside_.add(packing, impact.energy_outside);
+  force_outside_.add(packing, impact.force_outside);
+  stressings_.add(packing, impact.stressings);
+  energy_sums_.add(packing, impact.energy_sums);
 }
 
 std::vector<ClassSpectrum> BedAnalysis::spectra(const breakage::ClassRateStats& counts,

@@ -29,13 +29,31 @@ struct ClassSpectrum {
   breakage::Estimate below, above;
 };
 
+// What BedAnalysis keeps of one impact: per class its energy and binned spectra, the collisions and the
+// dissipated energy by kind, none of the events. A sweep reduces each record to this as soon as it is
+// simulated (a paper-scale impact's events are ~100 MB, its digest a few kB).
+struct ImpactDigest {
+  breakage::EnergyAccounting accounting;  // of the breakage evaluation; the spectra bin the same W
+  std::vector<double> energy;             // J per class, from the breakage evaluation
+  std::vector<int> particles;             // per class
+  std::vector<double> class_mass;         // kg of each class in the bed
+  double simulated_time = 0.0;
+  std::map<std::string, double> collisions;  // events by collision_label
+  std::map<std::string, double> dissipated;  // J by contact kind
+  double dissipated_total = 0.0, ball_energy = 0.0;
+  // [class * bins + bin], [class * 2 + (0 below, 1 above)], [class], as BedAnalysis groups them.
+  std::vector<double> energy_counts, force_counts, energy_outside, force_outside, stressings, energy_sums;
+};
+
+// One impact's digest: its record, the breakage evaluation of it and the accounting that evaluation used.
+ImpactDigest digest_impact(const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage,
+                           const breakage::EnergyAccounting& accounting);
+
 class BedAnalysis {
  public:
   explicit BedAnalysis(std::size_t classes);
-  // One impact on packing `packing`: its record, the breakage evaluation of it and the accounting that
-  // evaluation used (the spectra bin the same W).
-  void add(std::size_t packing, const dem::ImpactRecord& record, const breakage::ImpactBreakage& breakage,
-           const breakage::EnergyAccounting& accounting);
+  // One impact on packing `packing`. Throws if its class count or energy accounting differs from the others'.
+  void add(std::size_t packing, const ImpactDigest& impact);
 
   std::size_t replicates() const { return replicates_; }
   std::size_t packings() const { return stressings_.packings(); }

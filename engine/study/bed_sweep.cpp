@@ -39,6 +39,20 @@ StopReason combine(StopReason a, StopReason b) {
   return StopReason::TargetReached;
 }
 
+// What the sweep keeps of one impact (its record, with the events, is dropped as soon as this is made).
+struct ReducedImpact {
+  breakage::ImpactBreakage rate;
+  ImpactDigest analysis;
+  breakage::EnergyBalance energy_balance;
+};
+
+ReducedImpact reduce(dem::ImpactRecord& record, const BedSpec& bed, const StudySpec& spec) {
+  to_study_classes(record, present_classes(bed), spec);
+  ReducedImpact r{breakage::impact_breakage(record, spec.breakage), {}, breakage::energy_balance(record, spec.breakage.energy)};
+  r.analysis = digest_impact(record, r.rate, spec.breakage.energy);
+  return r;
+}
+
 // Runs rounds over the listed beds until judge() says each is finished.
 void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& results, const StudySpec& spec,
                 const StoppingRule& rule, const SceneBuilder& scene, ImpactExecutor& executor,
@@ -68,15 +82,19 @@ void run_rounds(const std::vector<std::size_t>& which, std::vector<BedResult>& r
         task_replicate.push_back(r);
       }
     }
-    auto records = executor.run(tasks, ctx.sub(done / budget, (done + tasks.size()) / budget));
+    // Each record reduced where and when it finishes (one slot per task, so workers never share one);
+    // the reductions are then added in task order, so the result does not depend on which finished first.
+    std::vector<ReducedImpact> reduced(tasks.size());
+    executor.run_each(
+        tasks, [&](std::size_t t, dem::ImpactRecord&& record) { reduced[t] = reduce(record, beds[task_bed[t]], spec); },
+        ctx.sub(done / budget, (done + tasks.size()) / budget));
     done += double(tasks.size());
-    for (std::size_t t = 0; t < records.size(); ++t) {
-      to_study_classes(records[t], present_classes(beds[task_bed[t]]), spec);
-      const auto k = breakage::impact_breakage(records[t], spec.breakage);
+    for (std::size_t t = 0; t < reduced.size(); ++t) {
+      const breakage::ImpactBreakage& k = reduced[t].rate;
       BedResult& result = results[task_bed[t]];
       result.k.add(task_replicate[t] / per_packing, k.k);
-      result.analysis.add(task_replicate[t] / per_packing, records[t], k, spec.breakage.energy);
-      result.energy_balance.add(breakage::energy_balance(records[t], spec.breakage.energy));
+      result.analysis.add(task_replicate[t] / per_packing, reduced[t].analysis);
+      result.energy_balance.add(reduced[t].energy_balance);
       for (std::size_t i = 0; i < k.particles.size(); ++i)
         if (result.fewest_particles[i] < 0 || k.particles[i] < result.fewest_particles[i])
           result.fewest_particles[i] = k.particles[i];

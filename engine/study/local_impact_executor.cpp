@@ -30,9 +30,8 @@ LocalImpactExecutor::LocalImpactExecutor(ImpactRunner runner, std::size_t worker
   if (!runner_) throw std::invalid_argument("LocalImpactExecutor: no impact runner");
 }
 
-std::vector<dem::ImpactRecord> LocalImpactExecutor::run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) {
+void LocalImpactExecutor::run_each(const std::vector<ImpactTask>& tasks, const RecordSink& take, const JobContext& ctx) {
   const std::size_t n = tasks.size();
-  std::vector<dem::ImpactRecord> records(n);
   std::vector<std::exception_ptr> failures(n);
   // Never more workers than packings: an extra one would only wait for a packing another is settling,
   // so its cores go to the OpenMP threads of the others. One worker keeps the given order (each
@@ -55,7 +54,8 @@ std::vector<dem::ImpactRecord> LocalImpactExecutor::run(const std::vector<Impact
         ctx.throw_if_cancelled();
         // Each task gets its own slice of the progress bar; only the sequential case reports inside a task.
         const JobContext task_ctx = workers == 1 ? ctx.sub(double(k) / n, double(k + 1) / n) : JobContext();
-        records[k] = runner_(tasks[k].scene, task_ctx);
+        // Handed on from this worker, outside any lock: the sink reduces it while the others simulate.
+        take(k, runner_(tasks[k].scene, task_ctx));
       } catch (...) {
         failures[k] = std::current_exception();
       }
@@ -73,7 +73,6 @@ std::vector<dem::ImpactRecord> LocalImpactExecutor::run(const std::vector<Impact
   }
   for (auto& f : failures)
     if (f) std::rethrow_exception(f);
-  return records;
 }
 
 }  // namespace millkin::study

@@ -18,7 +18,7 @@ PackingSchedule packing_schedule(const std::vector<ImpactTask>& tasks);
 class LocalImpactExecutor final : public ImpactExecutor {
  public:
   LocalImpactExecutor(ImpactRunner runner, std::size_t workers = 1);
-  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) override;
+  void run_each(const std::vector<ImpactTask>& tasks, const RecordSink& take, const JobContext& ctx) override;
   std::size_t parallelism() const override { return workers_; }
 
  private:

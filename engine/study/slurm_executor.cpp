@@ -228,10 +228,8 @@ fs::path write_array_job(const SlurmOptions& o, const std::vector<ImpactTask>& t
   return script;
 }
 
-std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& o, const std::vector<ImpactTask>& tasks,
-                                                     const ResultDecoder& decode) {
-  std::vector<dem::ImpactRecord> records;
-  records.reserve(tasks.size());
+void take_array_results(const SlurmOptions& o, const std::vector<ImpactTask>& tasks, const ResultDecoder& decode,
+                        const RecordSink& take) {
   std::vector<std::string> failures;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const fs::path out = o.work_dir / ("out_" + std::to_string(k) + ".json");
@@ -243,11 +241,14 @@ std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& o, cons
       failures.push_back("no result from " + where + (why.empty() ? "" : ": " + why));
       continue;
     }
+    dem::ImpactRecord record;
     try {
-      records.push_back(decode(nlohmann::json::parse(in)));
+      record = decode(nlohmann::json::parse(in));
     } catch (const std::exception& e) {
       failures.push_back("unreadable result from " + where + ": " + e.what());
+      continue;
     }
+    take(k, std::move(record));
   }
   if (!failures.empty()) {
     std::string message = std::to_string(failures.size()) + " of " + std::to_string(tasks.size()) + " array tasks failed";
@@ -256,6 +257,12 @@ std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& o, cons
     if (failures.size() > kShown) message += "\n  … and " + std::to_string(failures.size() - kShown) + " more";
     throw std::runtime_error(message);
   }
+}
+
+std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& o, const std::vector<ImpactTask>& tasks,
+                                                     const ResultDecoder& decode) {
+  std::vector<dem::ImpactRecord> records(tasks.size());
+  take_array_results(o, tasks, decode, [&](std::size_t k, dem::ImpactRecord&& r) { records[k] = std::move(r); });
   return records;
 }
 
@@ -304,14 +311,14 @@ std::vector<unsigned long> SlurmExecutor::submit_settle_then_impacts(const std::
   return jobs;
 }
 
-std::vector<dem::ImpactRecord> SlurmExecutor::run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) {
-  if (tasks.empty()) return {};
+void SlurmExecutor::run_each(const std::vector<ImpactTask>& tasks, const RecordSink& take, const JobContext& ctx) {
+  if (tasks.empty()) return;
   ctx.throw_if_cancelled();
   if (packing_groups(tasks).any_shared()) {
     wait_for_jobs(options_, submit_settle_then_impacts(tasks, ctx), tasks.size(), ctx);
-    auto records = collect_array_results(options_, tasks, decode_);
+    take_array_results(options_, tasks, decode_, take);
     ctx.report(1.0, "collected Slurm array results");
-    return records;
+    return;
   }
   const fs::path script = write_array_job(options_, tasks);
   std::vector<std::string> command = options_.submit_command;
@@ -326,9 +333,8 @@ std::vector<dem::ImpactRecord> SlurmExecutor::run(const std::vector<ImpactTask>&
     ctx.report(0.0, "submitted Slurm job " + std::to_string(job) + " (" + std::to_string(tasks.size()) + " array tasks)");
     wait_for_jobs(options_, {job}, tasks.size(), ctx);
   }
-  auto records = collect_array_results(options_, tasks, decode_);
+  take_array_results(options_, tasks, decode_, take);
   ctx.report(1.0, "collected Slurm array results");
-  return records;
 }
 
 }  // namespace millkin::study

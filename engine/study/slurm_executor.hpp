@@ -73,15 +73,19 @@ std::string rank_script(const SlurmOptions& options, std::size_t rank,
                         const std::vector<std::pair<std::size_t, std::size_t>>& packing_and_task, unsigned long settle_job);
 // Writes task_K.json for every task and job.sbatch into options.work_dir; returns the script's path.
 std::filesystem::path write_array_job(const SlurmOptions& options, const std::vector<ImpactTask>& tasks);
-// Reads out_K.json, K = 0 … n−1, in order. Missing or unreadable ones throw one error that names every
+// Reads out_K.json, K = 0 … n−1, in order, handing each record to `take` as it is decoded (one held at a
+// time). Missing or unreadable ones throw, after the others were handed over, one error that names every
 // such task (index and id), its log and the log's last line.
+void take_array_results(const SlurmOptions& options, const std::vector<ImpactTask>& tasks, const ResultDecoder& decode,
+                        const RecordSink& take);
+// The same, every record in a vector in task order.
 std::vector<dem::ImpactRecord> collect_array_results(const SlurmOptions& options, const std::vector<ImpactTask>& tasks,
                                                      const ResultDecoder& decode);
 
 class SlurmExecutor final : public ImpactExecutor {
  public:
   explicit SlurmExecutor(SlurmOptions options, ResultDecoder decode = decode_impact_summary);
-  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& tasks, const JobContext& ctx) override;
+  void run_each(const std::vector<ImpactTask>& tasks, const RecordSink& take, const JobContext& ctx) override;
   // A whole batch is one array job: as wide as the cluster lets it be.
   std::size_t parallelism() const override;
 

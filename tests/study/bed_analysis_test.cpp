@@ -75,7 +75,7 @@ TEST(BedAnalysis, SpectraAreMeanCountsPerImpactWithTheSeOverPackings) {
   BedAnalysis a(1);
   const EnergyAccounting acc;
   for (const auto& [packing, r] : {std::pair{0u, impact(1, 1)}, {0u, impact(3, 1)}, {1u, impact(4, 0)}, {1u, impact(4, 0)}})
-    a.add(packing, r, no_breakage(r), acc);
+    a.add(packing, digest_impact(r, no_breakage(r), acc));
   EXPECT_EQ(a.replicates(), 4u);
   EXPECT_EQ(a.packings(), 2u);
   const auto energy = a.impact_energy_spectra()[0], force = a.normal_force_spectra()[0];
@@ -111,13 +111,13 @@ TEST(BedAnalysis, EachParticleIsBinnedAtItsShareOfTheCollision) {
   const auto edges = BedAnalysis::impact_energy_edges();
   for (const auto& [partition, w] : {std::pair{EnergyPartition::Compliance, v * v / 8.0}, {EnergyPartition::WholePair, v * v / 4.0}}) {
     BedAnalysis a(1);
-    a.add(0, r, no_breakage(r), {EnergyDefinition::NormalKinetic, partition});
+    a.add(0, digest_impact(r, no_breakage(r), {EnergyDefinition::NormalKinetic, partition}));
     EXPECT_EQ(a.impact_energy_spectra()[0].counts[bin_of(edges, w)].mean, 2.0) << breakage::to_string(partition);
     EXPECT_NEAR(a.impact_energy_sum_per_impact()[0].mean, 2.0 * w, 1e-12 * w);
   }
   BedAnalysis a(1);
-  a.add(0, r, no_breakage(r), {});
-  EXPECT_THROW(a.add(0, r, no_breakage(r), {EnergyDefinition::ElasticWork, EnergyPartition::Compliance}), std::logic_error);
+  a.add(0, digest_impact(r, no_breakage(r), {}));
+  EXPECT_THROW(a.add(0, digest_impact(r, no_breakage(r), {EnergyDefinition::ElasticWork, EnergyPartition::Compliance})), std::logic_error);
 }
 
 double nan_or(const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); }

@@ -95,7 +95,9 @@ class FixedWidth final : public ImpactExecutor {
  public:
   explicit FixedWidth(std::size_t threads)
       : inner_([](const nlohmann::json& scene, const JobContext&) { return testing::mock_impact(scene); }, threads) {}
-  std::vector<dem::ImpactRecord> run(const std::vector<ImpactTask>& t, const JobContext& c) override { return inner_.run(t, c); }
+  void run_each(const std::vector<ImpactTask>& t, const RecordSink& take, const JobContext& c) override {
+    inner_.run_each(t, take, c);
+  }
   std::size_t parallelism() const override { return 4; }
 
  private:

@@ -39,6 +39,30 @@ TEST(LocalImpactExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
   }
 }
 
+// Every record leaves the executor as soon as its task is done: a task never starts while more records are
+// simulated-but-not-handed-over than there are workers (an executor that gathered the round's records first
+// would have 1 … 15 of them waiting here), and each is handed over once, with its own index.
+TEST(LocalImpactExecutor, HandsEachRecordOverAsSoonAsItIsFinished) {
+  for (std::size_t workers : {1u, 2u, 5u}) {
+    std::atomic<int> started{0}, taken{0}, most_waiting{0};
+    auto runner = [&](const nlohmann::json& scene, const JobContext& ctx) {
+      const int waiting = ++started - taken;  // this one included
+      for (int seen = most_waiting; waiting > seen && !most_waiting.compare_exchange_weak(seen, waiting);) {
+      }
+      return slow_first(scene, ctx);
+    };
+    LocalImpactExecutor exec(runner, workers);
+    std::vector<int> times_taken(16, 0);
+    exec.run_each(tasks(16), [&](std::size_t k, dem::ImpactRecord&& r) {
+      EXPECT_EQ(r.ball_impact_speed, double(k));
+      ++times_taken[k];  // one slot per task: the sink's contract, so no lock
+      ++taken;
+    }, JobContext());
+    EXPECT_EQ(times_taken, std::vector<int>(16, 1)) << "workers " << workers;
+    EXPECT_LE(most_waiting.load(), int(workers)) << "workers " << workers;
+  }
+}
+
 TEST(LocalImpactExecutor, OrdersTheFirstImpactOfEveryPackingBeforeAnySecond) {
   // Tasks a0 a1 a2 on packing A, b0 b1 on packing B, c0 on C (same bed section and classes = same packing).
   std::vector<ImpactTask> t;

@@ -94,6 +94,15 @@ TEST(SlurmExecutor, WritesTaskFilesAndCollectsInTaskOrder) {
     EXPECT_NE(std::string(e.what()).find("bed/rep-1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("log_1.txt"), std::string::npos) << e.what();
   }
+  // Taken one by one as decoded: the readable ones are handed over, then the missing one is reported.
+  std::vector<std::size_t> handed;
+  EXPECT_THROW(take_array_results(o, t, decode_impact_summary,
+                                  [&](std::size_t k, dem::ImpactRecord&& r) {
+                                    EXPECT_EQ(r.ball_impact_speed, double(k));
+                                    handed.push_back(k);
+                                  }),
+               std::runtime_error);
+  EXPECT_EQ(handed, (std::vector<std::size_t>{0, 2}));
   fs::remove_all(o.work_dir);
 }
 
