@@ -38,13 +38,19 @@ std::string read_text(const fs::path& file) {
 
 // A pretend cluster: the programs, the state files (D/state.N) and a way to run a job.
 class FakeSlurm {
+  // The shell line that sets job ID's state as set_state does (whole, then renamed into place).
+  std::string set_state_line(const std::string& state, const std::string& id) const {
+    const std::string f = "'" + d_.string() + "/state.'" + id;
+    return "echo " + state + " > " + f + ".tmp && mv " + f + ".tmp " + f + "\n";
+  }
+
  public:
   explicit FakeSlurm(const fs::path& dir) : d_(dir / "fake-slurm") {
     fs::create_directories(d_);
     const std::string D = d_.string();
     write_program(d_ / "sbatch",
                   "n=$(( $(cat '" + D + "/next' 2>/dev/null || echo 100) + 1 ))\necho $n > '" + D + "/next'\n"
-                  "echo \"$n ${@: -1}\" >> '" + D + "/submitted'\necho PENDING > '" + D + "/state.'$n\necho $n\n");
+                  "echo \"$n ${@: -1}\" >> '" + D + "/submitted'\n" + set_state_line("PENDING", "$n") + "echo $n\n");
     // squeue -h -j IDS -o FORMAT: "ID STATE REASON" of each id it knows; one unknown id is an error, as in Slurm.
     write_program(d_ / "squeue",
                   "echo \"$*\" >> '" + D + "/squeue-calls'\nIFS=, read -ra ids <<< \"$3\"\n"
@@ -52,7 +58,7 @@ class FakeSlurm {
                   "  if [[ -f '" + D + "/state.'$i ]]; then echo \"$i $(cat '" + D + "/state.'$i) None\";\n"
                   "  elif (( ${#ids[@]} == 1 )); then echo 'slurm_load_jobs error: Invalid job id specified'; exit 1; fi\n"
                   "done\n");
-    write_program(d_ / "scancel", "echo $1 >> '" + D + "/cancelled'\necho CANCELLED > '" + D + "/state.'$1\n");
+    write_program(d_ / "scancel", "echo $1 >> '" + D + "/cancelled'\n" + set_state_line("CANCELLED", "$1"));
     // millkin-run PROCESS SPEC --result FILE ...: a spec holding "fail" fails as the real one does.
     write_program(d_ / "millkin-run",
                   "spec=$(cat \"$2\")\n"
@@ -85,7 +91,13 @@ class FakeSlurm {
     for (std::string n, script; in >> n >> script;) out.emplace_back(n, script);
     return out;
   }
-  void set_state(const std::string& n, const std::string& state) { std::ofstream(d_ / ("state." + n)) << state << "\n"; }
+  // Written whole and renamed into place: squeue's `cat` of a file being rewritten would read it empty, and
+  // an empty state reads as one Slurm never prints (the executor takes it for ended: a flaky test).
+  void set_state(const std::string& n, const std::string& state) {
+    const fs::path tmp = d_ / ("state." + n + ".tmp");
+    std::ofstream(tmp) << state << "\n";
+    fs::rename(tmp, d_ / ("state." + n));
+  }
   void purge(const std::string& n) { fs::remove(d_ / ("state." + n)); }  // slurmctld forgets it (MinJobAge)
   // Runs job N's batch script as slurmd would (its output to the job's log, SLURM_JOB_ID set).
   int run(const std::string& n, const fs::path& script) {
