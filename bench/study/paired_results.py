@@ -72,7 +72,7 @@ def main():
         if not name.startswith("mono") and c in mono_delta and d:
             m = mono_delta[c]
             v, se = d[0] - m[0], math.hypot(d[1], m[1])
-            dF, inse = f"{v:+.3f} ± {se:.3f}", f"{v / se:+.1f}"
+            dF, inse = f"{v:+.3f} ± {se:.3f}", (f"{v / se:+.1f}" if se > 0 else "")
         print(f"| {name} | c{c} | {fmt(la)} | {fmt(lb)} | {fmt(d)} | {'paired' if paired else 'other seeds'} | {dF} | {inse} |")
 
 
