@@ -38,12 +38,6 @@ std::string read_text(const fs::path& file) {
 
 // A pretend cluster: the programs, the state files (D/state.N) and a way to run a job.
 class FakeSlurm {
-  // The shell line that sets job ID's state as set_state does (whole, then renamed into place).
-  std::string set_state_line(const std::string& state, const std::string& id) const {
-    const std::string f = "'" + d_.string() + "/state.'" + id;
-    return "echo " + state + " > " + f + ".tmp && mv " + f + ".tmp " + f + "\n";
-  }
-
  public:
   explicit FakeSlurm(const fs::path& dir) : d_(dir / "fake-slurm") {
     fs::create_directories(d_);
@@ -109,6 +103,11 @@ class FakeSlurm {
   std::string cancelled() const { return read_text(d_ / "cancelled"); }
 
  private:
+  // The shell line that sets job ID's state as set_state does (whole, then renamed into place).
+  std::string set_state_line(const std::string& state, const std::string& id) const {
+    const std::string f = "'" + d_.string() + "/state.'" + id;
+    return "echo " + state + " > " + f + ".tmp && mv " + f + ".tmp " + f + "\n";
+  }
   fs::path d_;
 };
 

@@ -41,7 +41,7 @@ TEST(LocalImpactExecutor, ReturnsRecordsInTaskOrderWhateverTheWorkerCount) {
 
 // Every record leaves the executor as soon as its task is done: a task never starts while more records are
 // simulated-but-not-handed-over than there are workers (an executor that gathered the round's records first
-// would have 1 … 15 of them waiting here), and each is handed over once, with its own index.
+// has all 16 waiting when the last starts), and each is handed over once, with its own index.
 TEST(LocalImpactExecutor, HandsEachRecordOverAsSoonAsItIsFinished) {
   for (std::size_t workers : {1u, 2u, 5u}) {
     std::atomic<int> started{0}, taken{0}, most_waiting{0};
