@@ -1,9 +1,11 @@
 #include "study/impact_cache.hpp"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <type_traits>
 
 #include "common/fnv1a64.hpp"
 #include "common/writer_private_path.hpp"
@@ -15,8 +17,40 @@ namespace millkin::study {
 namespace fs = std::filesystem;
 
 namespace {
-// 1: the record as impact_record_to_json writes it, in CBOR (exact doubles, about half JSON's size).
-constexpr int kImpactCacheFormat = 1;
+// 2: CBOR; the record's events as one byte string, the ContactEvent array as this build lays it out in memory
+// (the key's build identity pins the layout), the rest as impact_record_to_json writes it. Format 1 held the
+// events as JSON columns too: storing a paper-scale record (1.37 M events, 115 MB) took 1.08 GB of memory and
+// reading it back 0.94 GB (bench/study/record-memory), twice that with two workers.
+constexpr int kImpactCacheFormat = 2;
+
+static_assert(std::is_trivially_copyable_v<dem::ContactEvent>, "events are cached as their bytes");
+
+nlohmann::json record_entry(const dem::ImpactRecord& r) {
+  dem::ImpactRecord rest;  // everything but the events: a few arrays per particle
+  rest.particle_diameter = r.particle_diameter, rest.particle_mass = r.particle_mass;
+  rest.particle_class = r.particle_class, rest.class_diameter = r.class_diameter;
+  rest.class_compliance = r.class_compliance;
+  rest.ball_compliance = r.ball_compliance, rest.plate_compliance = r.plate_compliance;
+  rest.wall_compliance = r.wall_compliance, rest.ball_mass = r.ball_mass;
+  rest.ball_impact_speed = r.ball_impact_speed, rest.simulated_time = r.simulated_time;
+  nlohmann::json j = dem::impact_record_to_json(rest);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(r.events.data());
+  j["event_bytes"] = nlohmann::json::binary(std::vector<std::uint8_t>(bytes, bytes + r.events.size() * sizeof(dem::ContactEvent)));
+  return j;
+}
+
+// The record of an entry, or none where its event bytes are not whole events of known kinds (damage).
+std::optional<dem::ImpactRecord> record_of_entry(const nlohmann::json& j) {
+  if (!j.contains("event_bytes") || !j.at("event_bytes").is_binary()) return std::nullopt;
+  const std::vector<std::uint8_t>& bytes = j.at("event_bytes").get_binary();
+  if (bytes.size() % sizeof(dem::ContactEvent) != 0) return std::nullopt;
+  dem::ImpactRecord record = dem::impact_record_from_json(j);  // its events columns are empty
+  record.events.resize(bytes.size() / sizeof(dem::ContactEvent));
+  std::memcpy(record.events.data(), bytes.data(), bytes.size());
+  for (const auto& e : record.events)
+    if (static_cast<int>(e.kind) > static_cast<int>(dem::ContactKind::BallPlate)) return std::nullopt;
+  return record;
+}
 }  // namespace
 
 std::string ImpactCache::this_executable_identity() {
@@ -50,14 +84,15 @@ std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) 
   const std::string key = definition(scene);
   std::ifstream in((fs::path(dir_) / file_name(key)).string(), std::ios::binary);
   if (!in) return std::nullopt;
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // A file that is not a whole entry of this scene and build (another format, a hash collision, damage) is a miss.
-  const nlohmann::json entry = nlohmann::json::from_cbor(bytes, true, false);
+  // Parsed from the stream: no copy of the file's bytes beside the document.
+  nlohmann::json entry = nlohmann::json::from_cbor(in, true, false);
   if (entry.is_discarded() || !entry.is_object() || entry.value("definition", "") != key ||
       !entry.contains("record"))
     return std::nullopt;
   try {
-    dem::ImpactRecord record = dem::impact_record_from_json(entry.at("record"));
+    std::optional<dem::ImpactRecord> record = record_of_entry(entry.at("record"));
+    if (!record) return std::nullopt;
     ++hits_;
     used((fs::path(dir_) / file_name(key)).string());
     return record;
@@ -73,12 +108,11 @@ void ImpactCache::store(const nlohmann::json& scene, const dem::ImpactRecord& re
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot keep an impact's record: its directory cannot be made (" + ec.message() + ")");
-  const std::vector<std::uint8_t> bytes =
-      nlohmann::json::to_cbor({{"definition", key}, {"record", dem::impact_record_to_json(record)}});
   const std::string tmp = writer_private_path(path);  // then a rename: a reader sees a whole file or none
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    // Written to the stream: no copy of the file's bytes beside the document.
+    nlohmann::json::to_cbor({{"definition", key}, {"record", record_entry(record)}}, out);
     if (!out.flush()) {
       fs::remove(tmp, ec);
       throw std::runtime_error("cannot keep an impact's record: writing " + fs::path(path).filename().string() + " failed");
