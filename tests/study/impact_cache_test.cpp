@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstddef>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -110,6 +112,29 @@ TEST(ImpactCache, ADamagedFileIsAMissAndTheNextRunReplacesIt) {
   EXPECT_EQ(simulated, 1);
   EXPECT_EQ(fs::file_size(path), size);
   EXPECT_TRUE(cache->find(kScene));
+}
+
+// The events are kept as their bytes (format 2): bytes that are not whole events, or an event of a kind the
+// engine does not have, make the file a miss, never a record with a made-up contact.
+TEST(ImpactCache, EventBytesThatAreNotWholeEventsOfKnownKindsAreAMiss) {
+  TempDir dir;
+  const ImpactCache cache(dir.path.string(), "build-a");
+  const std::string path = cache.path_of(kScene);
+  const auto rewrite = [&](const std::function<void(std::vector<std::uint8_t>&)>& damage) {
+    cache.store(kScene, awkward_record());
+    std::ifstream in(path, std::ios::binary);
+    nlohmann::json entry = nlohmann::json::from_cbor(in);
+    in.close();
+    damage(entry["record"]["event_bytes"].get_binary());
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    nlohmann::json::to_cbor(entry, out);
+  };
+  rewrite([](std::vector<std::uint8_t>&) {});
+  ASSERT_TRUE(cache.find(kScene)) << "an entry written back unchanged reads";
+  rewrite([](std::vector<std::uint8_t>& b) { b.pop_back(); });
+  EXPECT_FALSE(cache.find(kScene)) << "a partial event";
+  rewrite([](std::vector<std::uint8_t>& b) { b[offsetof(dem::ContactEvent, kind) + sizeof(dem::ContactEvent)] = 9; });
+  EXPECT_FALSE(cache.find(kScene)) << "an unknown contact kind";
 }
 
 TEST(ImpactCache, TheCachedRunnerSimulatesEachSceneOnce) {
