@@ -6,9 +6,10 @@
 // child process per stage, so each stage's peak resident size (getrusage ru_maxrss) is its own:
 //   record   the record alone (events × sizeof(ContactEvent) plus the particle arrays);
 //   reduce   the record, then what the study keeps of it (breakage rate, energy balance, BedAnalysis digest);
-//   store    the record, then its copy into the impact cache (study/impact_cache.hpp: JSON document, CBOR);
+//   store    the record, then its copy into the impact cache (study/impact_cache.hpp's format);
 //   find     a cached record read back (no record built first).
 // Peak resident counts the process's start-up too (a few MB), so read differences between rows.
+// Also prints the size of the cache file the store stage wrote.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -109,11 +110,14 @@ int main(int argc, char** argv) {
     if (!cache.find(scene())) _exit(1);
   });
   std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(cache.path_of(scene()), ec);
+  const double file_mb = ec ? -1.0 : file_bytes / 1048576.0;
   std::filesystem::remove_all(dir, ec);
 
   const double nominal = (events * sizeof(dem::ContactEvent) + particles * (2 * sizeof(double) + sizeof(std::int32_t))) / 1048576.0;
   std::printf("record of %zu events and %zu particles: %.0f MB of data (sizeof(ContactEvent) = %zu)\n", events, particles,
               nominal, sizeof(dem::ContactEvent));
+  std::printf("cache file: %.0f MB (%.1f bytes an event)\n", file_mb, file_mb * 1048576.0 / double(events));
   std::printf("| stage | peak resident MB | above the empty process |\n|---|---:|---:|\n");
   for (const auto& [name, mb] : {std::pair{"empty process", start}, {"record", record}, {"record + reduce", reduce},
                                  {"record + cache store", store}, {"cache find", find}})

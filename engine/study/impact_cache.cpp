@@ -3,7 +3,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <type_traits>
 
@@ -26,7 +25,9 @@ constexpr int kImpactCacheFormat = 2;
 static_assert(std::is_trivially_copyable_v<dem::ContactEvent>, "events are cached as their bytes");
 
 nlohmann::json record_entry(const dem::ImpactRecord& r) {
-  dem::ImpactRecord rest;  // everything but the events: a few arrays per particle
+  // Everything but the events (a few arrays per particle), field by field so the events are not copied;
+  // ImpactCache.ReadsBackTheStoredRecordExactly compares every field of a record read back.
+  dem::ImpactRecord rest;
   rest.particle_diameter = r.particle_diameter, rest.particle_mass = r.particle_mass;
   rest.particle_class = r.particle_class, rest.class_diameter = r.class_diameter;
   rest.class_compliance = r.class_compliance;
@@ -86,7 +87,7 @@ std::optional<dem::ImpactRecord> ImpactCache::find(const nlohmann::json& scene) 
   if (!in) return std::nullopt;
   // A file that is not a whole entry of this scene and build (another format, a hash collision, damage) is a miss.
   // Parsed from the stream: no copy of the file's bytes beside the document.
-  nlohmann::json entry = nlohmann::json::from_cbor(in, true, false);
+  const nlohmann::json entry = nlohmann::json::from_cbor(in, true, false);
   if (entry.is_discarded() || !entry.is_object() || entry.value("definition", "") != key ||
       !entry.contains("record"))
     return std::nullopt;
