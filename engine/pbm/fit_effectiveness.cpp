@@ -13,12 +13,12 @@ namespace millkin::pbm {
 
 namespace {
 
-// What one residual of either form needs: ln(x_q / x_i) for every q, the bed, the observed F_i.
+// What the model value of one observation needs: ln(x_q / x_i) for every q, the bed, the observed F_i.
 struct ObservationTerms {
   std::vector<double> log_ratio;
   std::vector<double> m;
   std::size_t i;
-  double F, sigma;
+  double F;
 };
 
 // s_i = sum_q (x_q/x_i)^omega_q m_q with omega_q = omega_coarser for q < i, omega_finer for q > i (both power laws).
@@ -30,17 +30,17 @@ T weighted_sum(const ObservationTerms& t, const T& omega_coarser, const T& omega
   return s;
 }
 
+// Each form's F_i(p) at one observation; false where the form is undefined there.
 // Power law in (lambda, omega) (method.md §2.2 with kappa = lambda / omega):
 // F = exp(lambda ln(s) / omega), s = sum_q exp(omega ln(x_q/x_i)) m_q.
 // p = (lambda, omega).
-struct PowerLawResidual {
+struct PowerLawModel {
   static constexpr int kParameters = 2;
-  ObservationTerms t;
   template <typename T>
-  bool operator()(const T* p, T* residual) const {
+  static bool value(const ObservationTerms& t, const T* p, T& F) {
     const T s = weighted_sum(t, p[1], p[1]);
     if (!(s > T(0.0))) return false;
-    residual[0] = (exp(p[0] * log(s) / p[1]) - t.F) / t.sigma;
+    F = exp(p[0] * log(s) / p[1]);
     return true;
   }
 };
@@ -48,31 +48,52 @@ struct PowerLawResidual {
 // Split power law in (lambda_a, lambda_d, tau) with kappa = 1/tau, omega_a = lambda_a tau, omega_d = lambda_d tau
 // (effectiveness_factor.hpp): F = exp(ln(s) / tau), s = sum_{q<i} exp(lambda_a tau ln(x_q/x_i)) m_q + m_i +
 // sum_{q>i} exp(lambda_d tau ln(x_q/x_i)) m_q; tau -> 0 is its two-exponent limit.
-struct SplitPowerLawResidual {
+struct SplitPowerLawModel {
   static constexpr int kParameters = 3;
-  ObservationTerms t;
   template <typename T>
-  bool operator()(const T* p, T* residual) const {
+  static bool value(const ObservationTerms& t, const T* p, T& F) {
     const T s = weighted_sum(t, p[0] * p[2], p[1] * p[2]);
     if (!(s > T(0.0))) return false;
-    residual[0] = (exp(log(s) / p[2]) - t.F) / t.sigma;
+    F = exp(log(s) / p[2]);
     return true;
   }
 };
 
 // Saturating cushioning (method.md §2.2): F = 1 / (1 + kappa sum_{q>i} exp(omega ln(x_q/x_i)) m_q).
 // p = (kappa, omega).
-struct SaturatingResidual {
+struct SaturatingModel {
   static constexpr int kParameters = 2;
-  ObservationTerms t;
   template <typename T>
-  bool operator()(const T* p, T* residual) const {
+  static bool value(const ObservationTerms& t, const T* p, T& F) {
     T finer(0.0);
     for (std::size_t q = t.i + 1; q < t.m.size(); ++q)
       if (t.m[q] != 0.0) finer += exp(p[1] * t.log_ratio[q]) * t.m[q];
     const T denominator = T(1.0) + p[0] * finer;
     if (!(denominator > T(0.0))) return false;
-    residual[0] = (T(1.0) / denominator - t.F) / t.sigma;
+    F = T(1.0) / denominator;
+    return true;
+  }
+};
+
+// All residuals at once, whitened: L^-1 (F_model - F) with C = L L^T the observations' covariance, so that
+// their sum of squares is the generalised least-squares cost (F_model - F)^T C^-1 (F_model - F).
+template <typename Model>
+struct WhitenedResiduals {
+  std::vector<ObservationTerms> terms;
+  Eigen::MatrixXd whitening;  // L^-1, lower triangular
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    std::vector<T> raw(terms.size());
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      if (!Model::value(terms[k], p, raw[k])) return false;
+      raw[k] -= T(terms[k].F);
+    }
+    for (Eigen::Index a = 0; a < whitening.rows(); ++a) {
+      T r(0.0);
+      for (Eigen::Index b = 0; b <= a; ++b)
+        if (whitening(a, b) != 0.0) r += whitening(a, b) * raw[static_cast<std::size_t>(b)];
+      residual[a] = r;
+    }
     return true;
   }
 };
@@ -85,11 +106,11 @@ struct Bounds {
   bool hit(double v) const { return near(v, lower) || near(v, upper); }
 };
 
-// The optimum of a fit over one parameter vector p with its weighted residuals and their Jacobian.
+// The optimum of a fit over one parameter vector p with its whitened residuals and their Jacobian.
 struct FitSolution {
   std::vector<double> p;
-  Eigen::MatrixXd J;   // d(weighted residual)/dp
-  Eigen::VectorXd weighted, observed, sigma;
+  Eigen::MatrixXd J;   // d(whitened residual)/dp
+  Eigen::VectorXd whitened, raw, observed;  // raw = F_model - F
   ceres::Solver::Summary summary;
 };
 
@@ -100,8 +121,39 @@ void check_observations(const std::vector<double>& x, const std::vector<Effectiv
   for (const auto& d : data) {
     if (d.composition.size() != x.size()) throw std::invalid_argument("effectiveness fit: each composition needs N values");
     if (d.class_index >= x.size()) throw std::invalid_argument("effectiveness fit: class index out of range");
-    if (!(d.sigma > 0.0)) throw std::invalid_argument("effectiveness fit: sigma must be > 0");
+    if (!(d.sigma > 0.0) || !std::isfinite(d.sigma)) throw std::invalid_argument("effectiveness fit: sigma must be > 0");
+    double shared_variance = 0.0;
+    for (std::size_t a = 0; a < d.shared.size(); ++a) {
+      if (!(d.shared[a].sigma >= 0.0) || !std::isfinite(d.shared[a].sigma))
+        throw std::invalid_argument("effectiveness fit: a shared error's sigma must be >= 0");
+      for (std::size_t b = 0; b < a; ++b)
+        if (d.shared[a].source == d.shared[b].source)
+          throw std::invalid_argument("effectiveness fit: an observation names the shared source " +
+                                      std::to_string(d.shared[a].source) + " twice");
+      shared_variance += d.shared[a].sigma * d.shared[a].sigma;
+    }
+    // Strictly below: each observation keeps an error of its own, so the covariance is positive definite.
+    if (!(shared_variance < d.sigma * d.sigma))
+      throw std::invalid_argument("effectiveness fit: the shared parts of an observation's error must be below its sigma");
   }
+}
+
+// C_aa = sigma_a², C_ab = sum over common sources of shared_a shared_b.
+Eigen::MatrixXd observation_covariance(const std::vector<EffectivenessObservation>& data) {
+  const auto n = static_cast<Eigen::Index>(data.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    const auto& da = data[static_cast<std::size_t>(a)];
+    C(a, a) = da.sigma * da.sigma;
+    for (Eigen::Index b = 0; b < a; ++b)
+      for (const auto& sa : da.shared)
+        for (const auto& sb : data[static_cast<std::size_t>(b)].shared)
+          if (sa.source == sb.source) {
+            C(a, b) += sa.sigma * sb.sigma;
+            C(b, a) = C(a, b);
+          }
+  }
+  return C;
 }
 
 Eigen::MatrixXd dense_jacobian(const ceres::CRSMatrix& crs) {
@@ -111,28 +163,34 @@ Eigen::MatrixXd dense_jacobian(const ceres::CRSMatrix& crs) {
   return J;
 }
 
-// The one Ceres set-up every form shares: Residual(ObservationTerms) per observation over the parameter vector
-// p (Residual::kParameters entries), each in its bounds, starting from p0 clamped into them.
-template <typename Residual>
+// The one Ceres set-up every form shares: the whitened residuals of Model over the parameter vector p
+// (Model::kParameters entries), each in its bounds, starting from p0 clamped into them.
+template <typename Model>
 FitSolution solve_parameters(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
                              const std::vector<double>& p0, const std::vector<Bounds>& bounds, int max_iterations) {
   check_observations(x, data);
-  constexpr int P = Residual::kParameters;
+  constexpr int P = Model::kParameters;
   FitSolution s{std::vector<double>(P), {}, {}, {}, {}, {}};
   for (int k = 0; k < P; ++k) s.p[k] = bounds[k].clamp(p0[k]);
   const auto rows = static_cast<Eigen::Index>(data.size());
+  const Eigen::LLT<Eigen::MatrixXd> llt(observation_covariance(data));
+  if (llt.info() != Eigen::Success)
+    throw std::invalid_argument("effectiveness fit: the observations' covariance is not positive definite");
+  auto* residuals = new WhitenedResiduals<Model>{
+      {}, llt.matrixL().solve(Eigen::MatrixXd::Identity(rows, rows))};
   s.observed.resize(rows);
-  s.sigma.resize(rows);
-  ceres::Problem problem;
   for (std::size_t k = 0; k < data.size(); ++k) {
     const auto& d = data[k];
-    ObservationTerms t{{}, d.composition, d.class_index, d.F, d.sigma};
+    ObservationTerms t{{}, d.composition, d.class_index, d.F};
     for (double xq : x) t.log_ratio.push_back(std::log(xq / x[d.class_index]));
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 1, P>(new Residual{std::move(t)}), nullptr,
-                             s.p.data());
+    residuals->terms.push_back(std::move(t));
     s.observed[static_cast<Eigen::Index>(k)] = d.F;
-    s.sigma[static_cast<Eigen::Index>(k)] = d.sigma;
   }
+  const WhitenedResiduals<Model>& model = *residuals;
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<WhitenedResiduals<Model>, ceres::DYNAMIC, P>(residuals, static_cast<int>(rows)),
+      nullptr, s.p.data());
   for (int k = 0; k < P; ++k) {
     problem.SetParameterLowerBound(s.p.data(), k, bounds[k].lower);
     problem.SetParameterUpperBound(s.p.data(), k, bounds[k].upper);
@@ -146,11 +204,17 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
   options.logging_type = ceres::SILENT;
   ceres::Solve(options, &problem, &s.summary);
 
-  std::vector<double> weighted;
+  std::vector<double> whitened;
   ceres::CRSMatrix crs;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &weighted, nullptr, &crs);
-  s.weighted = Eigen::Map<const Eigen::VectorXd>(weighted.data(), rows);
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &whitened, nullptr, &crs);
+  s.whitened = Eigen::Map<const Eigen::VectorXd>(whitened.data(), rows);
   s.J = dense_jacobian(crs);
+  s.raw.resize(rows);
+  for (Eigen::Index k = 0; k < rows; ++k) {
+    double F = 0.0;
+    Model::value(model.terms[static_cast<std::size_t>(k)], s.p.data(), F);
+    s.raw[k] = F - s.observed[k];
+  }
   return s;
 }
 
@@ -162,7 +226,7 @@ FitReport report_of(const FitSolution& s, std::vector<FittedParameter> parameter
   report.iterations = static_cast<int>(s.summary.iterations.size());
   report.converged = s.summary.termination_type == ceres::CONVERGENCE;
   report.message = s.summary.message;
-  set_goodness_of_fit(s.weighted.cwiseProduct(s.sigma), s.observed, report);
+  set_goodness_of_fit(s.raw, s.observed, report);
   return report;
 }
 
@@ -180,7 +244,7 @@ FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::v
   const double lambda_max = std::log(kFCap) / log_size_span(x);
   const Bounds lambda_bounds{-lambda_max, lambda_max}, omega_bounds{kOmegaMin, kOmegaMax};
   const double omega0 = omega_bounds.clamp(guess.omega);
-  const auto s = solve_parameters<PowerLawResidual>(x, data, {guess.kappa * omega0, omega0}, {lambda_bounds, omega_bounds},
+  const auto s = solve_parameters<PowerLawModel>(x, data, {guess.kappa * omega0, omega0}, {lambda_bounds, omega_bounds},
                                                     max_iterations);
   const double lambda = s.p[0], omega = s.p[1], kappa = lambda / omega;
   const bool lambda_hit = lambda_bounds.hit(lambda), omega_hit = omega_bounds.hit(omega);
@@ -189,14 +253,14 @@ FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::v
                                    {"omega", omega, 0.0, true, omega_hit},
                                    {"kappa_omega", lambda, 0.0, true, lambda_hit}});
   FittedParameter lambda_only = report.parameters[2], omega_in_lambda_fit = report.parameters[1];
-  set_standard_errors(s.J, s.weighted, {&lambda_only, &omega_in_lambda_fit});
+  set_standard_errors(s.J, s.whitened, {&lambda_only, &omega_in_lambda_fit});
   report.parameters[2].standard_error = lambda_only.standard_error;
   // (kappa, omega) Jacobian by the chain rule through lambda = kappa omega: d/dkappa = omega d/dlambda,
   // d/domega|kappa = kappa d/dlambda + d/domega|lambda.
   Eigen::MatrixXd J(s.J.rows(), 2);
   J.col(0) = omega * s.J.col(0);
   J.col(1) = kappa * s.J.col(0) + s.J.col(1);
-  set_standard_errors(J, s.weighted, {&report.parameters[0], &report.parameters[1]});
+  set_standard_errors(J, s.whitened, {&report.parameters[0], &report.parameters[1]});
   return report;
 }
 
@@ -204,11 +268,11 @@ FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::
                                        EffectivenessGuess guess, int max_iterations) {
   log_size_span(x);
   const Bounds kappa_bounds{0.0, kFCap - 1.0}, omega_bounds{0.0, kOmegaMax};
-  const auto s = solve_parameters<SaturatingResidual>(x, data, {guess.kappa, guess.omega}, {kappa_bounds, omega_bounds},
+  const auto s = solve_parameters<SaturatingModel>(x, data, {guess.kappa, guess.omega}, {kappa_bounds, omega_bounds},
                                                       max_iterations);
   FitReport report = report_of(s, {{"kappa", s.p[0], 0.0, true, kappa_bounds.hit(s.p[0])},
                                    {"omega", s.p[1], 0.0, true, omega_bounds.hit(s.p[1])}});
-  set_standard_errors(s.J, s.weighted, {&report.parameters[0], &report.parameters[1]});
+  set_standard_errors(s.J, s.whitened, {&report.parameters[0], &report.parameters[1]});
   return report;
 }
 
@@ -218,7 +282,7 @@ FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
   const double lambda_max = std::log(kFCap) / log_size_span(x);
   const Bounds lambda_bounds{-lambda_max, lambda_max}, tau_bounds{kTauMin, kTauMax};
   const double tau0 = guess.kappa > 0.0 ? tau_bounds.clamp(1.0 / guess.kappa) : kTauMax;
-  const auto s = solve_parameters<SplitPowerLawResidual>(
+  const auto s = solve_parameters<SplitPowerLawModel>(
       x, data, {guess.kappa * guess.omega_a, guess.kappa * guess.omega_d, tau0}, {lambda_bounds, lambda_bounds, tau_bounds},
       max_iterations);
   const double lambda_a = s.p[0], lambda_d = s.p[1], tau = s.p[2];
@@ -235,8 +299,8 @@ FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
   // tau, its column is ~0 and J^T J near singular: the SEs are then those of the limit form (tau fixed), kappa's
   // is infinite and omega = lambda tau carries tau times lambda's SE.
   FittedParameter la = report.parameters[3], ld = report.parameters[4], t{"tau", tau, 0.0, true, false};
-  if (limit) set_standard_errors(s.J.leftCols(2), s.weighted, {&la, &ld});
-  else set_standard_errors(s.J, s.weighted, {&la, &ld, &t});
+  if (limit) set_standard_errors(s.J.leftCols(2), s.whitened, {&la, &ld});
+  else set_standard_errors(s.J, s.whitened, {&la, &ld, &t});
   report.parameters[3].standard_error = la.standard_error;
   report.parameters[4].standard_error = ld.standard_error;
   if (limit) {
@@ -251,7 +315,7 @@ FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
   J.col(0) = omega_a * s.J.col(0) + omega_d * s.J.col(1) - s.J.col(2) / (kappa * kappa);
   J.col(1) = kappa * s.J.col(0);
   J.col(2) = kappa * s.J.col(1);
-  set_standard_errors(J, s.weighted, {&report.parameters[0], &report.parameters[1], &report.parameters[2]});
+  set_standard_errors(J, s.whitened, {&report.parameters[0], &report.parameters[1], &report.parameters[2]});
   return report;
 }
 

@@ -21,6 +21,13 @@
 //   s_i is a mass-weighted mean of the weights, so F_i lies between the smallest and largest (x_q/x_i)^lambda:
 //   inside the cap.
 // A parameter whose optimum lies on a bound is flagged FittedParameter::at_bound.
+//
+// Observations whose errors are correlated (every mechanistic F of a class divides by the same mono bed's k,
+// mechanistic_effectiveness.hpp) name the shared parts of their error (SharedError): the fit is then
+// generalised least squares, residuals whitened by the Cholesky factor of their covariance C
+// (C_aa = sigma_a², C_ab = sum over the sources a and b share of their shared sigmas' products). With no
+// shared part, C is diagonal and this is the weighted fit (F_model - F) / sigma.
+#include <cstddef>
 #include <vector>
 
 #include "pbm/fit_report.hpp"
@@ -34,11 +41,19 @@ inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weigh
 inline constexpr double kTauMin = 1e-4;    // split power law, tau = 1/kappa: ln F within ~tau (lambda ln(x_q/x_i))^2 of its limit
 inline constexpr double kTauMax = 100.0;   // kappa >= 0.01
 
+// The part of an observation's error that every observation naming the same source shares (e.g. the error
+// of the mono bed's k for each F of its class): standard deviation `sigma` in units of F.
+struct SharedError {
+  std::size_t source = 0;
+  double sigma = 0.0;
+};
+
 struct EffectivenessObservation {
   std::vector<double> composition;  // bed composition m (N mass fractions)
   std::size_t class_index = 0;      // i, 0-based
   double F = 1.0;                   // observed F_i at that composition
-  double sigma = 1.0;               // its standard error (weights the residual); > 0
+  double sigma = 1.0;               // its whole standard error (weights the residual); > 0
+  std::vector<SharedError> shared;  // parts of sigma shared with other observations: sum of their squares < sigma²
 };
 
 // Starting point of either fit; clamped into the form's bounds.
@@ -53,7 +68,8 @@ struct SplitPowerLawGuess {
 };
 
 // x: representative sizes of the N classes, coarse to fine. Throws std::invalid_argument on inconsistent
-// input (wrong lengths, class index out of range, sigma <= 0, fewer than 2 observations).
+// input (wrong lengths, class index out of range, sigma <= 0, shared parts not below sigma or a source named
+// twice by one observation, fewer than 2 observations).
 // Power law: parameters kappa, omega and kappa_omega (= lambda).
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
                                       EffectivenessGuess guess = {}, int max_iterations = 200);

@@ -42,7 +42,7 @@ std::vector<EffectivenessObservation> noisy_binary_beds(const EffectivenessFacto
       Eigen::VectorXd F;
       truth.evaluate(m, F);
       for (int cls : {coarse, fine})
-        data.push_back({{m.data(), m.data() + 10}, static_cast<std::size_t>(cls), F[cls] + noise(rng), sigma});
+        data.push_back({{m.data(), m.data() + 10}, static_cast<std::size_t>(cls), F[cls] + noise(rng), sigma, {}});
     }
   return data;
 }

@@ -1,0 +1,137 @@
+// Effectiveness fits with correlated observation errors (SharedError): every mechanistic F of a class divides
+// by one mono bed's k, so its error is shared by the whole column. Checked by Monte Carlo on the paper's
+// layout (4 / 2 / 1 mm, binary 4 + 1 mm at 7 fines fractions: 14 points): over many data sets drawn with a
+// known column error, the generalised fit's reported SEs match the scatter of its estimates, and the fit that
+// takes the points as independent understates that scatter.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "pbm/effectiveness_factor.hpp"
+#include "pbm/fit_effectiveness.hpp"
+
+namespace millkin::pbm {
+namespace {
+
+const std::vector<double> kSizes = {4e-3, 2e-3, 1e-3};
+
+// The split power law fitted to the 24 Dec paper-scale run (docs/study.md): kappa 3.2, omega_a 0.385, omega_d 0.694.
+constexpr double kKappa = 3.2, kOmegaA = 0.385, kOmegaD = 0.694;
+
+struct Column {
+  double relative_mono, relative_bed;  // relative SEs of k(mono) and k(bed)
+};
+
+// One data set: F_obs = F (1 + e_bed - e_mono(class)), the mono error drawn once per class; sigma the
+// delta-method SE of the ratio; with `shared`, the mono part named as shared by the class's points.
+std::vector<EffectivenessObservation> draw(const Column& c, bool shared, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
+  const double mono_error[3] = {c.relative_mono * gauss(rng), 0.0, c.relative_mono * gauss(rng)};
+  std::vector<EffectivenessObservation> data;
+  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
+    Eigen::VectorXd m(3);
+    m << 1.0 - fines, 0.0, fines;
+    Eigen::VectorXd F;
+    truth.evaluate(m, F);
+    for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
+      const double observed = F[static_cast<Eigen::Index>(i)] * (1.0 + c.relative_bed * gauss(rng) - mono_error[i]);
+      EffectivenessObservation o{{m.data(), m.data() + 3}, i, observed, observed * std::hypot(c.relative_mono, c.relative_bed), {}};
+      if (shared) o.shared.push_back({i, observed * c.relative_mono});
+      data.push_back(std::move(o));
+    }
+  }
+  return data;
+}
+
+struct Scatter {
+  double empirical_sd = 0.0, median_se = 0.0, coverage_2se = 0.0;
+};
+
+Scatter scatter_of(const std::vector<double>& values, std::vector<double> ses, double truth) {
+  Scatter s;
+  double mean = 0.0;
+  for (double v : values) mean += v / values.size();
+  for (double v : values) s.empirical_sd += (v - mean) * (v - mean) / (values.size() - 1.0);
+  s.empirical_sd = std::sqrt(s.empirical_sd);
+  for (std::size_t k = 0; k < values.size(); ++k) s.coverage_2se += (std::fabs(values[k] - truth) <= 2.0 * ses[k]) / double(values.size());
+  std::nth_element(ses.begin(), ses.begin() + ses.size() / 2, ses.end());
+  s.median_se = ses[ses.size() / 2];
+  return s;
+}
+
+// kappa_omega_a and kappa_omega_d over `sets` data sets of each kind.
+std::vector<Scatter> fit_many(const Column& c, bool shared, int sets) {
+  std::mt19937_64 rng(20261224);
+  std::vector<double> a, a_se, d, d_se;
+  for (int k = 0; k < sets; ++k) {
+    const FitReport r = fit_split_power_law_effectiveness(kSizes, draw(c, shared, rng), {1.0, 1.0, 2.0});
+    a.push_back(r.parameter("kappa_omega_a").value);
+    a_se.push_back(r.parameter("kappa_omega_a").standard_error);
+    d.push_back(r.parameter("kappa_omega_d").value);
+    d_se.push_back(r.parameter("kappa_omega_d").standard_error);
+  }
+  return {scatter_of(a, a_se, kKappa * kOmegaA), scatter_of(d, d_se, kKappa * kOmegaD)};
+}
+
+// 500 data sets: the empirical SD has a relative SE of 1/sqrt(1000) = 3 %, so the tolerances below are several
+// of those. (scipy's least_squares on the same draws, /work/gls/mc.py style: WLS SE/SD 0.25 and 1.06,
+// GLS 0.91 and 0.97.)
+TEST(FitEffectivenessSharedErrors, StandardErrorsMatchTheScatterWhenTheMonoErrorIsShared) {
+  const Column mono_dominated{0.10, 0.05};
+  const auto gls = fit_many(mono_dominated, true, 500);
+  const auto wls = fit_many(mono_dominated, false, 500);
+  for (std::size_t p = 0; p < 2; ++p) {
+    SCOPED_TRACE(p == 0 ? "kappa_omega_a" : "kappa_omega_d");
+    std::printf("%s: SE/SD generalised %.2f (2-SE coverage %.2f, SD %.4f), independent %.2f (%.2f, SD %.4f)\n",
+                p == 0 ? "kappa_omega_a" : "kappa_omega_d", gls[p].median_se / gls[p].empirical_sd, gls[p].coverage_2se,
+                gls[p].empirical_sd, wls[p].median_se / wls[p].empirical_sd, wls[p].coverage_2se, wls[p].empirical_sd);
+    EXPECT_GT(gls[p].median_se / gls[p].empirical_sd, 0.75);
+    EXPECT_LT(gls[p].median_se / gls[p].empirical_sd, 1.3);
+    EXPECT_GT(gls[p].coverage_2se, 0.85);
+  }
+  // Taking the points as independent: kappa_omega_a's SE is a fraction of its scatter (a column shift is
+  // read as 7 independent confirmations), and the estimate itself scatters more than the generalised fit's.
+  EXPECT_LT(wls[0].median_se / wls[0].empirical_sd, 0.5);
+  EXPECT_LT(wls[0].coverage_2se, 0.7);
+  EXPECT_LT(gls[0].empirical_sd, 0.7 * wls[0].empirical_sd);
+}
+
+TEST(FitEffectivenessSharedErrors, NoSharedPartIsTheWeightedFit) {
+  std::mt19937_64 rng(7);
+  auto data = draw({0.07, 0.12}, true, rng);
+  auto independent = data;
+  for (auto& o : independent) o.shared.clear();
+  // A shared part that no other point names changes nothing: the covariance stays diagonal.
+  for (std::size_t k = 0; k < data.size(); ++k) data[k].shared[0].source = 100 + k;
+  const FitReport a = fit_split_power_law_effectiveness(kSizes, data), b = fit_split_power_law_effectiveness(kSizes, independent);
+  for (const char* name : {"kappa", "kappa_omega_a", "kappa_omega_d"}) {
+    EXPECT_DOUBLE_EQ(a.parameter(name).value, b.parameter(name).value) << name;
+    EXPECT_DOUBLE_EQ(a.parameter(name).standard_error, b.parameter(name).standard_error) << name;
+  }
+}
+
+TEST(FitEffectivenessSharedErrors, SharedPartsMustLeaveEachPointAnErrorOfItsOwn) {
+  std::mt19937_64 rng(11);
+  const auto good = draw({0.07, 0.12}, true, rng);
+  auto expect_rejected = [&](auto mutate, const std::string& says) {
+    auto data = good;
+    mutate(data);
+    try {
+      fit_power_law_effectiveness(kSizes, data);
+      ADD_FAILURE() << "accepted: " << says;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  expect_rejected([](auto& d) { d[2].shared[0].sigma = d[2].sigma; }, "must be below its sigma");
+  expect_rejected([](auto& d) { d[2].shared[0].sigma = -1.0; }, "must be >= 0");
+  expect_rejected([](auto& d) { d[2].shared.push_back(d[2].shared[0]); }, "names the shared source 0 twice");
+}
+
+}  // namespace
+}  // namespace millkin::pbm
