@@ -31,14 +31,26 @@ double model_F(const FittedForm& f, const std::vector<double>& x, const std::vec
 std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector<BedSpec>& beds,
                                                                const std::vector<BedResult>& results, bool weighted) {
   std::vector<pbm::EffectivenessObservation> obs;
+  const std::size_t classes = beds.empty() ? 0 : beds.front().mass_fractions.size();
+  const std::vector<int> mono = mono_bed_of_class(beds, classes);
   for (std::size_t b = 0; b < beds.size(); ++b) {
     if (beds[b].family != BedFamily::Binary) continue;
     for (std::size_t i = 0; i < beds[b].mass_fractions.size(); ++i) {
       if (!(beds[b].mass_fractions[i] > 0.0)) continue;
       const auto& f = results[b].F[i];
       if (!std::isfinite(f.mean)) continue;
-      const double sigma = weighted && std::isfinite(f.se) ? std::max(f.se, kMinSigma) : 1.0;
-      obs.push_back({beds[b].mass_fractions, i, f.mean, sigma});
+      pbm::EffectivenessObservation o{beds[b].mass_fractions, i, f.mean, 1.0, {}};
+      if (weighted && std::isfinite(f.se)) {
+        o.sigma = std::max(f.se, kMinSigma);
+        // The mono bed's part of the delta-method SE (mechanistic_effectiveness.hpp): F se(k_mono)/k_mono,
+        // the same relative error in every F of class i. Kept below sigma, so each point has an error of its own.
+        if (mono[i] >= 0) {
+          const auto reference = results[static_cast<std::size_t>(mono[i])].k.per_class()[i].estimate();
+          const double shared = f.mean * reference.se / reference.mean;
+          if (std::isfinite(shared) && shared > 0.0) o.shared.push_back({i, std::min(shared, kSharedShareMax * o.sigma)});
+        }
+      }
+      obs.push_back(std::move(o));
     }
   }
   return obs;
