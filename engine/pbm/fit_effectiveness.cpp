@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <ceres/ceres.h>
+#include <ceres/manifold.h>
 
 #include "pbm/fit_statistics.hpp"
 
@@ -203,6 +204,30 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
   options.gradient_tolerance = 1e-14;
   options.logging_type = ceres::SILENT;
   ceres::Solve(options, &problem, &s.summary);
+
+  // Ceres projects steps onto the bounds: when the optimum lies on one (the power law's omega -> 0 limit, the
+  // split form's tau -> 0), its trust region shrinks against the bound and it stops on the step norm short of
+  // the optimum in the free parameters (by up to 0.2 of their SE on the study example). So each parameter that
+  // ends on a bound with the cost still falling outward (KKT) is held there and the others are solved again.
+  std::vector<double> gradient;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, &gradient, nullptr);
+  std::vector<int> held;
+  for (int k = 0; k < P; ++k) {
+    const bool lower = Bounds::near(s.p[k], bounds[k].lower), upper = Bounds::near(s.p[k], bounds[k].upper);
+    if ((lower && gradient[k] >= 0.0) || (upper && gradient[k] <= 0.0)) held.push_back(k);
+  }
+  if (!held.empty()) {
+    for (int k : held) s.p[k] = Bounds::near(s.p[k], bounds[k].lower) ? bounds[k].lower : bounds[k].upper;
+    if (static_cast<int>(held.size()) == P) problem.SetParameterBlockConstant(s.p.data());
+    else problem.SetManifold(s.p.data(), new ceres::SubsetManifold(P, held));
+    ceres::Solver::Summary polished;
+    ceres::Solve(options, &problem, &polished);
+    const auto iterations = s.summary.iterations.size();
+    const double initial_cost = s.summary.initial_cost;
+    s.summary = polished;
+    s.summary.initial_cost = initial_cost;
+    s.summary.iterations.resize(iterations + polished.iterations.size());
+  }
 
   std::vector<double> whitened;
   ceres::CRSMatrix crs;

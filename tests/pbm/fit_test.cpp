@@ -96,6 +96,44 @@ TEST(FitEffectiveness, SplitPowerLawFitsThePowerLawWithEqualExponents) {
   EXPECT_LE(r.final_cost, fit_power_law_effectiveness(grid.representative_sizes(), data).final_cost * (1 + 1e-6));
 }
 
+// The 6 binary points of examples/study-example.json (24 Dec 2026 run: 2 / 1 mm at fines 0.25, 0.5, 0.75; F, its
+// SE, the mono part of it), where both power laws reach their limits (omega -> 0, tau -> 0). Ceres stopped
+// short of the optimum against the bound, at a kappa omega that depended on the start (2.07–2.11 for the
+// power law); the optimum, by scipy's least_squares on the same points (bench/study/fit_covariance_peer.py):
+// kappa omega 2.065245 independent, 2.042639 with the mono parts shared; split 1.931616 / 2.480628 and
+// 1.887364 / 2.459732.
+TEST(FitEffectiveness, AnOptimumOnABoundIsReachedFromEveryStart) {
+  const std::vector<double> x = {2e-3, 1.4e-3, 1e-3};
+  struct Point {
+    double fines, F, sigma, mono_part;
+    std::size_t cls;
+  };
+  const Point points[] = {{0.25, 0.5472890210713847, 0.07920859965188248, 0.02520819259092789, 0},
+                          {0.25, 2.6090214622676524, 0.5716669009366329, 0.1687984582928752, 2},
+                          {0.5, 0.4062080139697421, 0.084656611843595, 0.01870998586465702, 0},
+                          {0.5, 1.9468074280976295, 0.15379614363893876, 0.1259545378252183, 2},
+                          {0.75, 0.366668888031437, 0.07695732838001772, 0.01688880936895724, 0},
+                          {0.75, 1.454975003488502, 0.14022889314095113, 0.09413396593145185, 2}};
+  for (bool shared : {false, true}) {
+    std::vector<EffectivenessObservation> data;
+    for (const auto& p : points) {
+      data.push_back({{1.0 - p.fines, 0.0, p.fines}, p.cls, p.F, p.sigma, {}});
+      if (shared) data.back().shared.push_back({p.cls, p.mono_part});
+    }
+    for (double kappa0 : {0.5, 2.0, 1000.0})
+      for (double omega0 : {1.0, 0.01, 0.001}) {
+        SCOPED_TRACE(::testing::Message() << "shared " << shared << ", start " << kappa0 << ", " << omega0);
+        const FitReport power = fit_power_law_effectiveness(x, data, {kappa0, omega0});
+        EXPECT_TRUE(power.parameter("omega").at_bound);
+        EXPECT_NEAR(power.parameter("kappa_omega").value, shared ? 2.042639 : 2.065245, 2e-6);
+        const FitReport split = fit_split_power_law_effectiveness(x, data, {kappa0, omega0, omega0});
+        EXPECT_TRUE(split.parameter("kappa").at_bound);
+        EXPECT_NEAR(split.parameter("kappa_omega_a").value, shared ? 1.887364 : 1.931616, 5e-6);
+        EXPECT_NEAR(split.parameter("kappa_omega_d").value, shared ? 2.459732 : 2.480628, 5e-6);
+      }
+  }
+}
+
 TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   const std::size_t n = 12;
   const AustinModel truth = austin_example_model(n, 0.7, 1.0, std::sqrt(2.0), 2e-3);
