@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
 #include <utility>
 
 #include "common/spec_reader.hpp"
@@ -361,16 +363,48 @@ SolverOptions read_solver(SpecObject& root) {
   return o;
 }
 
-// One observation {m, class, F, sigma?} of an effectiveness fit.
-std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::size_t n) {
+// The parts of an observation's error that it shares with every observation naming the same source
+// (pbm/fit_effectiveness.hpp), e.g. {"source": "mono 4 mm", "sigma": 0.05}: sources are names, numbered in
+// the order they first appear. Their squares must sum to less than sigma², so each point keeps an error of
+// its own and the covariance is positive definite.
+constexpr std::size_t kMaxSharedParts = 16, kMaxSourceName = 64;
+void read_shared(SpecObject& o, double sigma, std::map<std::string, std::size_t>& sources, EffectivenessObservation& obs) {
+  const json* list = o.get("shared");
+  if (!list) return;
+  if (!list->is_array() || list->size() > kMaxSharedParts)
+    return o.error("shared", "must be an array of at most " + std::to_string(kMaxSharedParts) + " {source, sigma}");
+  double variance = 0.0;
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    SpecObject part((*list)[k], child_pointer(o.pointer_of("shared"), k), o.errors());
+    if (!part.valid()) continue;
+    const auto source = part.text("source").required().get();
+    const auto part_sigma = part.number("sigma").range(0.0, 1e6).required().get();
+    if (source && (source->empty() || source->size() > kMaxSourceName))
+      part.error("source", "must be a name of 1 to " + std::to_string(kMaxSourceName) + " characters");
+    part.finish();
+    if (!source || !part_sigma || source->empty() || source->size() > kMaxSourceName) continue;
+    const std::size_t id = sources.emplace(*source, sources.size()).first->second;
+    for (const auto& s : obs.shared)
+      if (s.source == id) part.error("source", "is named twice in this observation's shared parts");
+    obs.shared.push_back({id, *part_sigma});
+    variance += *part_sigma * *part_sigma;
+  }
+  if (!(variance < sigma * sigma))
+    o.error("shared", "the shared sigmas' squares must sum to less than sigma² (sigma = " + std::to_string(sigma) + ")");
+}
+
+// One observation {m, class, F, sigma?, shared?} of an effectiveness fit.
+std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::size_t n,
+                                                         std::map<std::string, std::size_t>& sources) {
   if (!o.has("m")) o.error("m", "is required");
   const auto m = o.numbers("m").range(0.0, 1.0).size(n).get();
   const auto cls = o.integer("class").range(0, static_cast<std::int64_t>(n) - 1).required().get();
   const auto F = o.number("F").range(0.0, 1e6).required().get();
   const auto sigma = o.number("sigma").range(0.0, 1e6).open_below().get_or(1.0);
+  EffectivenessObservation obs;
+  if (sigma) read_shared(o, *sigma, sources, obs);
   o.finish();
   if (!m || !cls || !F || !sigma) return std::nullopt;
-  EffectivenessObservation obs;
   obs.composition = *m;
   obs.class_index = static_cast<std::size_t>(*cls);
   obs.F = *F;
@@ -382,13 +416,14 @@ void read_observations(SpecObject& j, std::size_t n, FitSpec& fit) {
   const json* list = j.get("observations");
   j.finish();
   if (!list || !list->is_array() || list->size() < 2) {
-    j.error("observations", "is required: at least 2 {m, class, F, sigma?}");
+    j.error("observations", "is required: at least 2 {m, class, F, sigma?, shared?}");
     return;
   }
+  std::map<std::string, std::size_t> sources;
   for (std::size_t k = 0; k < list->size(); ++k) {
     SpecObject o((*list)[k], child_pointer(j.pointer_of("observations"), k), j.errors());
     if (!o.valid()) continue;
-    if (auto obs = read_observation(o, n)) fit.observations.push_back(std::move(*obs));
+    if (auto obs = read_observation(o, n, sources)) fit.observations.push_back(std::move(*obs));
   }
 }
 

@@ -235,5 +235,44 @@ TEST(PbmSpec, FitSectionIsValidated) {
   EXPECT_NE(std::find(q.begin(), q.end(), "/fit/observations/1/sigma"), q.end());
 }
 
+// Shared parts of observations' errors: sources by name, numbered in order of first appearance; each point
+// must keep an error of its own (the squares of its shared sigmas sum to less than sigma²).
+TEST(PbmSpec, EffectivenessObservationsNameTheSourcesTheyShare) {
+  json spec = valid_spec();
+  auto obs = [](int cls, double sigma, json shared) {
+    return json{{"m", json::array({0.5, 0, 0.5, 0})}, {"class", cls}, {"F", 1.0}, {"sigma", sigma}, {"shared", shared}};
+  };
+  spec["fit"] = {{"kind", "effectiveness"},
+                 {"observations", json::array({obs(0, 0.2, json::array({{{"source", "mono 4 mm"}, {"sigma", 0.1}}})),
+                                               obs(2, 0.2, json::array({{{"source", "mono 1 mm"}, {"sigma", 0.05}},
+                                                                        {{"source", "mono 4 mm"}, {"sigma", 0.1}}})),
+                                               obs(0, 0.3, json::array())})}};
+  const PbmSpec s = parse_pbm_spec(spec);
+  ASSERT_EQ(s.fit->observations.size(), 3u);
+  const auto& o = s.fit->observations;
+  ASSERT_EQ(o[0].shared.size(), 1u);
+  EXPECT_EQ(o[0].shared[0].source, 0u);
+  ASSERT_EQ(o[1].shared.size(), 2u);
+  EXPECT_EQ(o[1].shared[0].source, 1u);
+  EXPECT_EQ(o[1].shared[1].source, 0u);
+  EXPECT_DOUBLE_EQ(o[1].shared[0].sigma, 0.05);
+  EXPECT_TRUE(o[2].shared.empty());
+
+  auto rejected = [&](json shared, double sigma) {
+    json bad = spec;
+    bad["fit"]["observations"][0] = obs(0, sigma, shared);
+    return error_pointers(bad);
+  };
+  EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.2}}}), 0.2), std::vector<std::string>{"/fit/observations/0/shared"});
+  EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.1}}, {{"source", "a"}, {"sigma", 0.1}}}), 0.3),
+            std::vector<std::string>{"/fit/observations/0/shared/1/source"});
+  EXPECT_EQ(rejected(json::array({{{"source", std::string(65, 'x')}, {"sigma", 0.1}}}), 0.3),
+            std::vector<std::string>{"/fit/observations/0/shared/0/source"});
+  EXPECT_EQ(rejected(json::array({{{"source", "a"}}}), 0.3), std::vector<std::string>{"/fit/observations/0/shared/0/sigma"});
+  EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.1}, {"program", "x"}}}), 0.3),
+            std::vector<std::string>{"/fit/observations/0/shared/0/program"});
+  EXPECT_EQ(rejected(json{{"source", "a"}}, 0.3), std::vector<std::string>{"/fit/observations/0/shared"});
+}
+
 }  // namespace
 }  // namespace millkin::pbm
