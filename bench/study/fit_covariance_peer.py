@@ -113,7 +113,7 @@ def fit(model, bounds, starts, reported, pts, C):
     cov = None
     if np.linalg.cond(JtJ) < 1e14:
         cov = np.zeros((P, P))
-        cov[np.ix_(free, free)] = np.linalg.inv(JtJ) * chi2 / (n - P)
+        cov[np.ix_(free, free)] = np.linalg.inv(JtJ) * chi2 / (n - len(free))
     out = {}
     for name, value, grad in reported:
         g = np.array(grad(best.x), dtype=float)

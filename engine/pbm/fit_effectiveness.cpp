@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
@@ -112,7 +113,10 @@ struct FitSolution {
   std::vector<double> p;
   Eigen::MatrixXd J;   // d(whitened residual)/dp
   Eigen::VectorXd whitened, raw, observed;  // raw = F_model - F
-  ceres::Solver::Summary summary;
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;  // both solves, where a parameter was held on its bound
+  bool converged = false;
+  std::string message;
 };
 
 void check_observations(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data) {
@@ -171,7 +175,8 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
                              const std::vector<double>& p0, const std::vector<Bounds>& bounds, int max_iterations) {
   check_observations(x, data);
   constexpr int P = Model::kParameters;
-  FitSolution s{std::vector<double>(P), {}, {}, {}, {}, {}};
+  FitSolution s;
+  s.p.resize(P);
   for (int k = 0; k < P; ++k) s.p[k] = bounds[k].clamp(p0[k]);
   const auto rows = static_cast<Eigen::Index>(data.size());
   const Eigen::LLT<Eigen::MatrixXd> llt(observation_covariance(data));
@@ -203,7 +208,13 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
   options.parameter_tolerance = 1e-12;
   options.gradient_tolerance = 1e-14;
   options.logging_type = ceres::SILENT;
-  ceres::Solve(options, &problem, &s.summary);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  s.initial_cost = summary.initial_cost;
+  s.final_cost = summary.final_cost;
+  s.iterations = static_cast<int>(summary.iterations.size());
+  s.converged = summary.termination_type == ceres::CONVERGENCE;
+  s.message = summary.message;
 
   // Ceres projects steps onto the bounds: when the optimum lies on one (the power law's omega -> 0 limit, the
   // split form's tau -> 0), its trust region shrinks against the bound and it stops on the step norm short of
@@ -222,11 +233,13 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
     else problem.SetManifold(s.p.data(), new ceres::SubsetManifold(P, held));
     ceres::Solver::Summary polished;
     ceres::Solve(options, &problem, &polished);
-    const auto iterations = s.summary.iterations.size();
-    const double initial_cost = s.summary.initial_cost;
-    s.summary = polished;
-    s.summary.initial_cost = initial_cost;
-    s.summary.iterations.resize(iterations + polished.iterations.size());
+    s.iterations += static_cast<int>(polished.iterations.size());
+    s.final_cost = polished.final_cost;
+    s.converged = polished.termination_type == ceres::CONVERGENCE;
+    s.message = polished.message;
+    // The Jacobian below is over every parameter, as the SEs' chain rules expect.
+    if (static_cast<int>(held.size()) == P) problem.SetParameterBlockVariable(s.p.data());
+    else problem.SetManifold(s.p.data(), nullptr);
   }
 
   std::vector<double> whitened;
@@ -246,11 +259,11 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
 FitReport report_of(const FitSolution& s, std::vector<FittedParameter> parameters) {
   FitReport report;
   report.parameters = std::move(parameters);
-  report.initial_cost = s.summary.initial_cost;
-  report.final_cost = s.summary.final_cost;
-  report.iterations = static_cast<int>(s.summary.iterations.size());
-  report.converged = s.summary.termination_type == ceres::CONVERGENCE;
-  report.message = s.summary.message;
+  report.initial_cost = s.initial_cost;
+  report.final_cost = s.final_cost;
+  report.iterations = s.iterations;
+  report.converged = s.converged;
+  report.message = s.message;
   set_goodness_of_fit(s.raw, s.observed, report);
   return report;
 }

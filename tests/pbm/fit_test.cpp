@@ -100,8 +100,8 @@ TEST(FitEffectiveness, SplitPowerLawFitsThePowerLawWithEqualExponents) {
 // SE, the mono part of it), where both power laws reach their limits (omega -> 0, tau -> 0). Ceres stopped
 // short of the optimum against the bound, at a kappa omega that depended on the start (2.07–2.11 for the
 // power law); the optimum, by scipy's least_squares on the same points (bench/study/fit_covariance_peer.py):
-// kappa omega 2.065245 independent, 2.042639 with the mono parts shared; split 1.931616 / 2.480628 and
-// 1.887364 / 2.459732.
+// kappa omega 2.065245 ± 0.20102 independent, 2.042639 ± 0.21561 with the mono parts shared; split
+// 1.931616 ± 0.17170 / 2.480628 ± 0.31472 and 1.887364 ± 0.20542 / 2.459732 ± 0.34444.
 TEST(FitEffectiveness, AnOptimumOnABoundIsReachedFromEveryStart) {
   const std::vector<double> x = {2e-3, 1.4e-3, 1e-3};
   struct Point {
@@ -126,10 +126,14 @@ TEST(FitEffectiveness, AnOptimumOnABoundIsReachedFromEveryStart) {
         const FitReport power = fit_power_law_effectiveness(x, data, {kappa0, omega0});
         EXPECT_TRUE(power.parameter("omega").at_bound);
         EXPECT_NEAR(power.parameter("kappa_omega").value, shared ? 2.042639 : 2.065245, 2e-6);
+        EXPECT_NEAR(power.parameter("kappa_omega").standard_error, shared ? 0.21561 : 0.20102, 1e-4);
         const FitReport split = fit_split_power_law_effectiveness(x, data, {kappa0, omega0, omega0});
         EXPECT_TRUE(split.parameter("kappa").at_bound);
         EXPECT_NEAR(split.parameter("kappa_omega_a").value, shared ? 1.887364 : 1.931616, 5e-6);
         EXPECT_NEAR(split.parameter("kappa_omega_d").value, shared ? 2.459732 : 2.480628, 5e-6);
+        // In its tau -> 0 limit the SEs are those of the two-exponent form (tau fixed).
+        EXPECT_NEAR(split.parameter("kappa_omega_a").standard_error, shared ? 0.20542 : 0.17170, 1e-4);
+        EXPECT_NEAR(split.parameter("kappa_omega_d").standard_error, shared ? 0.34444 : 0.31472, 1e-4);
       }
   }
 }
