@@ -69,7 +69,7 @@ struct FitSettings {
   // acceleration.
   std::vector<pbm::EffectivenessForm> forms = {pbm::EffectivenessForm::PowerLaw};
   double kappa0 = 0.5, omega0 = 1.0;             // starting point, clamped into each form's bounds
-  bool weighted = true;  // weight each F point by 1/se
+  bool weighted = true;  // weight the F points by their covariance (SE, the mono part shared by a class)
 };
 
 // The bound on the fitted F in the PBM comparison (/pbm/effectiveness/bounds): the range of F the DEM measured
