@@ -121,6 +121,9 @@ struct FitSolution {
 
 void check_observations(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data) {
   if (data.size() < 2) throw std::invalid_argument("effectiveness fit: at least 2 observations");
+  if (data.size() > kMaxObservations)
+    throw std::invalid_argument("effectiveness fit: at most " + std::to_string(kMaxObservations) + " observations, got " +
+                                std::to_string(data.size()));
   for (double xi : x)
     if (!(xi > 0.0)) throw std::invalid_argument("effectiveness fit: sizes must be > 0");
   for (const auto& d : data) {

@@ -38,6 +38,11 @@ inline constexpr double kFCap = 100.0;      // no fitted form may give F outside
 inline constexpr double kOmegaMin = 1e-3;   // power law: below this it equals its omega -> 0 limit to ~1e-3 in ln F
 inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weighs 1/32: the weights are a step
 
+// The fit whitens by a dense n × n Cholesky factor (O(n²) memory, O(n³) time): at this many points 32 MB and
+// about a second (FitEffectivenessSharedErrors.TheLargestFitAllowedFits; a study of 12 classes, every pair at 12
+// fines fractions, has 1,584). More are refused (std::invalid_argument).
+inline constexpr std::size_t kMaxObservations = 2000;
+
 inline constexpr double kTauMin = 1e-4;    // split power law, tau = 1/kappa: ln F within ~tau (lambda ln(x_q/x_i))^2 of its limit
 inline constexpr double kTauMax = 100.0;   // kappa >= 0.01
 
@@ -69,7 +74,7 @@ struct SplitPowerLawGuess {
 
 // x: representative sizes of the N classes, coarse to fine. Throws std::invalid_argument on inconsistent
 // input (wrong lengths, class index out of range, sigma <= 0, shared parts not below sigma or a source named
-// twice by one observation, fewer than 2 observations).
+// twice by one observation, fewer than 2 or more than kMaxObservations observations).
 // Power law: parameters kappa, omega and kappa_omega (= lambda).
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
                                       EffectivenessGuess guess = {}, int max_iterations = 200);

@@ -419,6 +419,9 @@ void read_observations(SpecObject& j, std::size_t n, FitSpec& fit) {
     j.error("observations", "is required: at least 2 {m, class, F, sigma?, shared?}");
     return;
   }
+  if (list->size() > kMaxObservations)
+    return j.error("observations", "must hold at most " + std::to_string(kMaxObservations) + " observations, got " +
+                                       std::to_string(list->size()));
   std::map<std::string, std::size_t> sources;
   for (std::size_t k = 0; k < list->size(); ++k) {
     SpecObject o((*list)[k], child_pointer(j.pointer_of("observations"), k), j.errors());

@@ -4,6 +4,7 @@
 // known column error, the generalised fit's reported SEs match the scatter of its estimates, and the fit that
 // takes the points as independent understates that scatter.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -27,8 +28,11 @@ struct Column {
 };
 
 // One data set: F_obs = F (1 + e_bed - e_mono(class)), the mono error drawn once per class; sigma the
-// delta-method SE of the ratio; with `shared`, the mono part named as shared by the class's points.
-std::vector<EffectivenessObservation> draw(const Column& c, bool shared, std::mt19937_64& rng) {
+// delta-method SE of the ratio, of F_obs as the study computes it (or of the true F); with `shared`, the mono
+// part named as shared by the class's points.
+enum class SigmaOf { Observed, Truth };
+std::vector<EffectivenessObservation> draw(const Column& c, bool shared, std::mt19937_64& rng,
+                                           SigmaOf sigma_of = SigmaOf::Observed) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
   const double mono_error[3] = {c.relative_mono * gauss(rng), 0.0, c.relative_mono * gauss(rng)};
@@ -39,9 +43,11 @@ std::vector<EffectivenessObservation> draw(const Column& c, bool shared, std::mt
     Eigen::VectorXd F;
     truth.evaluate(m, F);
     for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
-      const double observed = F[static_cast<Eigen::Index>(i)] * (1.0 + c.relative_bed * gauss(rng) - mono_error[i]);
-      EffectivenessObservation o{{m.data(), m.data() + 3}, i, observed, observed * std::hypot(c.relative_mono, c.relative_bed), {}};
-      if (shared) o.shared.push_back({i, observed * c.relative_mono});
+      const double truth_F = F[static_cast<Eigen::Index>(i)];
+      const double observed = truth_F * (1.0 + c.relative_bed * gauss(rng) - mono_error[i]);
+      const double scale = sigma_of == SigmaOf::Observed ? observed : truth_F;
+      EffectivenessObservation o{{m.data(), m.data() + 3}, i, observed, scale * std::hypot(c.relative_mono, c.relative_bed), {}};
+      if (shared) o.shared.push_back({i, scale * c.relative_mono});
       data.push_back(std::move(o));
     }
   }
@@ -113,6 +119,31 @@ TEST(FitEffectivenessSharedErrors, NoSharedPartIsTheWeightedFit) {
     EXPECT_DOUBLE_EQ(a.parameter(name).value, b.parameter(name).value) << name;
     EXPECT_DOUBLE_EQ(a.parameter(name).standard_error, b.parameter(name).standard_error) << name;
   }
+}
+
+// The most a fit takes (kMaxObservations = 2000): 143 of the paper's sweeps of 14 points (the last one cut), each
+// sweep with its own two mono sources; the dense whitening is 2000 × 2000. Recovers the truth within 3 SE (its SE
+// is 0.6 % here: sigma is that of the true F, since a sigma in proportion to the observed F, as the study's
+// delta-method SE is, weighs the low draws more and biases kappa omega_a: 1.204 against 1.232, 4 SE here);
+// one more point is refused.
+TEST(FitEffectivenessSharedErrors, TheLargestFitAllowedFits) {
+  std::mt19937_64 rng(3);
+  std::vector<EffectivenessObservation> data;
+  for (std::size_t sweep = 0; data.size() < kMaxObservations; ++sweep)
+    for (auto o : draw({0.07, 0.12}, true, rng, SigmaOf::Truth))
+      if (data.size() < kMaxObservations) {
+        o.shared[0].source += 3 * sweep;
+        data.push_back(std::move(o));
+      }
+  const auto start = std::chrono::steady_clock::now();
+  const FitReport r = fit_split_power_law_effectiveness(kSizes, data, {1.0, 1.0, 2.0});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%zu points: %d iterations, %.2f s\n", data.size(), r.iterations, seconds);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.parameter("kappa_omega_a").value, kKappa * kOmegaA, 3.0 * r.parameter("kappa_omega_a").standard_error);
+  EXPECT_NEAR(r.parameter("kappa_omega_d").value, kKappa * kOmegaD, 3.0 * r.parameter("kappa_omega_d").standard_error);
+  data.push_back(data.front());
+  EXPECT_THROW(fit_split_power_law_effectiveness(kSizes, data), std::invalid_argument);
 }
 
 TEST(FitEffectivenessSharedErrors, SharedPartsMustLeaveEachPointAnErrorOfItsOwn) {
