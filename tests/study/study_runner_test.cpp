@@ -120,6 +120,10 @@ TEST(StudyRunner, AutoFitReportsEveryFormAndRunsThePbmWithEach) {
   EXPECT_EQ(summary["fit"]["forms"][2]["form"], "split_power_law");
   EXPECT_TRUE(summary["fit"]["forms"][2]["parameters"].contains("omega_d"));
   EXPECT_EQ(summary["fit"]["selected_by"], "lowest AICc");
+  EXPECT_EQ(summary["fit"]["weighting"], "covariance");
+  auto unweighted = j;
+  unweighted["fit"]["weighted"] = false;
+  EXPECT_EQ(study_result(run_study(parse_study_spec(unweighted), exec, JobContext())).summary["fit"]["weighting"], "unweighted");
   for (const auto& f : summary["fit"]["forms"]) {
     EXPECT_TRUE(f["parameters"]["kappa"].contains("at_bound")) << f;
     EXPECT_EQ(f["pbm_nonlinear"]["x50"].size(), summary["pbm"]["times"].size());
