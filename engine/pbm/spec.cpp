@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -402,7 +403,8 @@ std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::siz
   const auto F = o.number("F").range(0.0, 1e6).required().get();
   const auto sigma = o.number("sigma").range(0.0, 1e6).open_below().get_or(1.0);
   EffectivenessObservation obs;
-  if (sigma) read_shared(o, *sigma, sources, obs);
+  // Read even when sigma is bad (its own error is reported), so the shared parts get theirs, not "unknown".
+  read_shared(o, sigma.value_or(std::numeric_limits<double>::infinity()), sources, obs);
   o.finish();
   if (!m || !cls || !F || !sigma) return std::nullopt;
   obs.composition = *m;

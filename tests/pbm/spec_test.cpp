@@ -272,6 +272,8 @@ TEST(PbmSpec, EffectivenessObservationsNameTheSourcesTheyShare) {
   EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.1}, {"program", "x"}}}), 0.3),
             std::vector<std::string>{"/fit/observations/0/shared/0/program"});
   EXPECT_EQ(rejected(json{{"source", "a"}}, 0.3), std::vector<std::string>{"/fit/observations/0/shared"});
+  // A bad sigma is named alone; its shared parts are still read (not refused as unknown).
+  EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.1}}}), 0.0), std::vector<std::string>{"/fit/observations/0/sigma"});
 }
 
 }  // namespace
