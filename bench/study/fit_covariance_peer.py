@@ -136,6 +136,7 @@ def main():
             print(f"{name:16s} {label:11s} chi2 {chi2:8.3f}  " +
                   "  ".join(f"{k} {v:.4g} ± {se:.3g}" for k, (v, se) in params.items()))
             if check and shared and name in engine:
+                bad_before = bad
                 for k, (v, se) in params.items():
                     e = engine[name]["parameters"].get(k)
                     # A parameter on its bound, or one the points do not identify (SE infinite: the saturating
@@ -148,7 +149,7 @@ def main():
                     if not ok:
                         bad += 1
                         print(f"  DISAGREES with the engine: {k} engine {ev} ± {ese}, scipy {v} ± {se}")
-                print(f"  engine chi2 {engine[name]['chi2']:.3f}: " + ("agrees" if bad == 0 else "see above"))
+                print(f"  engine chi2 {engine[name]['chi2']:.3f}: " + ("agrees" if bad == bad_before else "see above"))
     sys.exit(1 if bad else 0)
 
 
