@@ -11,7 +11,11 @@ sqrt(diag((J^T J)^-1) chi²/(n - p)) for both, as the engine reports them. With 
 fit is compared with the result's own fit section (the engine's) and the script exits 1 on a disagreement
 beyond 1e-4 relative in a value or 1e-3 in a finite SE (parameters on a bound or not identified are skipped).
 
-    /usr/bin/python3 bench/study/fit_covariance_peer.py RESULT.json [--check]
+The scale of the residuals is the result's own (`fit.residual_scale`: "ln_F" since 24 Dec 2026, residuals
+ln F_model − ln F with sigma se/F and shared part se(k_mono)/k_mono, points with F <= 0 left out; absent in older
+results, which fitted F itself) unless --scale F or --scale ln_F says otherwise.
+
+    /usr/bin/python3 bench/study/fit_covariance_peer.py RESULT.json [--check] [--scale F|ln_F]
 """
 import json
 import math
@@ -23,7 +27,7 @@ from scipy.optimize import least_squares
 F_CAP, OMEGA_MIN, OMEGA_MAX, TAU_MIN, TAU_MAX, MIN_SIGMA, SHARED_MAX = 100.0, 1e-3, 10.0, 1e-4, 100.0, 1e-3, 0.99
 
 
-def points(result):
+def points(result, scale):
     beds = result["beds"]
     mono = {}
     for b in beds:
@@ -37,9 +41,13 @@ def points(result):
             F = b["F"][i]
             if m <= 0 or not F or F["mean"] is None or not math.isfinite(F["mean"]):
                 continue
-            sigma = max(F["se"], MIN_SIGMA)
+            if scale == "ln_F" and F["mean"] <= 0:
+                continue
+            # In F: sigma = se and the mono part F se(k_mono)/k_mono; in ln F both divided by F.
+            per = 1.0 / F["mean"] if scale == "ln_F" else 1.0
+            sigma = max(F["se"] * per, MIN_SIGMA)
             k = mono[i]["k"][i] if i in mono else None
-            shared = min(F["mean"] * k["se"] / k["mean"], SHARED_MAX * sigma) if k and k["mean"] > 0 else 0.0
+            shared = min(F["mean"] * per * k["se"] / k["mean"], SHARED_MAX * sigma) if k and k["mean"] > 0 else 0.0
             out.append(dict(m=np.array(b["mass_fractions"]), i=i, F=F["mean"], sigma=sigma, shared=shared))
     return out
 
@@ -92,10 +100,11 @@ def forms(x):
     }
 
 
-def fit(model, bounds, starts, reported, pts, C):
+def fit(model, bounds, starts, reported, pts, C, scale):
     W = np.linalg.inv(np.linalg.cholesky(C))
-    Fo = np.array([p["F"] for p in pts])
-    res = lambda p: W @ (np.array([model(p, pt) for pt in pts]) - Fo)
+    g = np.log if scale == "ln_F" else (lambda v: v)
+    Fo = g(np.array([p["F"] for p in pts]))
+    res = lambda p: W @ (g(np.array([model(p, pt) for pt in pts])) - Fo)
     best = None
     for p0 in starts:
         p0 = np.clip(p0, bounds[0], bounds[1])
@@ -125,14 +134,18 @@ def fit(model, bounds, starts, reported, pts, C):
 def main():
     result = json.load(open(sys.argv[1]))
     check = "--check" in sys.argv
+    scale = sys.argv[sys.argv.index("--scale") + 1] if "--scale" in sys.argv else result["fit"].get("residual_scale", "F")
+    if scale not in ("F", "ln_F"):
+        sys.exit(f"--scale must be F or ln_F, got {scale}")
     x = np.array(result["classes"])
-    pts = points(result)
+    pts = points(result, scale)
     engine = {f["form"]: f for f in result["fit"].get("forms", [])}
     bad = 0
-    print(f"{len(pts)} binary points; mono part of sigma: median {np.median([p['shared'] / p['sigma'] for p in pts]):.2f}")
+    print(f"{len(pts)} binary points, residuals in {scale}; mono part of sigma: median "
+          f"{np.median([p['shared'] / p['sigma'] for p in pts]):.2f}")
     for name, (model, bounds, starts, reported) in forms(x).items():
         for label, shared in (("independent", False), ("covariance", True)):
-            chi2, params = fit(model, bounds, starts, reported, pts, covariance(pts, shared))
+            chi2, params = fit(model, bounds, starts, reported, pts, covariance(pts, shared), scale)
             print(f"{name:16s} {label:11s} chi2 {chi2:8.3f}  " +
                   "  ".join(f"{k} {v:.4g} ± {se:.3g}" for k, (v, se) in params.items()))
             if check and shared and name in engine:

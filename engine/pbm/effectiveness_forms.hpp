@@ -40,7 +40,7 @@ struct EffectivenessFormEntry {
   // The fit on {composition, class, F, sigma} observations (nullptr: a study cannot fit it), and its number
   // of free parameters (the AIC's p; kappa_omega* are products of them, not further parameters).
   FitReport (*fit)(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                   EffectivenessGuess guess);
+                   EffectivenessGuess guess, ResidualScale residuals);
   int free_parameters;
 };
 
@@ -50,24 +50,27 @@ inline constexpr std::array<EffectivenessFormEntry, 5> kEffectivenessFormEntries
      [](const std::vector<double>& x, const FormParameters& p) -> std::shared_ptr<EffectivenessFactor> {
        return std::make_shared<PowerLawEffectiveness>(x, p.kappa, p.omega, p.floor);
      },
-     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess) {
-       return fit_power_law_effectiveness(x, data, guess);
+     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess,
+        ResidualScale residuals) {
+       return fit_power_law_effectiveness(x, data, guess, kFitIterations, residuals);
      },
      2},
     {"saturating", EffectivenessForm::Saturating, {0.0, 1e6}, "omega", "",
      [](const std::vector<double>& x, const FormParameters& p) -> std::shared_ptr<EffectivenessFactor> {
        return std::make_shared<SaturatingEffectiveness>(x, p.kappa, p.omega, p.floor);
      },
-     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess) {
-       return fit_saturating_effectiveness(x, data, guess);
+     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess,
+        ResidualScale residuals) {
+       return fit_saturating_effectiveness(x, data, guess, kFitIterations, residuals);
      },
      2},
     {"split_power_law", EffectivenessForm::SplitPowerLaw, {-4.0, 4.0}, "omega_a", "omega_d",
      [](const std::vector<double>& x, const FormParameters& p) -> std::shared_ptr<EffectivenessFactor> {
        return std::make_shared<SplitPowerLawEffectiveness>(x, p.kappa, p.omega, p.omega_d, p.floor);
      },
-     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess) {
-       return fit_split_power_law_effectiveness(x, data, {guess.kappa, guess.omega, guess.omega});
+     [](const std::vector<double>& x, const std::vector<EffectivenessObservation>& data, EffectivenessGuess guess,
+        ResidualScale residuals) {
+       return fit_split_power_law_effectiveness(x, data, {guess.kappa, guess.omega, guess.omega}, kFitIterations, residuals);
      },
      3},
     {"table", EffectivenessForm::Table, {}, "", "", nullptr, nullptr, 0},

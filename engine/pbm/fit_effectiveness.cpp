@@ -77,18 +77,21 @@ struct SaturatingModel {
   }
 };
 
-// All residuals at once, whitened: L^-1 (F_model - F) with C = L L^T the observations' covariance, so that
-// their sum of squares is the generalised least-squares cost (F_model - F)^T C^-1 (F_model - F).
+// All residuals at once, whitened: L^-1 r with C = L L^T the observations' covariance and r = F_model - F (or
+// ln F_model - ln F), so that their sum of squares is the generalised least-squares cost r^T C^-1 r.
 template <typename Model>
 struct WhitenedResiduals {
   std::vector<ObservationTerms> terms;
   Eigen::MatrixXd whitening;  // L^-1, lower triangular
+  ResidualScale scale = ResidualScale::F;
   template <typename T>
   bool operator()(const T* p, T* residual) const {
     std::vector<T> raw(terms.size());
     for (std::size_t k = 0; k < terms.size(); ++k) {
       if (!Model::value(terms[k], p, raw[k])) return false;
-      raw[k] -= T(terms[k].F);
+      // Every form's F is > 0 where it is defined (an exp, or 1 over a positive denominator).
+      if (scale == ResidualScale::LnF) raw[k] = log(raw[k]) - T(std::log(terms[k].F));
+      else raw[k] -= T(terms[k].F);
     }
     for (Eigen::Index a = 0; a < whitening.rows(); ++a) {
       T r(0.0);
@@ -112,14 +115,15 @@ struct Bounds {
 struct FitSolution {
   std::vector<double> p;
   Eigen::MatrixXd J;   // d(whitened residual)/dp
-  Eigen::VectorXd whitened, raw, observed;  // raw = F_model - F
+  Eigen::VectorXd whitened, raw, observed;  // raw = F_model - F on either scale
   double initial_cost = 0.0, final_cost = 0.0;
   int iterations = 0;  // both solves, where a parameter was held on its bound
   bool converged = false;
   std::string message;
 };
 
-void check_observations(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data) {
+void check_observations(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
+                        ResidualScale scale) {
   if (data.size() < 2) throw std::invalid_argument("effectiveness fit: at least 2 observations");
   if (data.size() > kMaxObservations)
     throw std::invalid_argument("effectiveness fit: at most " + std::to_string(kMaxObservations) + " observations, got " +
@@ -130,6 +134,8 @@ void check_observations(const std::vector<double>& x, const std::vector<Effectiv
     if (d.composition.size() != x.size()) throw std::invalid_argument("effectiveness fit: each composition needs N values");
     if (d.class_index >= x.size()) throw std::invalid_argument("effectiveness fit: class index out of range");
     if (!(d.sigma > 0.0) || !std::isfinite(d.sigma)) throw std::invalid_argument("effectiveness fit: sigma must be > 0");
+    if (scale == ResidualScale::LnF && !(d.F > 0.0 && std::isfinite(d.F)))
+      throw std::invalid_argument("effectiveness fit: an observed F must be > 0 (and finite) to fit ln F");
     double shared_variance = 0.0;
     for (std::size_t a = 0; a < d.shared.size(); ++a) {
       if (!(d.shared[a].sigma >= 0.0) || !std::isfinite(d.shared[a].sigma))
@@ -175,8 +181,9 @@ Eigen::MatrixXd dense_jacobian(const ceres::CRSMatrix& crs) {
 // (Model::kParameters entries), each in its bounds, starting from p0 clamped into them.
 template <typename Model>
 FitSolution solve_parameters(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                             const std::vector<double>& p0, const std::vector<Bounds>& bounds, int max_iterations) {
-  check_observations(x, data);
+                             const std::vector<double>& p0, const std::vector<Bounds>& bounds, int max_iterations,
+                             ResidualScale scale) {
+  check_observations(x, data, scale);
   constexpr int P = Model::kParameters;
   FitSolution s;
   s.p.resize(P);
@@ -186,7 +193,7 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
   if (llt.info() != Eigen::Success)
     throw std::invalid_argument("effectiveness fit: the observations' covariance is not positive definite");
   auto* residuals = new WhitenedResiduals<Model>{
-      {}, llt.matrixL().solve(Eigen::MatrixXd::Identity(rows, rows))};
+      {}, llt.matrixL().solve(Eigen::MatrixXd::Identity(rows, rows)), scale};
   s.observed.resize(rows);
   for (std::size_t k = 0; k < data.size(); ++k) {
     const auto& d = data[k];
@@ -281,12 +288,12 @@ double log_size_span(const std::vector<double>& x) {
 }  // namespace
 
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                                      EffectivenessGuess guess, int max_iterations) {
+                                      EffectivenessGuess guess, int max_iterations, ResidualScale residuals) {
   const double lambda_max = std::log(kFCap) / log_size_span(x);
   const Bounds lambda_bounds{-lambda_max, lambda_max}, omega_bounds{kOmegaMin, kOmegaMax};
   const double omega0 = omega_bounds.clamp(guess.omega);
   const auto s = solve_parameters<PowerLawModel>(x, data, {guess.kappa * omega0, omega0}, {lambda_bounds, omega_bounds},
-                                                    max_iterations);
+                                                    max_iterations, residuals);
   const double lambda = s.p[0], omega = s.p[1], kappa = lambda / omega;
   const bool lambda_hit = lambda_bounds.hit(lambda), omega_hit = omega_bounds.hit(omega);
   // kappa grows without limit toward the omega -> 0 limit, so omega at its lower bound is kappa's bound too.
@@ -306,11 +313,11 @@ FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::v
 }
 
 FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                                       EffectivenessGuess guess, int max_iterations) {
+                                       EffectivenessGuess guess, int max_iterations, ResidualScale residuals) {
   log_size_span(x);
   const Bounds kappa_bounds{0.0, kFCap - 1.0}, omega_bounds{0.0, kOmegaMax};
   const auto s = solve_parameters<SaturatingModel>(x, data, {guess.kappa, guess.omega}, {kappa_bounds, omega_bounds},
-                                                      max_iterations);
+                                                      max_iterations, residuals);
   FitReport report = report_of(s, {{"kappa", s.p[0], 0.0, true, kappa_bounds.hit(s.p[0])},
                                    {"omega", s.p[1], 0.0, true, omega_bounds.hit(s.p[1])}});
   set_standard_errors(s.J, s.whitened, {&report.parameters[0], &report.parameters[1]});
@@ -319,13 +326,13 @@ FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::
 
 FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
                                             const std::vector<EffectivenessObservation>& data,
-                                            SplitPowerLawGuess guess, int max_iterations) {
+                                            SplitPowerLawGuess guess, int max_iterations, ResidualScale residuals) {
   const double lambda_max = std::log(kFCap) / log_size_span(x);
   const Bounds lambda_bounds{-lambda_max, lambda_max}, tau_bounds{kTauMin, kTauMax};
   const double tau0 = guess.kappa > 0.0 ? tau_bounds.clamp(1.0 / guess.kappa) : kTauMax;
   const auto s = solve_parameters<SplitPowerLawModel>(
       x, data, {guess.kappa * guess.omega_a, guess.kappa * guess.omega_d, tau0}, {lambda_bounds, lambda_bounds, tau_bounds},
-      max_iterations);
+      max_iterations, residuals);
   const double lambda_a = s.p[0], lambda_d = s.p[1], tau = s.p[2];
   const double kappa = 1.0 / tau, omega_a = lambda_a * tau, omega_d = lambda_d * tau;
   const bool a_hit = lambda_bounds.hit(lambda_a), d_hit = lambda_bounds.hit(lambda_d);

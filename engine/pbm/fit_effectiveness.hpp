@@ -27,6 +27,14 @@
 // generalised least squares, residuals whitened by the Cholesky factor of their covariance C
 // (C_aa = sigma_a², C_ab = sum over the sources a and b share of their shared sigmas' products). With no
 // shared part, C is diagonal and this is the weighted fit (F_model - F) / sigma.
+//
+// Residuals are in F or in ln F (ResidualScale). ln F is the scale F acts on (the kinetics multiply k by F) and
+// the one on which a mechanistic F's error has a size independent of F: F = k_bed / k_mono, so the SE of ln F is
+// the two k's relative SEs combined and the mono's part, se(k_mono)/k_mono, is the same number for every point
+// of its class. In F the same errors are sigma = F × that, and since only the observed F is known, a low draw
+// gets a small sigma and a large weight: on the paper's layout (4 / 1 mm binaries, errors 7 % and 12 %) that
+// biased kappa omega_a by -2 % (0.3 of its scatter over a sweep), where ln F and a fit given the true F's
+// sigmas agree within 0.1 % (FitEffectivenessLnF.*).
 #include <cstddef>
 #include <vector>
 
@@ -43,6 +51,8 @@ inline constexpr double kOmegaMax = 10.0;   // at 10 a class sqrt(2) finer weigh
 // fines fractions, has 1,584). More are refused (std::invalid_argument).
 inline constexpr std::size_t kMaxObservations = 2000;
 
+inline constexpr int kFitIterations = 200;  // Ceres iterations a fit may take unless told otherwise
+
 inline constexpr double kTauMin = 1e-4;    // split power law, tau = 1/kappa: ln F within ~tau (lambda ln(x_q/x_i))^2 of its limit
 inline constexpr double kTauMax = 100.0;   // kappa >= 0.01
 
@@ -53,11 +63,15 @@ struct SharedError {
   double sigma = 0.0;
 };
 
+// What the residuals and the sigmas measure: F_model - F with sigmas in units of F, or ln F_model - ln F with
+// sigmas of ln F (relative errors of F; every observed F must then be > 0).
+enum class ResidualScale { F, LnF };
+
 struct EffectivenessObservation {
   std::vector<double> composition;  // bed composition m (N mass fractions)
   std::size_t class_index = 0;      // i, 0-based
   double F = 1.0;                   // observed F_i at that composition
-  double sigma = 1.0;               // its whole standard error (weights the residual); > 0
+  double sigma = 1.0;               // its whole standard error on the fit's scale (weights the residual); > 0
   std::vector<SharedError> shared;  // parts of sigma shared with other observations: sum of their squares < sigma²
 };
 
@@ -74,17 +88,21 @@ struct SplitPowerLawGuess {
 
 // x: representative sizes of the N classes, coarse to fine. Throws std::invalid_argument on inconsistent
 // input (wrong lengths, class index out of range, sigma <= 0, shared parts not below sigma or a source named
-// twice by one observation, fewer than 2 or more than kMaxObservations observations).
+// twice by one observation, fewer than 2 or more than kMaxObservations observations, an F <= 0 in ln F).
+// The report's rmse and r_squared are of F itself on either scale.
 // Power law: parameters kappa, omega and kappa_omega (= lambda).
 FitReport fit_power_law_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                                      EffectivenessGuess guess = {}, int max_iterations = 200);
+                                      EffectivenessGuess guess = {}, int max_iterations = kFitIterations,
+                                      ResidualScale residuals = ResidualScale::F);
 // Split power law: parameters kappa, omega_a, omega_d, kappa_omega_a (= lambda_a), kappa_omega_d (= lambda_d).
 FitReport fit_split_power_law_effectiveness(const std::vector<double>& x,
                                             const std::vector<EffectivenessObservation>& data,
-                                            SplitPowerLawGuess guess = {}, int max_iterations = 200);
+                                            SplitPowerLawGuess guess = {}, int max_iterations = kFitIterations,
+                                            ResidualScale residuals = ResidualScale::F);
 // Saturating: parameters kappa, omega. Note: binary beds of a single size ratio constrain only
 // kappa (x_fine/x_coarse)^omega; kappa and omega separately need two ratios or more (SE infinite otherwise).
 FitReport fit_saturating_effectiveness(const std::vector<double>& x, const std::vector<EffectivenessObservation>& data,
-                                       EffectivenessGuess guess = {1.0, 1.0}, int max_iterations = 200);
+                                       EffectivenessGuess guess = {1.0, 1.0}, int max_iterations = kFitIterations,
+                                       ResidualScale residuals = ResidualScale::F);
 
 }  // namespace millkin::pbm

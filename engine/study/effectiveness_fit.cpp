@@ -38,15 +38,18 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
     for (std::size_t i = 0; i < beds[b].mass_fractions.size(); ++i) {
       if (!(beds[b].mass_fractions[i] > 0.0)) continue;
       const auto& f = results[b].F[i];
-      if (!std::isfinite(f.mean)) continue;
+      // ln F needs F > 0: a class no impact broke in this bed has F = 0 and no relative error to weigh it by.
+      if (!std::isfinite(f.mean) || !(f.mean > 0.0)) continue;
       pbm::EffectivenessObservation o{beds[b].mass_fractions, i, f.mean, 1.0, {}};
       if (weighted && std::isfinite(f.se)) {
-        o.sigma = std::max(f.se, kMinSigma);
-        // The mono bed's part of the delta-method SE (mechanistic_effectiveness.hpp): F se(k_mono)/k_mono,
-        // the same relative error in every F of class i. Kept below sigma, so each point has an error of its own.
+        // The SE of ln F, se(F)/F (mechanistic_effectiveness.hpp): the two k's relative SEs combined, which does
+        // not depend on where this draw of F fell.
+        o.sigma = std::max(f.se / f.mean, kMinSigma);
+        // The mono bed's part, se(k_mono)/k_mono: the same in every ln F of class i. Kept below sigma, so each
+        // point has an error of its own.
         if (mono[i] >= 0) {
           const auto reference = results[static_cast<std::size_t>(mono[i])].k.per_class()[i].estimate();
-          const double shared = f.mean * reference.se / reference.mean;
+          const double shared = reference.se / reference.mean;
           if (std::isfinite(shared) && shared > 0.0) o.shared.push_back({i, std::min(shared, kSharedShareMax * o.sigma)});
         }
       }
@@ -58,7 +61,7 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
 
 pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
                         const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
-  return fitted(form).fit(x, data, guess);
+  return fitted(form).fit(x, data, guess, pbm::ResidualScale::LnF);
 }
 
 // The parameters by the names the form's fit reports them (those of its pbm spec section).

@@ -163,7 +163,7 @@ std::string text_report(const ProcessResult& result) {
   o << "\nfit of F to the binary beds (power law F_i = (Σ_q (x_q/x_i)^ω m_q)^κ, saturating F_i = 1/(1 + κ Σ_{q>i} "
        "(x_q/x_i)^ω m_q), split power law: ω_a for q < i, ω_d for q > i): ";
   if (j["fit"].contains("forms")) {
-    o << j["fit"]["form"].get<std::string>() << " (" << j["fit"]["selected_by"].get<std::string>() << "; points "
+    o << j["fit"]["form"].get<std::string>() << " (" << j["fit"]["selected_by"].get<std::string>() << "; ln F of the points "
       << (j["fit"]["weighting"] == "covariance" ? "weighted by their covariance, each mono's error shared by its class"
                                                 : "unweighted")
       << ")\n";

@@ -2,7 +2,8 @@
 // by one mono bed's k, so its error is shared by the whole column. Checked by Monte Carlo on the paper's
 // layout (4 / 2 / 1 mm, binary 4 + 1 mm at 7 fines fractions: 14 points): over many data sets drawn with a
 // known column error, the generalised fit's reported SEs match the scatter of its estimates, and the fit that
-// takes the points as independent understates that scatter.
+// takes the points as independent understates that scatter. And the scale of the residuals: sigmas stated in
+// proportion to the observed F bias the fit, ln F does not (FitEffectivenessLnF).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -123,9 +124,9 @@ TEST(FitEffectivenessSharedErrors, NoSharedPartIsTheWeightedFit) {
 
 // The most a fit takes (kMaxObservations = 2000): 143 of the paper's sweeps of 14 points (the last one cut), each
 // sweep with its own two mono sources; the dense whitening is 2000 × 2000. Recovers the truth within 3 SE (its SE
-// is 0.6 % here: sigma is that of the true F, since a sigma in proportion to the observed F, as the study's
-// delta-method SE is, weighs the low draws more and biases kappa omega_a: 1.204 against 1.232, 4 SE here);
-// one more point is refused.
+// is 0.6 % here: sigma is that of the true F, since a sigma in proportion to the observed F, the study's
+// delta-method SE in F, weighs the low draws more and biases kappa omega_a: 1.204 against 1.232, 4 SE here; the
+// study fits ln F for that, FitEffectivenessLnF); one more point is refused.
 TEST(FitEffectivenessSharedErrors, TheLargestFitAllowedFits) {
   std::mt19937_64 rng(3);
   std::vector<EffectivenessObservation> data;
@@ -144,6 +145,105 @@ TEST(FitEffectivenessSharedErrors, TheLargestFitAllowedFits) {
   EXPECT_NEAR(r.parameter("kappa_omega_d").value, kKappa * kOmegaD, 3.0 * r.parameter("kappa_omega_d").standard_error);
   data.push_back(data.front());
   EXPECT_THROW(fit_split_power_law_effectiveness(kSizes, data), std::invalid_argument);
+}
+
+// The study's F: a ratio of two k means, F_obs = F (1 + e_bed) / (1 + e_mono(class)), with sigmas as the study
+// states them from its data: in F, the observed F times the relative errors (the delta method); in ln F, the
+// relative errors themselves; or, as a reference no study has, in F from the true F.
+enum class Stated { ObservedF, LnF, TrueF };
+std::vector<EffectivenessObservation> draw_ratio(const Column& c, Stated stated, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
+  const double mono_error[3] = {c.relative_mono * gauss(rng), 0.0, c.relative_mono * gauss(rng)};
+  std::vector<EffectivenessObservation> data;
+  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
+    Eigen::VectorXd m(3);
+    m << 1.0 - fines, 0.0, fines;
+    Eigen::VectorXd F;
+    truth.evaluate(m, F);
+    for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
+      const double truth_F = F[static_cast<Eigen::Index>(i)];
+      const double observed = truth_F * (1.0 + c.relative_bed * gauss(rng)) / (1.0 + mono_error[i]);
+      const double scale = stated == Stated::LnF ? 1.0 : stated == Stated::ObservedF ? observed : truth_F;
+      data.push_back({{m.data(), m.data() + 3}, i, observed, scale * std::hypot(c.relative_mono, c.relative_bed),
+                      {{i, scale * c.relative_mono}}});
+    }
+  }
+  return data;
+}
+
+struct Bias {
+  double a = 0.0, d = 0.0;  // (mean - truth) / SD over the data sets, kappa_omega_a and kappa_omega_d
+  Scatter scatter_a;
+};
+
+Bias bias_of(const Column& c, Stated stated, int sets) {
+  std::mt19937_64 rng(20261225);
+  const auto residuals = stated == Stated::LnF ? ResidualScale::LnF : ResidualScale::F;
+  std::vector<double> a, a_se, d;
+  for (int k = 0; k < sets; ++k) {
+    const FitReport r = fit_split_power_law_effectiveness(kSizes, draw_ratio(c, stated, rng), {1.0, 1.0, 2.0},
+                                                          kFitIterations, residuals);
+    a.push_back(r.parameter("kappa_omega_a").value);
+    a_se.push_back(r.parameter("kappa_omega_a").standard_error);
+    d.push_back(r.parameter("kappa_omega_d").value);
+  }
+  const Scatter sa = scatter_of(a, a_se, kKappa * kOmegaA), sd = scatter_of(d, d, kKappa * kOmegaD);
+  double mean_a = 0.0, mean_d = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    mean_a += a[k] / a.size();
+    mean_d += d[k] / d.size();
+  }
+  return {(mean_a - kKappa * kOmegaA) / sa.empirical_sd, (mean_d - kKappa * kOmegaD) / sd.empirical_sd, sa};
+}
+
+// 600 data sets of the paper's layout: a mean's SE is 1/sqrt(600) = 0.04 SD. scipy on the same kind of draws
+// (1000 sets): kappa_omega_a -0.30 SD in F with observed-F sigmas, -0.02 in ln F, +0.02 with the true F's
+// sigmas; kappa_omega_d +0.03, +0.14, +0.17 (the ln F fit is as near the truth as the reference; what it keeps
+// of kappa_omega_d's is the form's own curvature over a sweep's 14 points, which no weighting removes).
+TEST(FitEffectivenessLnF, LnFResidualsRemoveTheBiasOfSigmasInProportionToTheObservedF) {
+  const Column paper_like{0.07, 0.12};
+  const Bias observed = bias_of(paper_like, Stated::ObservedF, 600), ln = bias_of(paper_like, Stated::LnF, 600),
+             reference = bias_of(paper_like, Stated::TrueF, 600);
+  std::printf("kappa_omega_a bias / SD: F with observed-F sigmas %+.3f, ln F %+.3f, F with true-F sigmas %+.3f\n"
+              "kappa_omega_d bias / SD: %+.3f, %+.3f, %+.3f; ln F SE/SD of kappa_omega_a %.2f (2-SE coverage %.2f)\n",
+              observed.a, ln.a, reference.a, observed.d, ln.d, reference.d,
+              ln.scatter_a.median_se / ln.scatter_a.empirical_sd, ln.scatter_a.coverage_2se);
+  EXPECT_LT(observed.a, -0.2);  // the low draws' weight
+  EXPECT_LT(std::fabs(ln.a), 0.1);
+  EXPECT_NEAR(ln.a, reference.a, 0.1);
+  EXPECT_NEAR(ln.d, reference.d, 0.1);
+  EXPECT_GT(ln.scatter_a.median_se / ln.scatter_a.empirical_sd, 0.75);
+  EXPECT_LT(ln.scatter_a.median_se / ln.scatter_a.empirical_sd, 1.3);
+}
+
+// On exact data every scale has the same optimum, the truth.
+TEST(FitEffectivenessLnF, ExactDataGiveTheTruthOnEitherScale) {
+  std::mt19937_64 rng(5);
+  auto data = draw_ratio({0.0, 0.0}, Stated::LnF, rng);
+  for (auto& o : data) {
+    o.sigma = 0.1;
+    o.shared.clear();
+  }
+  for (const auto residuals : {ResidualScale::F, ResidualScale::LnF}) {
+    const FitReport r = fit_split_power_law_effectiveness(kSizes, data, {1.0, 1.0, 2.0}, kFitIterations, residuals);
+    EXPECT_NEAR(r.parameter("kappa_omega_a").value, kKappa * kOmegaA, 1e-6);
+    EXPECT_NEAR(r.parameter("kappa_omega_d").value, kKappa * kOmegaD, 1e-6);
+    EXPECT_NEAR(r.parameter("kappa").value, kKappa, 1e-4);
+  }
+}
+
+TEST(FitEffectivenessLnF, AnFThatIsNotPositiveIsRefusedInLnF) {
+  std::mt19937_64 rng(9);
+  auto data = draw_ratio({0.05, 0.05}, Stated::LnF, rng);
+  data[3].F = 0.0;
+  EXPECT_NO_THROW(fit_power_law_effectiveness(kSizes, data));  // F is a value like any other in F
+  try {
+    fit_power_law_effectiveness(kSizes, data, {}, kFitIterations, ResidualScale::LnF);
+    ADD_FAILURE() << "F = 0 accepted in ln F";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("observed F must be > 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FitEffectivenessSharedErrors, SharedPartsMustLeaveEachPointAnErrorOfItsOwn) {

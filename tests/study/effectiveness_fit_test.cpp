@@ -209,31 +209,38 @@ TEST(EffectivenessFit, AkaikeFavoursTheSmallerChiSquareAtEqualParameterCount) {
 }
 
 // Every F of a class divides by the same mono k: a weighted point names that mono's part of its SE as shared
-// (source = class), F se(k_mono)/k_mono, so the fit weighs a column by its covariance.
+// (source = class), on the scale the study fits (ln F): se(k_mono)/k_mono, with sigma se(F)/F, so the fit weighs
+// a column by its covariance and no point's weight depends on where its F was drawn.
 TEST(EffectivenessFit, BinaryPointsNameTheirMonoBedsErrorAsShared) {
   std::vector<BedSpec> beds = {bed(BedFamily::Mono, {1, 0, 0}, "m0"), bed(BedFamily::Mono, {0, 0, 1}, "m2"),
-                               bed(BedFamily::Binary, {0.6, 0, 0.4}, "b"), bed(BedFamily::Binary, {0.6, 0.4, 0}, "c")};
-  std::vector<BedResult> results(4, BedResult(3));
+                               bed(BedFamily::Binary, {0.6, 0, 0.4}, "b"), bed(BedFamily::Binary, {0.6, 0.4, 0}, "c"),
+                               bed(BedFamily::Binary, {0.5, 0.5, 0}, "d")};
+  std::vector<BedResult> results(5, BedResult(3));
   results[0].k.add(0, {0.010, 0, 0});
   results[0].k.add(1, {0.012, 0, 0});  // mean 0.011, se 0.001
   results[1].k.add(0, {0, 0, 0.002});
   results[1].k.add(1, {0, 0, 0.003});  // mean 0.0025, se 0.0005
   results[2].F = {{0.8, 0.2}, {NAN, NAN}, {3.0, 1.0}};
   results[3].F = {{0.9, 0.2}, {1.5, 0.3}, {NAN, NAN}};  // class 1 has no mono bed: nothing to share
+  results[4].F = {{0.0, 0.0}, {2.0, 0.4}, {NAN, NAN}};  // no impact broke class 0 here: no ln F, the point is left out
   const auto weighted = binary_observations(beds, results, true);
-  ASSERT_EQ(weighted.size(), 4u);
+  ASSERT_EQ(weighted.size(), 5u);
   ASSERT_EQ(weighted[0].shared.size(), 1u);
   EXPECT_EQ(weighted[0].shared[0].source, 0u);
-  EXPECT_NEAR(weighted[0].shared[0].sigma, 0.8 * 0.001 / 0.011, 1e-12);
-  EXPECT_DOUBLE_EQ(weighted[0].sigma, 0.2);
+  EXPECT_NEAR(weighted[0].shared[0].sigma, 0.001 / 0.011, 1e-12);
+  EXPECT_DOUBLE_EQ(weighted[0].sigma, 0.2 / 0.8);
   ASSERT_EQ(weighted[1].shared.size(), 1u);
   EXPECT_EQ(weighted[1].shared[0].source, 2u);
-  EXPECT_NEAR(weighted[1].shared[0].sigma, 3.0 * 0.0005 / 0.0025, 1e-12);
+  EXPECT_NEAR(weighted[1].shared[0].sigma, 0.0005 / 0.0025, 1e-12);
+  EXPECT_DOUBLE_EQ(weighted[1].sigma, 1.0 / 3.0);
   EXPECT_EQ(weighted[2].shared.size(), 1u);  // class 0 again: the same source as the first point
+  EXPECT_NEAR(weighted[2].shared[0].sigma, weighted[0].shared[0].sigma, 1e-15);
   EXPECT_TRUE(weighted[3].shared.empty());
+  EXPECT_EQ(weighted[4].class_index, 1u);
+  EXPECT_DOUBLE_EQ(weighted[4].F, 2.0);
   // A mono part larger than the point's own SE (inconsistent input) is capped below it.
   results[2].F[2].se = 0.1;
-  EXPECT_NEAR(binary_observations(beds, results, true)[1].shared[0].sigma, kSharedShareMax * 0.1, 1e-15);
+  EXPECT_NEAR(binary_observations(beds, results, true)[1].shared[0].sigma, kSharedShareMax * 0.1 / 3.0, 1e-15);
   for (const auto& o : binary_observations(beds, results, false)) {
     EXPECT_EQ(o.sigma, 1.0);
     EXPECT_TRUE(o.shared.empty());

@@ -121,6 +121,7 @@ TEST(StudyRunner, AutoFitReportsEveryFormAndRunsThePbmWithEach) {
   EXPECT_TRUE(summary["fit"]["forms"][2]["parameters"].contains("omega_d"));
   EXPECT_EQ(summary["fit"]["selected_by"], "lowest AICc");
   EXPECT_EQ(summary["fit"]["weighting"], "covariance");
+  EXPECT_EQ(summary["fit"]["residual_scale"], "ln_F");
   auto unweighted = j;
   unweighted["fit"]["weighted"] = false;
   EXPECT_EQ(study_result(run_study(parse_study_spec(unweighted), exec, JobContext())).summary["fit"]["weighting"], "unweighted");
