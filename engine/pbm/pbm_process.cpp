@@ -98,9 +98,10 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
         guess.omega = spec.austin_model->omega;
       }
       const FitReport report = fit_power_law_effectiveness(problem.grid.representative_sizes(), spec.fit->observations,
-                                                           guess, spec.fit->max_iterations);
+                                                           guess, spec.fit->max_iterations, spec.fit->residual_scale);
       fit = fit_report_json(report);
       fit["kind"] = "effectiveness";
+      fit["residual_scale"] = spec.fit->residual_scale == ResidualScale::LnF ? "ln_F" : "F";
       problem = refit_problem(spec, report);
     } else {
       const BatchMillingFit bm = fit_batch_milling(*spec.austin_model, spec.fit->data, spec.fit->free, spec.solver,

@@ -395,12 +395,14 @@ void read_shared(SpecObject& o, double sigma, std::map<std::string, std::size_t>
 }
 
 // One observation {m, class, F, sigma?, shared?} of an effectiveness fit.
-std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::size_t n,
+std::optional<EffectivenessObservation> read_observation(SpecObject& o, std::size_t n, ResidualScale residuals,
                                                          std::map<std::string, std::size_t>& sources) {
   if (!o.has("m")) o.error("m", "is required");
   const auto m = o.numbers("m").range(0.0, 1.0).size(n).get();
   const auto cls = o.integer("class").range(0, static_cast<std::int64_t>(n) - 1).required().get();
-  const auto F = o.number("F").range(0.0, 1e6).required().get();
+  auto F_field = o.number("F").range(0.0, 1e6).required();
+  if (residuals == ResidualScale::LnF) F_field.open_below();  // ln F needs F > 0
+  const auto F = F_field.get();
   const auto sigma = o.number("sigma").range(0.0, 1e6).open_below().get_or(1.0);
   EffectivenessObservation obs;
   // Read even when sigma is bad (its own error is reported), so the shared parts get theirs, not "unknown".
@@ -428,7 +430,7 @@ void read_observations(SpecObject& j, std::size_t n, FitSpec& fit) {
   for (std::size_t k = 0; k < list->size(); ++k) {
     SpecObject o((*list)[k], child_pointer(j.pointer_of("observations"), k), j.errors());
     if (!o.valid()) continue;
-    if (auto obs = read_observation(o, n, sources)) fit.observations.push_back(std::move(*obs));
+    if (auto obs = read_observation(o, n, fit.residual_scale, sources)) fit.observations.push_back(std::move(*obs));
   }
 }
 
@@ -480,6 +482,9 @@ std::optional<FitSpec> read_fit(SpecObject& root, const SizeGrid* grid) {
   if (!grid) return std::nullopt;
   if (*kind == "effectiveness") {
     fit.kind = FitSpec::Kind::Effectiveness;
+    // /fit/residual_scale "ln_F": residuals ln F_model - ln F, sigmas (and shared parts) the SEs of ln F, i.e. relative errors of F
+    // (pbm/fit_effectiveness.hpp says why that is the scale for a mechanistic F).
+    if (j.text("residual_scale").one_of({"F", "ln_F"}).get_or("F") == "ln_F") fit.residual_scale = ResidualScale::LnF;
     read_observations(j, grid->size(), fit);
     return fit;
   }

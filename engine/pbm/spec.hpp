@@ -35,8 +35,10 @@ struct FitSpec {
   enum class Kind { Effectiveness, BatchMilling };
   Kind kind = Kind::BatchMilling;
   int max_iterations = 100;
-  // Effectiveness: observations and the initial (kappa, omega) (from /effectiveness when a power law).
+  // Effectiveness: observations and the initial (kappa, omega) (from /effectiveness when a power law), and the
+  // scale of their residuals and sigmas (/fit/residual_scale "F" or "ln_F").
   std::vector<EffectivenessObservation> observations;
+  ResidualScale residual_scale = ResidualScale::F;
   // BatchMilling: measured data and the free parameters; the initial model is the spec's own model.
   BatchMillingData data;
   std::vector<std::string> free;

@@ -47,7 +47,7 @@ std::vector<json> pbm_bases() {
   json split = load("examples/pbm-nonlinear.json");
   split["effectiveness"] = {{"form", "split_power_law"}, {"kappa", 1.0}, {"omega_a", 0.5}, {"omega_d", 1.5}, {"floor", 0.01}};
   split["breakage_distribution"]["delta"] = 0.1;
-  split["fit"] = {{"kind", "effectiveness"}, {"max_iterations", 50},
+  split["fit"] = {{"kind", "effectiveness"}, {"max_iterations", 50}, {"residual_scale", "ln_F"},
                   {"observations", {{{"m", split["m0"]}, {"class", 0}, {"F", 1.0}, {"sigma", 0.1},
                                      {"shared", {{{"source", "mono 4 mm"}, {"sigma", 0.05}}}}},
                                     {{"m", split["m0"]}, {"class", 1}, {"F", 1.2}}}}};
@@ -73,7 +73,8 @@ TEST(PbmSchemaWalk, EveryPropertyAgreesWithTheEngineAtItsBoundaries) {
       {"/fit/observations/*/m", "numbers in [0, 1], got"}, {"/fit/data/times/*", "strictly increasing"},
       {"/fit/data/m", "one row per time"},              {"/fit/data/m/*", "numbers in [0, 1], got"},
       {"/fit/kind", "batch_milling needs Austin"},      {"/grid/top_size", "gives no grid of distinct sizes"},
-      {"/fit/observations/*/shared", "must sum to less than sigma"}, {"/fit/observations/*/shared/*/source", "is named twice"}};
+      {"/fit/observations/*/shared", "must sum to less than sigma"}, {"/fit/observations/*/shared/*/source", "is named twice"},
+      {"/fit/observations/*/F", "must be in (0, "}};  // F = 0 refused only under residual_scale ln_F
   SchemaWalk walk(load("api/schemas/pbm.schema.json"), [](const json& s) { pbm::parse_pbm_spec(s); }, pbm_bases(), engine_only);
   expect_agreement(walk, pbm_bases(), [](const json& s) { pbm::parse_pbm_spec(s); });
 }

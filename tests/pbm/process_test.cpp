@@ -2,10 +2,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
+#include "pbm/effectiveness_factor.hpp"
 #include "pbm/fit_report_json.hpp"
+#include "pbm/grid.hpp"
 #include "pbm/pbm_process.hpp"
 
 namespace millkin::pbm {
@@ -78,6 +82,44 @@ TEST(PbmProcess, FitExampleReportsParametersWithErrors) {
     EXPECT_TRUE(p.at("at_bound").is_boolean()) << name;
     if (p.at("free").get<bool>()) {
       EXPECT_NE(text_report(r).find("  " + name + " "), std::string::npos) << name;
+    }
+  }
+}
+
+// A pbm job's effectiveness fit on either residual scale: observations drawn from a known power law with
+// errors of 5 % of F (stated as such in F, and as 0.05 in ln F) give kappa and omega back on both, and the
+// summary names the scale.
+TEST(PbmProcess, EffectivenessFitRecoversAPowerLawOnEitherResidualScale) {
+  nlohmann::json spec = nlohmann::json::parse(R"({"grid": {"upper_sizes": [0.004, 0.002, 0.001, 0.0005]},
+    "breakage_rate": {"form": "table", "S": [1.0, 0.5, 0.2]},
+    "breakage_distribution": {"form": "matrix", "b": [[0, 0, 0, 0], [0.5, 0, 0, 0], [0.3, 0.6, 0, 0], [0.2, 0.4, 1.0, 0]]},
+    "effectiveness": {"form": "power_law", "kappa": 0.5, "omega": 1.0}, "m0": [1, 0, 0, 0], "times": [0, 1]})");
+  const SizeGrid grid = SizeGrid::from_upper_sizes({4e-3, 2e-3, 1e-3, 5e-4});
+  const PowerLawEffectiveness truth(grid.representative_sizes(), 0.8, 1.2);
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> gauss(0.0, 0.05);
+  nlohmann::json in_F = nlohmann::json::array(), in_ln_F = nlohmann::json::array();
+  for (const auto& m : {std::vector<double>{0.5, 0.5, 0, 0}, {0.5, 0, 0.5, 0}, {0.2, 0, 0.8, 0}, {0.8, 0, 0.2, 0},
+                        {0.3, 0.3, 0.4, 0}, {0, 0.6, 0.4, 0}, {0, 0.3, 0.7, 0}})
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (m[i] == 0.0) continue;
+      Eigen::VectorXd F;
+      truth.evaluate(Eigen::Map<const Eigen::VectorXd>(m.data(), 4), F);
+      const double observed = F[static_cast<Eigen::Index>(i)] * (1.0 + gauss(rng));
+      in_F.push_back({{"m", m}, {"class", i}, {"F", observed}, {"sigma", 0.05 * F[static_cast<Eigen::Index>(i)]}});
+      in_ln_F.push_back({{"m", m}, {"class", i}, {"F", observed}, {"sigma", 0.05}});
+    }
+  for (const auto& [scale, observations] : {std::pair{"F", in_F}, std::pair{"ln_F", in_ln_F}}) {
+    SCOPED_TRACE(scale);
+    spec["fit"] = {{"kind", "effectiveness"}, {"residual_scale", scale}, {"observations", observations}};
+    const ProcessResult r = run_process(spec, {});
+    ASSERT_TRUE(r.summary.contains("fit")) << r.summary.dump();
+    EXPECT_EQ(r.summary["fit"]["residual_scale"], scale);
+    EXPECT_TRUE(r.summary["fit"]["converged"].get<bool>());
+    for (const auto& [name, value] : {std::pair{"kappa", 0.8}, std::pair{"omega", 1.2}}) {
+      const auto& p = r.summary["fit"]["parameters"][name];
+      EXPECT_NEAR(p["value"].get<double>(), value, 3.0 * p["se"].get<double>()) << name << " " << p.dump();
+      EXPECT_LT(p["se"].get<double>(), 0.5 * value) << name;
     }
   }
 }

@@ -276,5 +276,21 @@ TEST(PbmSpec, EffectivenessObservationsNameTheSourcesTheyShare) {
   EXPECT_EQ(rejected(json::array({{{"source", "a"}, {"sigma", 0.1}}}), 0.0), std::vector<std::string>{"/fit/observations/0/sigma"});
 }
 
+// /fit/residual_scale: "F" (the default) or "ln_F", whose sigmas are SEs of ln F and whose F must be > 0.
+TEST(PbmSpec, EffectivenessFitTakesItsResidualScale) {
+  json spec = valid_spec();
+  auto obs = [](double F) { return json{{"m", json::array({0.5, 0, 0.5, 0})}, {"class", 0}, {"F", F}, {"sigma", 0.1}}; };
+  spec["fit"] = {{"kind", "effectiveness"}, {"observations", json::array({obs(0.8), obs(0.0)})}};
+  EXPECT_EQ(parse_pbm_spec(spec).fit->residual_scale, ResidualScale::F);
+  spec["fit"]["residual_scale"] = "F";
+  EXPECT_EQ(parse_pbm_spec(spec).fit->residual_scale, ResidualScale::F);
+  spec["fit"]["residual_scale"] = "ln_F";
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/fit/observations/1/F"});
+  spec["fit"]["observations"][1]["F"] = 0.7;
+  EXPECT_EQ(parse_pbm_spec(spec).fit->residual_scale, ResidualScale::LnF);
+  spec["fit"]["residual_scale"] = "log";
+  EXPECT_EQ(error_pointers(spec), std::vector<std::string>{"/fit/residual_scale"});
+}
+
 }  // namespace
 }  // namespace millkin::pbm
