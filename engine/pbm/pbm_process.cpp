@@ -187,7 +187,8 @@ std::string text_report(const ProcessResult& result) {
   };
   if (s.contains("fit")) {
     const json& f = s.at("fit");
-    out << "Fit (" << f.at("kind").get<std::string>() << "): " << f.at("message").get<std::string>() << "\n";
+    out << "Fit (" << f.at("kind").get<std::string>()
+        << (f.value("residual_scale", "") == "ln_F" ? ", residuals in ln F" : "") << "): " << f.at("message").get<std::string>() << "\n";
     std::snprintf(line, sizeof line, "  RMSE %.3e   R^2 %.6f   %d iterations\n", f.at("rmse").get<double>(),
                   f.at("r_squared").get<double>(), f.at("iterations").get<int>());
     out << line;

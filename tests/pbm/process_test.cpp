@@ -115,6 +115,7 @@ TEST(PbmProcess, EffectivenessFitRecoversAPowerLawOnEitherResidualScale) {
     const ProcessResult r = run_process(spec, {});
     ASSERT_TRUE(r.summary.contains("fit")) << r.summary.dump();
     EXPECT_EQ(r.summary["fit"]["residual_scale"], scale);
+    EXPECT_EQ(text_report(r).find("residuals in ln F") != std::string::npos, std::string(scale) == "ln_F");
     EXPECT_TRUE(r.summary["fit"]["converged"].get<bool>());
     for (const auto& [name, value] : {std::pair{"kappa", 0.8}, std::pair{"omega", 1.2}}) {
       const auto& p = r.summary["fit"]["parameters"][name];
