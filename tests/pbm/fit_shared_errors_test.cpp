@@ -198,9 +198,10 @@ Bias bias_of(const Column& c, Stated stated, int sets) {
 }
 
 // 600 data sets of the paper's layout: a mean's SE is 1/sqrt(600) = 0.04 SD. scipy on the same kind of draws
-// (1000 sets): kappa_omega_a -0.30 SD in F with observed-F sigmas, -0.02 in ln F, +0.02 with the true F's
-// sigmas; kappa_omega_d +0.03, +0.14, +0.17 (the ln F fit is as near the truth as the reference; what it keeps
-// of kappa_omega_d's is the form's own curvature over a sweep's 14 points, which no weighting removes).
+// (`/usr/bin/python3 bench/study/fit_scale_mc.py`, 600 sets): kappa_omega_a -0.29 SD in F with observed-F sigmas,
+// -0.01 in ln F, +0.02 with the true F's sigmas; kappa_omega_d +0.03, +0.14, +0.17 (the ln F fit is as near the
+// truth as the reference; what both keep of kappa_omega_d's is the form's own curvature over a sweep's 14
+// points, which no weighting removes).
 TEST(FitEffectivenessLnF, LnFResidualsRemoveTheBiasOfSigmasInProportionToTheObservedF) {
   const Column paper_like{0.07, 0.12};
   const Bias observed = bias_of(paper_like, Stated::ObservedF, 600), ln = bias_of(paper_like, Stated::LnF, 600),
