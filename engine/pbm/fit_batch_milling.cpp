@@ -9,6 +9,7 @@
 
 #include "pbm/austin_sensitivities.hpp"
 #include "pbm/cvode_solver.hpp"
+#include "pbm/fit_bounds.hpp"
 #include "pbm/fit_statistics.hpp"
 #include "pbm/solution.hpp"
 
@@ -183,21 +184,49 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-
   BatchMillingFit out{{}, initial, {}};
   FitReport& report = out.report;
-  for (std::size_t k = 0; k < kParameterCount; ++k) report.parameters.push_back({names[k], values[k], 0.0, is_free[k]});
   report.initial_cost = summary.initial_cost;
   report.final_cost = summary.final_cost;
   report.iterations = static_cast<int>(summary.iterations.size());
   report.converged = summary.termination_type == ceres::CONVERGENCE;
   report.message = summary.message;
+  int evaluations = summary.num_residual_evaluations, jacobians = summary.num_jacobian_evaluations;
+
+  ceres::Problem::EvaluateOptions evaluate;  // the free parameters only, in order
+  for (std::size_t k = 0; k < kParameterCount; ++k)
+    if (is_free[k]) evaluate.parameter_blocks.push_back(blocks[k]);
+  // A free parameter on its bound with the cost falling outward is held there and the others solved again
+  // (fit_bounds.hpp: with alpha's optimum on 0, Ceres stopped on the step norm 0.7 % above the optimum's cost, at a
+  // point that depended on the start; FitBatchMilling.AnOptimumOnABoundIsReachedFromEveryStart).
+  std::vector<double> gradient;
+  problem.Evaluate(evaluate, nullptr, nullptr, &gradient, nullptr);
+  std::vector<std::size_t> held;
+  for (std::size_t k = 0, g = 0; k < kParameterCount; ++k)
+    if (is_free[k] && held_by_bound(values[k], kBounds[k].lo, kBounds[k].hi, gradient[g++])) held.push_back(k);
+  if (!held.empty()) {
+    for (std::size_t k : held) {
+      values[k] = on_bound(values[k], kBounds[k].lo) ? kBounds[k].lo : kBounds[k].hi;
+      problem.SetParameterBlockConstant(blocks[k]);
+    }
+    if (held.size() < evaluate.parameter_blocks.size()) {
+      ceres::Solver::Summary polished;
+      ceres::Solve(options, &problem, &polished);
+      report.final_cost = polished.final_cost;
+      report.iterations += static_cast<int>(polished.iterations.size());
+      report.converged = polished.termination_type == ceres::CONVERGENCE;
+      report.message = polished.message;
+      evaluations += polished.num_residual_evaluations;
+      jacobians += polished.num_jacobian_evaluations;
+    }
+    for (std::size_t k : held) problem.SetParameterBlockVariable(blocks[k]);  // the SEs' Jacobian is over every free one
+  }
+  for (std::size_t k = 0; k < kParameterCount; ++k)
+    report.parameters.push_back({names[k], values[k], 0.0, is_free[k],
+                                 is_free[k] && (on_bound(values[k], kBounds[k].lo) || on_bound(values[k], kBounds[k].hi))});
 
   std::vector<double> residuals;
   ceres::CRSMatrix crs;
-  ceres::Problem::EvaluateOptions evaluate;  // Jacobian columns of the free parameters only, in order
-  for (std::size_t k = 0; k < kParameterCount; ++k)
-    if (is_free[k]) evaluate.parameter_blocks.push_back(blocks[k]);
   problem.Evaluate(evaluate, nullptr, &residuals, nullptr, &crs);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int r = 0; r < crs.num_rows; ++r)
@@ -210,7 +239,7 @@ BatchMillingFit fit_batch_milling(const AustinModel& initial, const BatchMilling
   set_goodness_of_fit(r, stacked_passing(data.m), report);
 
   out.model = with_parameter_values(initial, values);
-  out.effort = {summary.num_residual_evaluations, summary.num_jacobian_evaluations, counts.solves.load(),
+  out.effort = {evaluations, jacobians, counts.solves.load(),
                 counts.sensitivity_solves.load(),   counts.solve_steps.load(),
                 counts.sensitivity_solve_steps.load()};
   return out;

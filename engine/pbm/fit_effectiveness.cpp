@@ -9,6 +9,7 @@
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
 
+#include "pbm/fit_bounds.hpp"
 #include "pbm/fit_statistics.hpp"
 
 namespace millkin::pbm {
@@ -106,9 +107,8 @@ struct WhitenedResiduals {
 struct Bounds {
   double lower, upper;
   double clamp(double v) const { return std::clamp(v, lower, upper); }
-  static bool near(double v, double b) { return std::fabs(v - b) <= 1e-9 * (1.0 + std::fabs(b)); }
-  bool at_lower(double v) const { return near(v, lower); }
-  bool hit(double v) const { return near(v, lower) || near(v, upper); }
+  bool at_lower(double v) const { return on_bound(v, lower); }
+  bool hit(double v) const { return on_bound(v, lower) || on_bound(v, upper); }
 };
 
 // The optimum of a fit over one parameter vector p with its whitened residuals and their Jacobian.
@@ -226,19 +226,16 @@ FitSolution solve_parameters(const std::vector<double>& x, const std::vector<Eff
   s.converged = summary.termination_type == ceres::CONVERGENCE;
   s.message = summary.message;
 
-  // Ceres projects steps onto the bounds: when the optimum lies on one (the power law's omega -> 0 limit, the
-  // split form's tau -> 0), its trust region shrinks against the bound and it stops on the step norm short of
-  // the optimum in the free parameters (by up to 0.2 of their SE on the study example). So each parameter that
-  // ends on a bound with the cost still falling outward (KKT) is held there and the others are solved again.
+  // A parameter on its bound with the cost falling outward is held there and the others solved again
+  // (fit_bounds.hpp: the power law's omega -> 0 limit, the split form's tau -> 0; by up to 0.2 of the free
+  // parameters' SE on the study example otherwise).
   std::vector<double> gradient;
   problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, &gradient, nullptr);
   std::vector<int> held;
-  for (int k = 0; k < P; ++k) {
-    const bool lower = Bounds::near(s.p[k], bounds[k].lower), upper = Bounds::near(s.p[k], bounds[k].upper);
-    if ((lower && gradient[k] >= 0.0) || (upper && gradient[k] <= 0.0)) held.push_back(k);
-  }
+  for (int k = 0; k < P; ++k)
+    if (held_by_bound(s.p[k], bounds[k].lower, bounds[k].upper, gradient[k])) held.push_back(k);
   if (!held.empty()) {
-    for (int k : held) s.p[k] = Bounds::near(s.p[k], bounds[k].lower) ? bounds[k].lower : bounds[k].upper;
+    for (int k : held) s.p[k] = on_bound(s.p[k], bounds[k].lower) ? bounds[k].lower : bounds[k].upper;
     if (static_cast<int>(held.size()) == P) problem.SetParameterBlockConstant(s.p.data());
     else problem.SetManifold(s.p.data(), new ceres::SubsetManifold(P, held));
     ceres::Solver::Summary polished;

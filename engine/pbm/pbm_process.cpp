@@ -195,8 +195,8 @@ std::string text_report(const ProcessResult& result) {
     for (const auto& [name, p] : f.at("parameters").items()) {
       if (!p.at("free").get<bool>()) continue;
       const json& se = p.at("se");
-      std::snprintf(line, sizeof line, "  %-8s %14.6g  +- %.3g\n", name.c_str(), p.at("value").get<double>(),
-                    se.is_null() ? INFINITY : se.get<double>());
+      std::snprintf(line, sizeof line, "  %-8s %14.6g  +- %.3g%s\n", name.c_str(), p.at("value").get<double>(),
+                    se.is_null() ? INFINITY : se.get<double>(), p.at("at_bound").get<bool>() ? "  (at bound)" : "");
       out << line;
     }
     out << "\n";

@@ -1,4 +1,5 @@
 // Fits recover known parameters from synthetic noisy data within 3 of their reported standard errors.
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -176,6 +177,56 @@ TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   EXPECT_NEAR(fit.report.rmse, sigma, 0.5 * sigma);
   EXPECT_FALSE(fit.report.parameter("mu").free);
   EXPECT_EQ(fit.report.parameter("mu").value, 3e-3);
+}
+
+// Austin S with alpha = 0 (one rate for every size) and sieve noise: the least-squares alpha is below 0, so the
+// optimum lies on alpha's bound. From four starts the fit must reach the optimum with alpha held at 0, i.e. the
+// fit of the other parameters with alpha fixed there (no bound active: the reference). Before the hold Ceres
+// stopped on the step norm at costs 3.9186e-4 … 3.9216e-4 against the optimum's 3.8910e-4, phi 0.643–0.647 and beta
+// 3.93–3.96 against 0.635 and 3.857, depending on the start.
+TEST(FitBatchMilling, AnOptimumOnABoundIsReachedFromEveryStart) {
+  const std::size_t n = 12;
+  AustinModel truth = austin_example_model(n, 0.7, 1.0, std::sqrt(2.0), 2e-3);
+  truth.rate.alpha = 0.0;
+  const std::vector<double> times = {0.5, 1, 2, 4, 8, 15, 30};
+  SolverOptions tight;
+  tight.rtol = 1e-10;
+  tight.atol = 1e-14;
+  const Solution exact = solve(truth.problem(), times, tight);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  BatchMillingData data{times, Eigen::MatrixXd(n, static_cast<Eigen::Index>(times.size()))};
+  for (Eigen::Index t = 0; t < data.m.cols(); ++t) {
+    Eigen::VectorXd P = cumulative_passing(exact.m.col(t));
+    for (Eigen::Index i = 1; i < static_cast<Eigen::Index>(n); ++i) P[i] += noise(rng);
+    for (Eigen::Index i = 0; i + 1 < static_cast<Eigen::Index>(n); ++i) data.m(i, t) = P[i] - P[i + 1];
+    data.m(static_cast<Eigen::Index>(n) - 1, t) = P[static_cast<Eigen::Index>(n) - 1];
+  }
+  const BatchMillingFit reference = fit_batch_milling(truth, data, {"A", "phi", "gamma", "beta"});
+  ASSERT_TRUE(reference.report.converged) << reference.report.message;
+  for (const auto& [A, alpha, phi, gamma, beta] : {std::array<double, 5>{0.5, 0.8, 0.5, 0.8, 3.0}, {1.2, 1.3, 0.9, 1.2, 4.0},
+                                                   {0.8, 1.0, 0.99, 1.0, 3.5}, {0.3, 0.6, 0.2, 0.5, 2.0}}) {
+    SCOPED_TRACE("start A " + std::to_string(A) + ", alpha " + std::to_string(alpha));
+    AustinModel guess = truth;
+    guess.rate.A = A;
+    guess.rate.alpha = alpha;
+    guess.distribution.phi = phi;
+    guess.distribution.gamma = gamma;
+    guess.distribution.beta = beta;
+    const BatchMillingFit fit = fit_batch_milling(guess, data, {"A", "alpha", "phi", "gamma", "beta"});
+    EXPECT_TRUE(fit.report.converged) << fit.report.message;
+    EXPECT_EQ(fit.report.parameter("alpha").value, 0.0);
+    EXPECT_TRUE(fit.report.parameter("alpha").at_bound);
+    EXPECT_FALSE(fit.report.parameter("A").at_bound);
+    EXPECT_NEAR(fit.report.final_cost, reference.report.final_cost, 1e-9 * reference.report.final_cost);
+    // B = phi y^gamma + (1 - phi) y^beta is the same B with the two terms swapped: compare with gamma < beta.
+    double p = fit.report.parameter("phi").value, g = fit.report.parameter("gamma").value, b = fit.report.parameter("beta").value;
+    if (g > b) std::swap(g, b), p = 1.0 - p;
+    EXPECT_NEAR(fit.report.parameter("A").value, reference.report.parameter("A").value, 1e-6);
+    EXPECT_NEAR(p, reference.report.parameter("phi").value, 1e-5);
+    EXPECT_NEAR(g, reference.report.parameter("gamma").value, 1e-5);
+    EXPECT_NEAR(b, reference.report.parameter("beta").value, 1e-4);
+  }
 }
 
 }  // namespace

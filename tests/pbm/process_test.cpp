@@ -84,6 +84,11 @@ TEST(PbmProcess, FitExampleReportsParametersWithErrors) {
       EXPECT_NE(text_report(r).find("  " + name + " "), std::string::npos) << name;
     }
   }
+  // No parameter of the example ends on a bound; one that did would say so in the table.
+  EXPECT_EQ(text_report(r).find("(at bound)"), std::string::npos);
+  ProcessResult bounded = r;
+  bounded.summary["fit"]["parameters"]["alpha"]["at_bound"] = true;
+  EXPECT_NE(text_report(bounded).find("(at bound)"), std::string::npos);
 }
 
 // A pbm job's effectiveness fit on either residual scale: observations drawn from a known power law with
