@@ -28,6 +28,25 @@ struct Column {
   double relative_mono, relative_bed;  // relative SEs of k(mono) and k(bed)
 };
 
+// The paper's sweep: the binary 4 + 1 mm at 7 fines fractions, both classes, with their true F.
+struct SweepPoint {
+  std::vector<double> m;
+  std::size_t i;
+  double F;
+};
+std::vector<SweepPoint> paper_sweep() {
+  const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
+  std::vector<SweepPoint> points;
+  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
+    Eigen::VectorXd m(3);
+    m << 1.0 - fines, 0.0, fines;
+    Eigen::VectorXd F;
+    truth.evaluate(m, F);
+    for (std::size_t i : {std::size_t{0}, std::size_t{2}}) points.push_back({{m.data(), m.data() + 3}, i, F[static_cast<Eigen::Index>(i)]});
+  }
+  return points;
+}
+
 // One data set: F_obs = F (1 + e_bed - e_mono(class)), the mono error drawn once per class; sigma the
 // delta-method SE of the ratio, of F_obs as the study computes it (or of the true F); with `shared`, the mono
 // part named as shared by the class's points.
@@ -35,22 +54,14 @@ enum class SigmaOf { Observed, Truth };
 std::vector<EffectivenessObservation> draw(const Column& c, bool shared, std::mt19937_64& rng,
                                            SigmaOf sigma_of = SigmaOf::Observed) {
   std::normal_distribution<double> gauss(0.0, 1.0);
-  const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
   const double mono_error[3] = {c.relative_mono * gauss(rng), 0.0, c.relative_mono * gauss(rng)};
   std::vector<EffectivenessObservation> data;
-  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
-    Eigen::VectorXd m(3);
-    m << 1.0 - fines, 0.0, fines;
-    Eigen::VectorXd F;
-    truth.evaluate(m, F);
-    for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
-      const double truth_F = F[static_cast<Eigen::Index>(i)];
-      const double observed = truth_F * (1.0 + c.relative_bed * gauss(rng) - mono_error[i]);
-      const double scale = sigma_of == SigmaOf::Observed ? observed : truth_F;
-      EffectivenessObservation o{{m.data(), m.data() + 3}, i, observed, scale * std::hypot(c.relative_mono, c.relative_bed), {}};
-      if (shared) o.shared.push_back({i, scale * c.relative_mono});
-      data.push_back(std::move(o));
-    }
+  for (const auto& p : paper_sweep()) {
+    const double observed = p.F * (1.0 + c.relative_bed * gauss(rng) - mono_error[p.i]);
+    const double scale = sigma_of == SigmaOf::Observed ? observed : p.F;
+    EffectivenessObservation o{p.m, p.i, observed, scale * std::hypot(c.relative_mono, c.relative_bed), {}};
+    if (shared) o.shared.push_back({p.i, scale * c.relative_mono});
+    data.push_back(std::move(o));
   }
   return data;
 }
@@ -153,21 +164,12 @@ TEST(FitEffectivenessSharedErrors, TheLargestFitAllowedFits) {
 enum class Stated { ObservedF, LnF, TrueF };
 std::vector<EffectivenessObservation> draw_ratio(const Column& c, Stated stated, std::mt19937_64& rng) {
   std::normal_distribution<double> gauss(0.0, 1.0);
-  const SplitPowerLawEffectiveness truth(kSizes, kKappa, kOmegaA, kOmegaD);
   const double mono_error[3] = {c.relative_mono * gauss(rng), 0.0, c.relative_mono * gauss(rng)};
   std::vector<EffectivenessObservation> data;
-  for (double fines : {0.1, 0.2, 0.35, 0.5, 0.65, 0.8, 0.9}) {
-    Eigen::VectorXd m(3);
-    m << 1.0 - fines, 0.0, fines;
-    Eigen::VectorXd F;
-    truth.evaluate(m, F);
-    for (std::size_t i : {std::size_t{0}, std::size_t{2}}) {
-      const double truth_F = F[static_cast<Eigen::Index>(i)];
-      const double observed = truth_F * (1.0 + c.relative_bed * gauss(rng)) / (1.0 + mono_error[i]);
-      const double scale = stated == Stated::LnF ? 1.0 : stated == Stated::ObservedF ? observed : truth_F;
-      data.push_back({{m.data(), m.data() + 3}, i, observed, scale * std::hypot(c.relative_mono, c.relative_bed),
-                      {{i, scale * c.relative_mono}}});
-    }
+  for (const auto& p : paper_sweep()) {
+    const double observed = p.F * (1.0 + c.relative_bed * gauss(rng)) / (1.0 + mono_error[p.i]);
+    const double scale = stated == Stated::LnF ? 1.0 : stated == Stated::ObservedF ? observed : p.F;
+    data.push_back({p.m, p.i, observed, scale * std::hypot(c.relative_mono, c.relative_bed), {{p.i, scale * c.relative_mono}}});
   }
   return data;
 }

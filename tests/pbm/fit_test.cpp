@@ -139,6 +139,22 @@ TEST(FitEffectiveness, AnOptimumOnABoundIsReachedFromEveryStart) {
   }
 }
 
+// Batch-milling data from an exact solution: noise of `sigma` on the cumulative passing (what a sieve analysis
+// measures), then back to class fractions.
+BatchMillingData sieved(const Solution& exact, const std::vector<double>& times, double sigma, unsigned seed) {
+  const auto n = exact.m.rows();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  BatchMillingData data{times, Eigen::MatrixXd(n, static_cast<Eigen::Index>(times.size()))};
+  for (Eigen::Index t = 0; t < data.m.cols(); ++t) {
+    Eigen::VectorXd P = cumulative_passing(exact.m.col(t));
+    for (Eigen::Index i = 1; i < n; ++i) P[i] += noise(rng);
+    for (Eigen::Index i = 0; i + 1 < n; ++i) data.m(i, t) = P[i] - P[i + 1];
+    data.m(n - 1, t) = P[n - 1];
+  }
+  return data;
+}
+
 TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   const std::size_t n = 12;
   const AustinModel truth = austin_example_model(n, 0.7, 1.0, std::sqrt(2.0), 2e-3);
@@ -148,17 +164,8 @@ TEST(FitBatchMilling, RecoversAustinAndEffectivenessParameters) {
   tight.atol = 1e-14;
   const Solution exact = solve(truth.problem(), times, tight);
 
-  // Noise on the cumulative passing (what a sieve analysis measures), then back to class fractions.
   const double sigma = 0.003;
-  std::mt19937 rng(2024);
-  std::normal_distribution<double> noise(0.0, sigma);
-  BatchMillingData data{times, Eigen::MatrixXd(n, static_cast<Eigen::Index>(times.size()))};
-  for (Eigen::Index t = 0; t < data.m.cols(); ++t) {
-    Eigen::VectorXd P = cumulative_passing(exact.m.col(t));
-    for (Eigen::Index i = 1; i < static_cast<Eigen::Index>(n); ++i) P[i] += noise(rng);
-    for (Eigen::Index i = 0; i + 1 < static_cast<Eigen::Index>(n); ++i) data.m(i, t) = P[i] - P[i + 1];
-    data.m(static_cast<Eigen::Index>(n) - 1, t) = P[static_cast<Eigen::Index>(n) - 1];
-  }
+  const BatchMillingData data = sieved(exact, times, sigma, 2024);
 
   AustinModel guess = truth;
   guess.rate.A = 0.5;
@@ -193,15 +200,7 @@ TEST(FitBatchMilling, AnOptimumOnABoundIsReachedFromEveryStart) {
   tight.rtol = 1e-10;
   tight.atol = 1e-14;
   const Solution exact = solve(truth.problem(), times, tight);
-  std::mt19937 rng(1);
-  std::normal_distribution<double> noise(0.0, 0.003);
-  BatchMillingData data{times, Eigen::MatrixXd(n, static_cast<Eigen::Index>(times.size()))};
-  for (Eigen::Index t = 0; t < data.m.cols(); ++t) {
-    Eigen::VectorXd P = cumulative_passing(exact.m.col(t));
-    for (Eigen::Index i = 1; i < static_cast<Eigen::Index>(n); ++i) P[i] += noise(rng);
-    for (Eigen::Index i = 0; i + 1 < static_cast<Eigen::Index>(n); ++i) data.m(i, t) = P[i] - P[i + 1];
-    data.m(static_cast<Eigen::Index>(n) - 1, t) = P[static_cast<Eigen::Index>(n) - 1];
-  }
+  const BatchMillingData data = sieved(exact, times, 0.003, 1);
   const BatchMillingFit reference = fit_batch_milling(truth, data, {"A", "phi", "gamma", "beta"});
   ASSERT_TRUE(reference.report.converged) << reference.report.message;
   for (const auto& [A, alpha, phi, gamma, beta] : {std::array<double, 5>{0.5, 0.8, 0.5, 0.8, 3.0}, {1.2, 1.3, 0.9, 1.2, 4.0},
