@@ -34,7 +34,7 @@
 // of its class. In F the same errors are sigma = F × that, and since only the observed F is known, a low draw
 // gets a small sigma and a large weight: on the paper's layout (4 / 1 mm binaries, errors 7 % and 12 %) that
 // biased kappa omega_a by -2 % (0.3 of its scatter over a sweep), where ln F and a fit given the true F's
-// sigmas agree within 0.1 % (FitEffectivenessLnF.*).
+// sigmas are both within 0.3 % of the truth (FitEffectivenessLnF.*).
 #include <cstddef>
 #include <vector>
 
@@ -66,6 +66,7 @@ struct SharedError {
 // What the residuals and the sigmas measure: F_model - F with sigmas in units of F, or ln F_model - ln F with
 // sigmas of ln F (relative errors of F; every observed F must then be > 0).
 enum class ResidualScale { F, LnF };
+inline const char* residual_scale_name(ResidualScale s) { return s == ResidualScale::LnF ? "ln_F" : "F"; }  // as specs write it
 
 struct EffectivenessObservation {
   std::vector<double> composition;  // bed composition m (N mass fractions)

@@ -101,7 +101,7 @@ ProcessResult run_process(const json& spec_json, const JobContext& ctx) {
                                                            guess, spec.fit->max_iterations, spec.fit->residual_scale);
       fit = fit_report_json(report);
       fit["kind"] = "effectiveness";
-      fit["residual_scale"] = spec.fit->residual_scale == ResidualScale::LnF ? "ln_F" : "F";
+      fit["residual_scale"] = residual_scale_name(spec.fit->residual_scale);
       problem = refit_problem(spec, report);
     } else {
       const BatchMillingFit bm = fit_batch_milling(*spec.austin_model, spec.fit->data, spec.fit->free, spec.solver,

@@ -61,7 +61,7 @@ std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector
 
 pbm::FitReport fit_form(EffectivenessForm form, const std::vector<double>& x,
                         const std::vector<pbm::EffectivenessObservation>& data, pbm::EffectivenessGuess guess) {
-  return fitted(form).fit(x, data, guess, pbm::ResidualScale::LnF);
+  return fitted(form).fit(x, data, guess, kResidualScale);
 }
 
 // The parameters by the names the form's fit reports them (those of its pbm spec section).

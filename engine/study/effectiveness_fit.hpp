@@ -30,13 +30,14 @@ std::shared_ptr<pbm::EffectivenessFactor> make_effectiveness(const FittedForm& f
 // F of class i in a bed of composition m, x the class sizes, by the PBM engine's implementation of the form.
 double model_F(const FittedForm& f, const std::vector<double>& x, const std::vector<double>& m, std::size_t i);
 
-// One (bed, class) point of the binary data with F > 0, for a fit in ln F (pbm::ResidualScale::LnF), weighted
+// One (bed, class) point of the binary data with F > 0, for a fit in ln F (kResidualScale), weighted
 // by the SE of its ln F when asked (se(F)/F, floored at kMinSigma so a replicate set without spread cannot take
 // all the weight; unweighted: sigma 1, equal relative errors). Weighted points also name the part of their
 // error that comes from their class's mono bed (source = class index, sigma se(k_mono)/k_mono): every F_i
 // divides by the same k_i(mono), so the fit weighs them by their covariance (pbm/fit_effectiveness.hpp), not
 // as independent points. That part is capped at kSharedShareMax of sigma (a bed whose packings agree exactly
 // would otherwise leave two points of a class perfectly correlated).
+inline constexpr pbm::ResidualScale kResidualScale = pbm::ResidualScale::LnF;
 inline constexpr double kMinSigma = 1e-3;
 inline constexpr double kSharedShareMax = 0.99;
 std::vector<pbm::EffectivenessObservation> binary_observations(const std::vector<BedSpec>& beds,

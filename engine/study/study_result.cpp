@@ -200,7 +200,7 @@ ProcessResult study_result(const StudyOutcome& o) {
     j["fit"] = {{"form", to_string(f.model.form)},
                 {"selected_by", o.fit->fits.size() > 1 ? "lowest AICc" : "spec"},
                 // effectiveness_fit.hpp binary_observations: ln F, SE-weighted with each mono's error shared by its class
-                {"residual_scale", "ln_F"}, {"weighting", s.fit.weighted ? "covariance" : "unweighted"},
+                {"residual_scale", pbm::residual_scale_name(kResidualScale)}, {"weighting", s.fit.weighted ? "covariance" : "unweighted"},
                 {"rmse", f.report.rmse}, {"r_squared", f.report.r_squared}, {"points", f.report.residual_count},
                 {"converged", f.report.converged}, {"message", f.report.message}, {"forms", forms}};
     // kappa and omega (split power law: omega_a, omega_d), not the products kappa_omega*.
