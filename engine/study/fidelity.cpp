@@ -16,8 +16,8 @@ std::optional<Fidelity> fidelity_preset(std::string_view name) {
   // At rest (issue 12 §3, docs/study.md "What settling costs"): standard calls a bed settled below an rms
   // speed of 5 mm/s instead of 2: 0.73x the CPU of a 24-packing check study, Δ ln F −0.009 ± 0.052 and
   // +0.073 ± 0.063 packing by packing. Draft and reference keep 2 mm/s (not measured there). At paper scale
-  // (8 mm beds, docs/study.md "Which cut moves it") the same cut moved a 10 % binary's ln F_fine by +0.44 ± 0.19
-  // and its coarse k by +10 % (4 packings, paired): not shown safe there; confirm before relying on it.
+  // (8 mm beds, docs/study.md "Which cut moves it") the same cut moved a 10 % binary's ln F_fine by +0.21 ± 0.13
+  // at 8 packings (paired; +0.44 ± 0.19 at 4), every other cell within 1 SE: a hint, not a shift.
   if (name == "standard") return Fidelity{"standard", 1e-2, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1, 5e-3};
   if (name == "reference") return Fidelity{"reference", 1e-1, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
   return std::nullopt;
