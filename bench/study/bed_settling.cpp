@@ -1,7 +1,8 @@
 // bed-settling: cost and packing of bed preparation for one bed of a study, per settle variant and seed.
 //
 //   bed-settling STUDY.json --fractions 0.5,0.5 [--fidelity draft] [--seeds 1,2,3]
-//                [--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE[:REST_SPEED] ...] [--impact]
+//                [--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE[:REST_SPEED[:CONTACT_FRACTION_SCALE]] ...]
+//                [--impact]
 //
 // The scene is the study's own (study::dem_scene_for, so softening, lateral scale and materials are the
 // preset's) with bed.seed and bed.settle replaced. Per row: particles, seconds of insertion and of
@@ -47,6 +48,7 @@ struct Variant {
   double insertion_solid_fraction;
   double stiffness_scale;
   double rest_speed;  // m/s
+  double contact_fraction_scale;
 };
 
 }  // namespace
@@ -55,7 +57,7 @@ int main(int argc, char** argv) {
   using namespace millkin;
   if (argc < 2) {
     std::cerr << "usage: bed-settling STUDY.json --fractions a,b[,c] [--fidelity NAME] [--seeds 1,2] "
-                 "[--variant NAME:INSERT:SCALE[:REST_SPEED] ...] [--impact]\n";
+                 "[--variant NAME:INSERT:SCALE[:REST_SPEED[:CONTACT_FRACTION_SCALE]] ...] [--impact]\n";
     return 2;
   }
   try {
@@ -80,10 +82,12 @@ int main(int argc, char** argv) {
         for (const auto& s : split(value(), ',')) seeds.push_back(std::stoull(s));
       } else if (arg == "--variant") {
         const auto f = split(value(), ':');
-        if (f.size() != 3 && f.size() != 4)
-          throw std::runtime_error("--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE[:REST_SPEED]");
-        variants.push_back({f[0], std::stod(f[1]), std::stod(f[2]),
-                            f.size() == 4 ? std::stod(f[3]) : dem::SettleSpec{}.rest_speed});
+        if (f.size() < 3 || f.size() > 5)
+          throw std::runtime_error(
+              "--variant NAME:INSERTION_SOLID_FRACTION:STIFFNESS_SCALE[:REST_SPEED[:CONTACT_FRACTION_SCALE]]");
+        const dem::SettleSpec def;
+        variants.push_back({f[0], std::stod(f[1]), std::stod(f[2]), f.size() >= 4 ? std::stod(f[3]) : def.rest_speed,
+                            f.size() == 5 ? std::stod(f[4]) : def.contact_fraction_scale});
       } else if (arg == "--impact") {
         impact = true;
       } else {
@@ -92,7 +96,8 @@ int main(int argc, char** argv) {
     }
     if (variants.empty()) {
       const dem::SettleSpec def;
-      variants.push_back({"default", def.insertion_solid_fraction, def.stiffness_scale, def.rest_speed});
+      variants.push_back({"default", def.insertion_solid_fraction, def.stiffness_scale, def.rest_speed,
+                          def.contact_fraction_scale});
     }
     spec_json.erase("executor");
     const study::StudySpec spec = study::parse_study_spec(spec_json);
@@ -119,7 +124,8 @@ int main(int argc, char** argv) {
         scene_json["bed"]["cache"] = false;
         scene_json["bed"]["settle"] = {{"insertion_solid_fraction", v.insertion_solid_fraction},
                                        {"stiffness_scale", v.stiffness_scale},
-                                       {"rest_speed", v.rest_speed}};
+                                       {"rest_speed", v.rest_speed},
+                                       {"contact_fraction_scale", v.contact_fraction_scale}};
         const dem::Scene scene = dem::parse_scene(scene_json);
         const double dt = dem::choose_time_step(scene, dem::scene_time_step_limit(scene));
         double t0 = cpu_seconds();

@@ -3,8 +3,9 @@
 
 The 50 % binary bed of examples/study-example.json (2 mm coarse + 1 mm fine glass, 1.5 g on 16 x 16 mm,
 10 mm steel ball at 2 m/s) and its two mono references at the **standard** preset (E x 1e-2, beds settled
-at E x 1e-3 then relaxed at E x 1e-2), run through `millkin-run study` once per run NAME:REST_SPEED[:BINARY]
-(`dem.settle_rest_speed`, and the millkin-run that runs it: another build settles another way), everything
+at E x 1e-3 then relaxed at E x 1e-2), run through `millkin-run study` once per run
+NAME:REST_SPEED[:CONTACT_FRACTION_SCALE][:BINARY] (`dem.settle_rest_speed`, `dem.settle_contact_fraction_scale`,
+default 1, and the millkin-run that runs it: another build settles another way), everything
 else equal: the same study seed, so the same packing seeds (the same random insertion, settled another way)
 and the same impact points. Every bed gets exactly --packings x 2 impacts.
 
@@ -20,6 +21,7 @@ Cost: the user CPU of each run (`/usr/bin/time`, one thread: settling and impact
     python3 bench/study/settling_check.py --runs r2:0.002 r5:0.005 r10:0.01 --packings 12 --parallel 2
     python3 bench/study/settling_check.py --runs old:0.002:/path/to/older/millkin-run new:0.002
     python3 bench/study/settling_check.py --runs r2:0.002 r5:0.005 --table-only
+    python3 bench/study/settling_check.py --runs r5:0.005:1 c25:0.005:2.5 --packings 24 --parallel 2
 Runs one after the other (one core each); `--parallel 2` runs two at once. A run whose JSON is in the work
 directory is not run again (--force does).
 """
@@ -32,19 +34,27 @@ import sys
 from binary_bed_runs import ROOT, binary_bed_spec, load_example, load_run, run_study
 
 
-def spec_for(example, rest_speed, packings):
+def spec_for(example, rest_speed, contact_fraction_scale, packings):
     spec = binary_bed_spec(example, packings, 2,
                            f"settling check (issue 12 §3): 50 % binary bed of study-example.json, standard preset, "
-                           f"beds settled until rms speed < {rest_speed:g} m/s, {packings} packings x 2 impacts")
-    spec["dem"].update({"fidelity": "standard", "settle_rest_speed": rest_speed})
+                           f"beds settled until rms speed < {rest_speed:g} m/s at {contact_fraction_scale:g} x the "
+                           f"contact fraction, {packings} packings x 2 impacts")
+    spec["dem"].update({"fidelity": "standard", "settle_rest_speed": rest_speed,
+                        "settle_contact_fraction_scale": contact_fraction_scale})
     return spec
 
 
 def parse_run(text, default_binary):
-    parts = text.split(":", 2)
+    parts = text.split(":", 3)
     if len(parts) < 2:
-        sys.exit(f"--runs: NAME:REST_SPEED[:BINARY], got {text}")
-    return parts[0], float(parts[1]), parts[2] if len(parts) == 3 else default_binary
+        sys.exit(f"--runs: NAME:REST_SPEED[:CONTACT_FRACTION_SCALE][:BINARY], got {text}")
+    scale, rest = 1.0, parts[2:]
+    if rest:
+        try:
+            scale, rest = float(rest[0]), rest[1:]
+        except ValueError:
+            rest = [":".join(rest)]
+    return parts[0], float(parts[1]), scale, rest[0] if rest else default_binary
 
 
 def tag_of(name, packings):
@@ -52,9 +62,9 @@ def tag_of(name, packings):
 
 
 def run_one(args, run):
-    name, rest_speed, binary = run
+    name, rest_speed, scale, binary = run
     # Each run its own bed cache (by name: a run with more packings settles only the new ones).
-    run_study(binary, spec_for(load_example(), rest_speed, args.packings), args.work_dir,
+    run_study(binary, spec_for(load_example(), rest_speed, scale, args.packings), args.work_dir,
               tag_of(name, args.packings), os.path.join(args.work_dir, f"data-{name}"), force=args.force)
 
 
@@ -84,15 +94,16 @@ def paired_log_ratio(new_bed, ref_bed, cls):
 def table(args, runs):
     ref = runs[0][0]
     ref_beds, ref_cpu = load(args, ref)
-    print("| run | rest speed m/s | user CPU s (3 beds) | CPU vs reference | ln F_coarse (2 mm) | ln F_fine (1 mm) |")
-    print("|---|---|---:|---:|---|---|")
+    print("| run | rest speed m/s | contact fraction × | user CPU s (3 beds) | CPU vs reference | ln F_coarse (2 mm) "
+          "| ln F_fine (1 mm) |")
+    print("|---|---|---|---:|---:|---|---|")
     rows = {}
-    for name, v, _ in runs:
+    for name, v, scale, _ in runs:
         beds, cpu = load(args, name)
         rows[name] = beds
         b = beds["binary"]
         cells = [f"{e['mean']:+.3f} ± {e['se']:.3f}" for e in b["ln_F"]]
-        print(f"| {name} | {v:g} | {cpu:.0f} | {cpu / ref_cpu:.2f} | {cells[0]} | {cells[1]} |")
+        print(f"| {name} | {v:g} | {scale:g} | {cpu:.0f} | {cpu / ref_cpu:.2f} | {cells[0]} | {cells[1]} |")
     print()
     print(f"Against {ref}, packing by packing (same seeds): Δ ln k per bed and class, Δ ln F = "
           "Δ ln k(binary) − Δ ln k(mono); ± paired SE; in brackets the unpaired difference of ln F in combined SE.")
@@ -100,7 +111,7 @@ def table(args, runs):
     print("| run | class | Δ ln k binary | Δ ln k mono | **Δ ln F (paired)** | in paired SE | "
           "Δ ln F unpaired (combined SE) |")
     print("|---|---|---|---|---|---:|---|")
-    for v, _, _ in runs[1:]:
+    for v, _, _, _ in runs[1:]:
         for cls, name, mono in ((0, "coarse 2 mm", "mono-0"), (1, "fine 1 mm", "mono-1")):
             db = paired_log_ratio(rows[v]["binary"], ref_beds["binary"], cls)
             dm = paired_log_ratio(rows[v][mono], ref_beds[mono], cls)
@@ -117,7 +128,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--millkin-run", default=os.path.join(ROOT, "build", "engine", "millkin-run"))
     p.add_argument("--runs", nargs="+", default=["r2:0.002", "r5:0.005", "r10:0.01"],
-                   help="NAME:REST_SPEED[:MILLKIN_RUN] each; the first is the reference")
+                   help="NAME:REST_SPEED[:CONTACT_FRACTION_SCALE][:MILLKIN_RUN] each; the first is the reference")
     p.add_argument("--packings", type=int, default=12)
     p.add_argument("--work-dir", default="/tmp/millkin-settling-check")
     p.add_argument("--parallel", type=int, default=1, help="runs at once (each on one thread)")

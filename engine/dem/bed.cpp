@@ -247,9 +247,11 @@ SettleTimeSteps settle_time_steps(const Scene& scene, double dt, double top) {
   SettleTimeSteps out;
   out.fall_speed = std::sqrt(2.0 * scene.gravity_magnitude() * std::max(top, scene.min_diameter()));
   const double fraction = dt / scene_time_step_limit(scene).limit;  // of the impact's limit
-  out.relax = fraction * time_step_limit_at_speed(scene, out.fall_speed).limit;
+  Scene limits = scene;
+  limits.time_step.contact_fraction *= st.contact_fraction_scale;
+  out.relax = fraction * time_step_limit_at_speed(limits, out.fall_speed).limit;
   out.softened = st.stiffness_scale < 1.0
-                     ? fraction * time_step_limit_at_speed(softened_scene(scene, st.stiffness_scale), out.fall_speed).limit
+                     ? fraction * time_step_limit_at_speed(softened_scene(limits, st.stiffness_scale), out.fall_speed).limit
                      : out.relax;
   return out;
 }
@@ -355,7 +357,7 @@ std::string bed_definition(const Scene& s, double dt) {
   d["dt"] = dt;
   d["gravity"] = s.gravity;
   d["settle"] = {s.bed.settle.max_time, s.bed.settle.rest_speed, s.bed.settle.insertion_solid_fraction,
-                 s.bed.settle.stiffness_scale};
+                 s.bed.settle.stiffness_scale, s.bed.settle.contact_fraction_scale};
   d["skin"] = s.skin_fraction;
   // 2: insertion density and softened settling + relaxation; 3: force sums fixed by the list; 4: the standard
   // FNV-1a offset basis in bed_hash (format 3 and older started one digit short of it), so no bed cached

@@ -43,7 +43,8 @@ BedParticles insert_random(const Scene& scene, const JobContext& ctx = {});
 // a particle landing from the top of the loose bed at v = sqrt(2 g top), not the ball's impact speed that sets
 // dt, and a contact-limited step grows as v^(-1/5) (Hertz). Each phase runs at the same fraction of its own
 // limit at that speed as dt is of the scene's limit: the softened phase at the softened stiffness, the
-// relaxation at the scene's (each limit the smaller of Rayleigh's and the contact's at that speed).
+// relaxation at the scene's (each limit the smaller of Rayleigh's and the contact's at that speed, the
+// contact's fraction times settle.contact_fraction_scale).
 struct SettleTimeSteps {
   double fall_speed = 0.0;  // m/s
   double softened = 0.0;    // s, the fall and first rest (at E x settle.stiffness_scale)

@@ -182,6 +182,8 @@ SettleSpec read_settle(SpecObject& r) {
   // Random sequential insertion jams near 0.38 solid; above 0.35 it needs many retries.
   st.insertion_solid_fraction = r.number("insertion_solid_fraction").range(0.01, 0.35).or_default(st.insertion_solid_fraction);
   st.stiffness_scale = r.number("stiffness_scale").range(1e-4, 1.0).or_default(st.stiffness_scale);
+  st.contact_fraction_scale =
+      r.number("contact_fraction_scale").range(0.0, 10.0).open_below().or_default(st.contact_fraction_scale);
   r.finish();
   return st;
 }

@@ -38,6 +38,10 @@ struct SettleSpec {
   // Settle at E x this (dt ~3x longer at 0.1), then relax at the scene's E until at rest again; 1 = no
   // softening. 0.1: 1.6-1.8x fewer steps at the standard preset, same packing (docs/dem.md).
   double stiffness_scale = 0.1;
+  // Both phases' steps take the time step's contact fraction x this (the Rayleigh fraction unchanged). A
+  // settling records no collision: its step need only keep the packing, not resolve each landing as an
+  // impact's must (issue 12 §3: the standard preset's 2.5 measured on F, docs/study.md).
+  double contact_fraction_scale = 1.0;
   bool operator==(const SettleSpec&) const = default;
 };
 

@@ -38,7 +38,9 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
     classes.push_back({{"diameter", spec.class_diameters[i]}, {"material", "particle"}, {"mass_fraction", bed.mass_fractions[i]}});
   nlohmann::json bed_json = {{"size", {lateral, lateral}}, {"plate_material", "plate"},
                              {"seed", derived_seed(d.seed, bed_index, replicate / f.impacts_per_packing)},
-                             {"settle", {{"stiffness_scale", f.settle_stiffness_scale}, {"rest_speed", f.settle_rest_speed}}}};
+                             {"settle", {{"stiffness_scale", f.settle_stiffness_scale},
+                                         {"rest_speed", f.settle_rest_speed},
+                                         {"contact_fraction_scale", f.settle_contact_fraction_scale}}}};
   if (!d.bed_cache_dir.empty()) bed_json["cache_dir"] = d.bed_cache_dir;
   // Same height as the given lateral size: the bed mass scales with the area.
   if (d.target == BedTarget::SameMass) bed_json["mass"] = d.bed_mass * f.lateral_scale * f.lateral_scale;

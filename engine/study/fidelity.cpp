@@ -18,7 +18,11 @@ std::optional<Fidelity> fidelity_preset(std::string_view name) {
   // +0.073 ± 0.063 packing by packing. Draft and reference keep 2 mm/s (not measured there). At paper scale
   // (8 mm beds, docs/study.md "Which cut moves it") the same cut moved a 10 % binary's ln F_fine by +0.21 ± 0.13
   // at 8 packings (paired; +0.44 ± 0.19 at 4), every other cell within 1 SE: a hint, not a shift.
-  if (name == "standard") return Fidelity{"standard", 1e-2, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1, 5e-3};
+  // Settling steps (issue 12 §3, docs/study.md "3. Settling at 2.5 x the contact fraction"): standard settles at
+  // t_c/20 of the fall speed instead of t_c/50 (0.44x the settling CPU of a paper-scale mixture, 0.60x a
+  // 24-packing check study; Δ ln F −0.027 ± 0.105 and −0.049 ± 0.103 paired). The Rayleigh limit alone (x10)
+  // saved little more (0.56x) and moved the binary's fine k by −0.14 ± 0.05: not taken.
+  if (name == "standard") return Fidelity{"standard", 1e-2, 1.0, 1.0, 2, {0.05, 0.0, 8, 20}, 0.1, 5e-3, 2.5};
   if (name == "reference") return Fidelity{"reference", 1e-1, 0.5, 1.5, 1, {0.02, 0.0, 6, 60}, 0.1};
   return std::nullopt;
 }

@@ -18,6 +18,7 @@ struct Fidelity {
   breakage::StoppingRule replicates;
   double settle_stiffness_scale = 1.0;  // beds settle at E used × this, then relax at E used (dem bed.settle)
   double settle_rest_speed = 2e-3;      // m/s: a bed is settled when its rms particle speed is below this (dem bed.settle)
+  double settle_contact_fraction_scale = 1.0;  // settling steps at the contact fraction × this (dem bed.settle)
 };
 
 // "draft" | "standard" | "reference"; nullopt otherwise.

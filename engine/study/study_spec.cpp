@@ -91,6 +91,8 @@ Fidelity parse_fidelity(SpecObject& o) {
   f.impacts_per_packing = static_cast<int>(o.integer("impacts_per_packing").range(1, 1000).or_default(f.impacts_per_packing));
   f.settle_stiffness_scale = o.number("settle_stiffness_scale").range(1e-4, 1.0).or_default(f.settle_stiffness_scale);
   f.settle_rest_speed = o.number("settle_rest_speed").range(1e-4, 0.1).or_default(f.settle_rest_speed);
+  f.settle_contact_fraction_scale =
+      o.number("settle_contact_fraction_scale").range(0.0, 10.0).open_below().or_default(f.settle_contact_fraction_scale);
   return f;
 }
 

@@ -84,7 +84,8 @@ std::vector<json> study_bases() {
   full["dem"]["particle_material"] = {{"youngs_modulus", 1e9}, {"poisson_ratio", 0.25}, {"density", 2600}};
   full["dem"].update({{"rolling_friction", 0.1}, {"impact_point", "centre"}, {"seed", 5}, {"youngs_modulus_scale", 0.01},
                       {"dt_fraction", 0.5}, {"lateral_scale", 1.0}, {"impacts_per_packing", 2},
-                      {"settle_stiffness_scale", 0.2}, {"settle_rest_speed", 0.005}, {"bed_cache_dir", "x"}, {"reuse_impacts", false}});
+                      {"settle_stiffness_scale", 0.2}, {"settle_rest_speed", 0.005},
+                      {"settle_contact_fraction_scale", 2.0}, {"bed_cache_dir", "x"}, {"reuse_impacts", false}});
   full["replicates"] = {{"target_se_relative", 0.1}, {"target_se_absolute", 0.0}, {"min", 4}, {"max", 40}};
   full["fit"] = {{"form", "saturating"}, {"kappa0", 1.0}, {"omega0", 1.0}, {"weighted", false}};
   full["executor"] = {{"kind", "slurm"}, {"workers", 2}, {"partition", "batch"}, {"time_limit", "00:30:00"},

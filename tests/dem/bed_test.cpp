@@ -250,6 +250,59 @@ TEST(SettledBed, SettlesAtTheContactLimitOfItsFallSpeed) {
   EXPECT_NEAR(settle_time_steps(s, dt, 1e-6).relax, 0.8 * time_step_limit_at_speed(s, v_min).limit, 1e-18);
 }
 
+// settle.contact_fraction_scale multiplies the contact limit of both phases; the Rayleigh limit (0.2 t_R of the
+// smallest particle at each phase's E, t_R ∝ E^(-1/2)) still caps them, at the same fraction of the limit as dt.
+TEST(SettledBed, ContactFractionScaleLengthensBothPhasesUpToTheRayleighLimit) {
+  Scene s = soft_settling_scene();
+  s.ball.speed = 3.0;
+  const double dt = 0.8 * scene_time_step_limit(s).limit, top = 0.012;
+  const SettleTimeSteps base = settle_time_steps(s, dt, top);
+  const double v_fall = std::sqrt(2.0 * 9.81 * top);
+  ASSERT_EQ(time_step_limit_at_speed(s, v_fall).governed_by, "contact");
+  const auto& glass = s.materials[static_cast<std::size_t>(s.classes[0].material)].props;
+  const double r_min = 0.5 * s.classes[0].diameter * (1.0 - s.classes[0].spread);
+  const double rayleigh = 0.8 * 0.2 * rayleigh_time(r_min, glass);
+  const double rayleigh_soft = rayleigh / std::sqrt(s.bed.settle.stiffness_scale);
+  for (const double scale : {0.5, 1.5, 2.5, 10.0}) {
+    Scene scaled = s;
+    scaled.bed.settle.contact_fraction_scale = scale;
+    const SettleTimeSteps st = settle_time_steps(scaled, dt, top);
+    EXPECT_NEAR(st.relax, std::min(scale * base.relax, rayleigh), 1e-12 * base.relax) << scale;
+    EXPECT_NEAR(st.softened, std::min(scale * base.softened, rayleigh_soft), 1e-12 * base.softened) << scale;
+  }
+  Scene capped = s;
+  capped.bed.settle.contact_fraction_scale = 10.0;
+  ASSERT_LT(settle_time_steps(capped, dt, top).relax, 10.0 * base.relax) << "the Rayleigh limit must be reached here";
+}
+
+// Settling at 2.5 x the contact fraction (the standard preset's) ends at rest in fewer steps, and the bed it
+// leaves stays at rest at the impact's own, shorter step; its packing is the default's within the seed scatter
+// of this bed (height ±0.05 mm, solid fraction ±0.01: docs/dem.md "Bed preparation cost").
+TEST(SettledBed, LongerSettlingStepsEndAtRestInAPackingThatStaysAtRest) {
+  Scene s = soft_settling_scene();
+  const double dt = choose_time_step(s, scene_time_step_limit(s));
+  const BedParticles loose = insert_random(s);
+  const SettleResult base = settle_bed(s, loose, dt, {});
+  Scene longer = s;
+  longer.bed.settle.contact_fraction_scale = 2.5;
+  const SettleResult r = settle_bed(longer, loose, dt, {});
+  ASSERT_TRUE(base.at_rest);
+  ASSERT_TRUE(r.at_rest);
+  EXPECT_LT(r.steps, base.steps / 2) << r.steps << " against " << base.steps;
+  Simulation sim(make_simulation_config(s, dt, false), make_particles(s, r.bed), Ball{});
+  sim.run(2000);
+  double mass = 0.0, v_max = 0.0;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    mass += p.mass[i], v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
+  EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / mass), s.bed.settle.rest_speed);
+  EXPECT_LT(v_max, 10.0 * s.bed.settle.rest_speed);
+  const PackingStatistics a = packing_statistics(s, base.bed), b = packing_statistics(s, r.bed);
+  EXPECT_NEAR(b.height, a.height, 0.1e-3);
+  EXPECT_NEAR(b.solid_fraction, a.solid_fraction, 0.02);
+  EXPECT_LT(b.max_overlap, 3.0 * gravity_overlap(s, r.bed, b.plate_contacts));
+}
+
 TEST(SettledBed, SoftenedSettlingIsDeterministicPerSeed) {
   Scene s = soft_settling_scene();
   const double dt = choose_time_step(s, scene_time_step_limit(s));
@@ -265,11 +318,12 @@ TEST(Bed, HashCoversEverySettingThatChangesThePacking) {
   const Scene s = small_scene();
   const double dt = 1e-5;
   const std::string base = bed_hash(s, dt);
-  Scene denser = s, softer = s, faster_rest = s;
+  Scene denser = s, softer = s, faster_rest = s, longer_steps = s;
   denser.bed.settle.insertion_solid_fraction = 0.3;
   softer.bed.settle.stiffness_scale = 0.5;
   faster_rest.bed.settle.rest_speed = 0.01;
-  for (const Scene* o : {&denser, &softer, &faster_rest}) EXPECT_NE(bed_hash(*o, dt), base);
+  longer_steps.bed.settle.contact_fraction_scale = 2.5;
+  for (const Scene* o : {&denser, &softer, &faster_rest, &longer_steps}) EXPECT_NE(bed_hash(*o, dt), base);
   EXPECT_NE(bed_hash(denser, dt), bed_hash(softer, dt));
 }
 
@@ -279,7 +333,7 @@ TEST(Bed, SettleOptionsOutOfRangeNameTheFieldAndLimit) {
     "interaction_default": {"restitution": 0.5, "friction": 0.5},
     "classes": [{"diameter": 0.002, "material": "glass", "mass_fraction": 1.0}],
     "bed": {"size": [0.016, 0.016], "height": 0.004, "plate_material": "glass",
-            "settle": {"stiffness_scale": 0, "insertion_solid_fraction": 0.5}},
+            "settle": {"stiffness_scale": 0, "insertion_solid_fraction": 0.5, "contact_fraction_scale": 11}},
     "ball": {"diameter": 0.006, "material": "glass", "speed": 1.0}
   })");
   try {
@@ -291,6 +345,7 @@ TEST(Bed, SettleOptionsOutOfRangeNameTheFieldAndLimit) {
     const std::string all = [&] { std::string a; for (const auto& p : pointers) a += p + "\n"; return a; }();
     EXPECT_NE(all.find("/bed/settle/stiffness_scale must be in [0.0001, 1], got 0"), std::string::npos) << all;
     EXPECT_NE(all.find("/bed/settle/insertion_solid_fraction must be in [0.01, 0.35], got 0.5"), std::string::npos) << all;
+    EXPECT_NE(all.find("/bed/settle/contact_fraction_scale must be in (0, 10], got 11"), std::string::npos) << all;
   }
 }
 

@@ -127,16 +127,21 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   EXPECT_EQ(scene["classes"][1]["diameter"], 0.001);
   EXPECT_DOUBLE_EQ(scene["materials"]["particle"]["youngs_modulus"].get<double>(), 6.3e10 * 1e-4);  // draft softening
   // Draft settles unsoftened, until the rms speed is below 2 mm/s; the spec's overrides reach the scene's bed.
-  EXPECT_EQ(scene["bed"]["settle"], nlohmann::json({{"stiffness_scale", 1.0}, {"rest_speed", 2e-3}}));
+  EXPECT_EQ(scene["bed"]["settle"],
+            nlohmann::json({{"stiffness_scale", 1.0}, {"rest_speed", 2e-3}, {"contact_fraction_scale", 1.0}}));
   nlohmann::json overridden = testing::small_study();
   overridden["dem"]["settle_stiffness_scale"] = 0.3, overridden["dem"]["settle_rest_speed"] = 5e-3;
+  overridden["dem"]["settle_contact_fraction_scale"] = 1.5;
   const StudySpec o = parse_study_spec(overridden);
-  EXPECT_EQ(dem_scene_for(o, o.beds[3], 3, 0)["bed"]["settle"], nlohmann::json({{"stiffness_scale", 0.3}, {"rest_speed", 5e-3}}));
-  // Standard settles softened, to 5 mm/s (issue 12 §3: F did not move, docs/study.md "What settling costs").
+  EXPECT_EQ(dem_scene_for(o, o.beds[3], 3, 0)["bed"]["settle"],
+            nlohmann::json({{"stiffness_scale", 0.3}, {"rest_speed", 5e-3}, {"contact_fraction_scale", 1.5}}));
+  // Standard settles softened, to 5 mm/s, at 2.5 x the contact fraction (issue 12 §3: F did not move,
+  // docs/study.md "What settling costs").
   nlohmann::json standard = testing::small_study();
   standard["dem"]["fidelity"] = "standard";
   const StudySpec st = parse_study_spec(standard);
-  EXPECT_EQ(dem_scene_for(st, st.beds[3], 3, 0)["bed"]["settle"], nlohmann::json({{"stiffness_scale", 0.1}, {"rest_speed", 5e-3}}));
+  EXPECT_EQ(dem_scene_for(st, st.beds[3], 3, 0)["bed"]["settle"],
+            nlohmann::json({{"stiffness_scale", 0.1}, {"rest_speed", 5e-3}, {"contact_fraction_scale", 2.5}}));
   // Draft: 2 impacts per packing, so replicates 0-1 share a bed and differ in the impact point.
   EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
   EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 1)["ball"]["impact_seed"]);
