@@ -188,7 +188,7 @@ std::string text_report(const ProcessResult& result) {
   if (s.contains("fit")) {
     const json& f = s.at("fit");
     out << "Fit (" << f.at("kind").get<std::string>()
-        << (f.value("residual_scale", "") == "ln_F" ? ", residuals in ln F" : "") << "): " << f.at("message").get<std::string>() << "\n";
+        << (f.value("residual_scale", "") == residual_scale_name(ResidualScale::LnF) ? ", residuals in ln F" : "") << "): " << f.at("message").get<std::string>() << "\n";
     std::snprintf(line, sizeof line, "  RMSE %.3e   R^2 %.6f   %d iterations\n", f.at("rmse").get<double>(),
                   f.at("r_squared").get<double>(), f.at("iterations").get<int>());
     out << line;

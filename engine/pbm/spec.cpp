@@ -484,7 +484,8 @@ std::optional<FitSpec> read_fit(SpecObject& root, const SizeGrid* grid) {
     fit.kind = FitSpec::Kind::Effectiveness;
     // /fit/residual_scale "ln_F": residuals ln F_model - ln F, sigmas (and shared parts) the SEs of ln F, i.e. relative errors of F
     // (pbm/fit_effectiveness.hpp says why that is the scale for a mechanistic F).
-    if (j.text("residual_scale").one_of({"F", "ln_F"}).get_or("F") == "ln_F") fit.residual_scale = ResidualScale::LnF;
+    const std::string f_name = residual_scale_name(ResidualScale::F), ln_f_name = residual_scale_name(ResidualScale::LnF);
+    if (j.text("residual_scale").one_of({f_name, ln_f_name}).get_or(f_name) == ln_f_name) fit.residual_scale = ResidualScale::LnF;
     read_observations(j, grid->size(), fit);
     return fit;
   }
