@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Does a cheaper settling move F? (issue 12 §3; docs/study.md "What settling costs, and two cuts").
+"""Does a cheaper settling move F? (issue 12 §3; docs/study.md "What settling costs, and three cuts measured").
 
 The 50 % binary bed of examples/study-example.json (2 mm coarse + 1 mm fine glass, 1.5 g on 16 x 16 mm,
 10 mm steel ball at 2 m/s) and its two mono references at the **standard** preset (E x 1e-2, beds settled
