@@ -192,6 +192,20 @@ Scene soft_settling_scene() {
   return s;
 }
 
+// As an impact sees a stored bed: its positions at the scene's E, from rest, springs from zero. After 2000
+// steps (~40 contact oscillations) it must still be still: rms below rest_speed, no particle faster than
+// 10 rest_speed (a relaxed bed that kept soft overlaps would spring apart at ~0.1 m/s).
+void expect_stays_at_rest(const Scene& s, const BedParticles& bed, double dt) {
+  Simulation sim(make_simulation_config(s, dt, false), make_particles(s, bed), Ball{});
+  sim.run(2000);
+  double mass = 0.0, v_max = 0.0;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    mass += p.mass[i], v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
+  EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / mass), s.bed.settle.rest_speed);
+  EXPECT_LT(v_max, 10.0 * s.bed.settle.rest_speed);
+}
+
 TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesStiffness) {
   const Scene s = soft_settling_scene();
   const double dt = choose_time_step(s, scene_time_step_limit(s));
@@ -200,17 +214,7 @@ TEST(SettledBed, SoftenedSettlingEndsAtRestAndWithinGravityOverlapAtTheScenesSti
   EXPECT_GT(r.soft_time, 0.0);
   EXPECT_GT(r.simulated_time, r.soft_time) << "a relaxation at the scene's E follows the softened phase";
   EXPECT_LT(r.rms_speed, s.bed.settle.rest_speed);
-  // As an impact sees it: the stored positions at the scene's E, from rest, springs from zero. After
-  // 2000 steps (~40 contact oscillations) the bed must still be still: rms below rest_speed, no particle
-  // faster than 10 rest_speed (a relaxed bed that kept soft overlaps would spring apart at ~0.1 m/s).
-  Simulation sim(make_simulation_config(s, dt, false), make_particles(s, r.bed), Ball{});
-  sim.run(2000);
-  double mass = 0.0, v_max = 0.0;
-  const Particles& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    mass += p.mass[i], v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
-  EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / mass), s.bed.settle.rest_speed);
-  EXPECT_LT(v_max, 10.0 * s.bed.settle.rest_speed);
+  expect_stays_at_rest(s, r.bed, dt);
   // Overlaps: what the scene's E gives under gravity, not the softened phase's (4.6 x larger at E x 0.1).
   const PackingStatistics stats = packing_statistics(s, r.bed);
   const double delta_g = gravity_overlap(s, r.bed, stats.plate_contacts);
@@ -289,14 +293,7 @@ TEST(SettledBed, LongerSettlingStepsEndAtRestInAPackingThatStaysAtRest) {
   ASSERT_TRUE(base.at_rest);
   ASSERT_TRUE(r.at_rest);
   EXPECT_LT(r.steps, base.steps / 2) << r.steps << " against " << base.steps;
-  Simulation sim(make_simulation_config(s, dt, false), make_particles(s, r.bed), Ball{});
-  sim.run(2000);
-  double mass = 0.0, v_max = 0.0;
-  const Particles& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    mass += p.mass[i], v_max = std::max(v_max, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
-  EXPECT_LT(std::sqrt(2.0 * sim.particle_kinetic_energy() / mass), s.bed.settle.rest_speed);
-  EXPECT_LT(v_max, 10.0 * s.bed.settle.rest_speed);
+  expect_stays_at_rest(s, r.bed, dt);
   const PackingStatistics a = packing_statistics(s, base.bed), b = packing_statistics(s, r.bed);
   EXPECT_NEAR(b.height, a.height, 0.1e-3);
   EXPECT_NEAR(b.solid_fraction, a.solid_fraction, 0.02);
