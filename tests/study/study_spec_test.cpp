@@ -52,17 +52,21 @@ TEST(StudySpec, EveryBadFieldIsNamedByItsPointer) {
   j["beds"]["binary"][0]["fines_fractions"][1] = 1.0;  // a mono bed, not binary
   j["beds"]["ternary"][0]["mass_fractions"] = {0.5, 0.5, 0.5};
   j["replicates"]["max"] = 2;                      // below min
+  j["dem"]["settle_contact_fraction_scale"] = 0.0;  // must be > 0
   j["surprise"] = 1;
   const auto e = errors_of(j);
   for (const char* p : {"/class_diameters/1", "/breakage/f_mat", "/breakage/contacts/1", "/dem/ball/impact_speed",
                         "/dem/colour", "/beds/binary/0/fines_fractions/1", "/beds/ternary/0/mass_fractions",
-                        "/replicates/max", "/surprise"})
+                        "/replicates/max", "/dem/settle_contact_fraction_scale", "/surprise"})
     EXPECT_TRUE(names(e, p)) << p;
   if (HasFailure())
     for (const auto& err : e) ADD_FAILURE() << err.pointer << ": " << err.reason;
   // The reason names the limit.
   for (const auto& err : e)
     if (err.pointer == "/breakage/f_mat") { EXPECT_NE(err.reason.find("> 0"), std::string::npos) << err.reason; }
+    else if (err.pointer == "/dem/settle_contact_fraction_scale") {
+      EXPECT_NE(err.reason.find("(0, 10]"), std::string::npos) << err.reason;
+    }
 }
 
 TEST(StudySpec, BedMassOrHeightExactlyOne) {
