@@ -113,6 +113,12 @@ std::string text_report(const ProcessResult& result) {
   if (energy.is_object()) o << energy.value("definition", "") << " shared by " << energy.value("partition", "");
   else o << energy.dump() << " (whole pair)";
   o << ", " << j["settings"]["rate_form"].get<std::string>() << " form\n";
+  if (const auto& st = j["settings"].value("settle", nlohmann::json()); st.is_object()) {  // since 24 Dec 2026
+    const double soft = st.value("stiffness_scale", 1.0);
+    o << "beds settled at " << (soft < 1.0 ? "E × " + num(soft) + " then relaxed at E" : std::string("E"))
+      << ", to an rms speed of " << num(1e3 * st.value("rest_speed", 0.0)) << " mm/s, steps at "
+      << num(st.value("contact_fraction_scale", 1.0)) << " × the contact fraction\n";
+  }
   o << "standard errors from per-packing means (the packing is the unit; "
     << j["settings"].value("impacts_per_packing", 0) << " impacts per packing); mono beds are their own reference "
        "(F = 1 by construction)\n\n";

@@ -98,6 +98,10 @@ ProcessResult study_result(const StudyOutcome& o) {
       {"reference", s.dem.target == BedTarget::SameMass ? "same_mass" : "same_height"},
       {"energy", breakage::to_json(s.breakage.energy)},
       {"impacts_per_packing", s.dem.fidelity.impacts_per_packing},
+      // How the beds were settled: runs that differ only here give other packings (docs/study.md).
+      {"settle", {{"stiffness_scale", s.dem.fidelity.settle_stiffness_scale},
+                  {"rest_speed", s.dem.fidelity.settle_rest_speed},
+                  {"contact_fraction_scale", s.dem.fidelity.settle_contact_fraction_scale}}},
       {"rate_form", breakage::to_string(s.breakage.form)},
       {"contacts", s.breakage.contacts.names()},
       {"replicates", {{"target_se_relative", s.replicates.target_se_relative},

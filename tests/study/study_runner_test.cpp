@@ -76,6 +76,18 @@ TEST(StudyRunner, RunsTheWholeChainOnAMockDem) {
   }
   const std::string report = text_report(res);
   EXPECT_NE(report.find("κ = "), std::string::npos) << report;
+  // How the beds were settled is part of the settings (the small study is draft: unsoftened, 2 mm/s, t_c/50).
+  EXPECT_EQ(res.summary["settings"]["settle"],
+            nlohmann::json({{"stiffness_scale", 1.0}, {"rest_speed", 2e-3}, {"contact_fraction_scale", 1.0}}));
+  EXPECT_NE(report.find("beds settled at E, to an rms speed of 2 mm/s, steps at 1 × the contact fraction\n"),
+            std::string::npos)
+      << report;
+  ProcessResult standard = res;
+  standard.summary["settings"]["settle"] = {{"stiffness_scale", 0.1}, {"rest_speed", 5e-3}, {"contact_fraction_scale", 2.5}};
+  EXPECT_NE(text_report(standard).find("beds settled at E × 0.1 then relaxed at E, to an rms speed of 5 mm/s, steps at 2.5 × "
+                                       "the contact fraction\n"),
+            std::string::npos)
+      << text_report(standard);
   // Classes with a handful of particles are pointed out under the table, and only those.
   ProcessResult trace = res;
   for (auto& b : trace.summary["beds"])
@@ -161,6 +173,7 @@ TEST(StudyRunner, ReportsAResultStoredBeforeTheEnergyAccountingChanged) {
   auto summary = study_result(run_study(parse_study_spec(testing::small_study()), exec, JobContext())).summary;
   summary["settings"]["energy"] = "normal_kinetic";
   summary["settings"].erase("impacts_per_packing");
+  summary["settings"].erase("settle");
   for (auto& b : summary["beds"])
     for (const char* gone : {"impacts", "packings", "ln_F", "energy_balance"}) b.erase(gone);
   std::string report;
