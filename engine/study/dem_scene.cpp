@@ -29,6 +29,12 @@ nlohmann::json material(const MaterialProperties& m, double e_scale) {
 }
 }  // namespace
 
+nlohmann::json settle_settings(const Fidelity& f) {
+  return {{"stiffness_scale", f.settle_stiffness_scale},
+          {"rest_speed", f.settle_rest_speed},
+          {"contact_fraction_scale", f.settle_contact_fraction_scale}};
+}
+
 nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::size_t bed_index, std::size_t replicate) {
   const DemSettings& d = spec.dem;
   const Fidelity& f = d.fidelity;
@@ -38,9 +44,7 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
     classes.push_back({{"diameter", spec.class_diameters[i]}, {"material", "particle"}, {"mass_fraction", bed.mass_fractions[i]}});
   nlohmann::json bed_json = {{"size", {lateral, lateral}}, {"plate_material", "plate"},
                              {"seed", derived_seed(d.seed, bed_index, replicate / f.impacts_per_packing)},
-                             {"settle", {{"stiffness_scale", f.settle_stiffness_scale},
-                                         {"rest_speed", f.settle_rest_speed},
-                                         {"contact_fraction_scale", f.settle_contact_fraction_scale}}}};
+                             {"settle", settle_settings(f)}};
   if (!d.bed_cache_dir.empty()) bed_json["cache_dir"] = d.bed_cache_dir;
   // Same height as the given lateral size: the bed mass scales with the area.
   if (d.target == BedTarget::SameMass) bed_json["mass"] = d.bed_mass * f.lateral_scale * f.lateral_scale;

@@ -23,6 +23,9 @@ std::uint64_t derived_seed(std::uint64_t base, std::size_t bed, std::size_t inde
 
 nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::size_t bed_index, std::size_t replicate);
 
+// The DEM's bed.settle block for a fidelity: what the scenes settle with, and what a result reports of it.
+nlohmann::json settle_settings(const Fidelity& f);
+
 // Rewrites the classes of a record made from dem_scene_for(bed) into study class indices; class_diameter
 // becomes the study's list, and the compliances those of the study's real, unsoftened materials (the
 // energy partition must not depend on a numerical device; method.md §4.1).

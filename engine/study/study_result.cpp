@@ -5,6 +5,7 @@
 #include "breakage/energy_accounting_spec.hpp"
 #include "dem/aggregates.hpp"
 #include "pbm/fit_report_json.hpp"
+#include "study/dem_scene.hpp"
 
 namespace millkin::study {
 
@@ -99,9 +100,7 @@ ProcessResult study_result(const StudyOutcome& o) {
       {"energy", breakage::to_json(s.breakage.energy)},
       {"impacts_per_packing", s.dem.fidelity.impacts_per_packing},
       // How the beds were settled: runs that differ only here give other packings (docs/study.md).
-      {"settle", {{"stiffness_scale", s.dem.fidelity.settle_stiffness_scale},
-                  {"rest_speed", s.dem.fidelity.settle_rest_speed},
-                  {"contact_fraction_scale", s.dem.fidelity.settle_contact_fraction_scale}}},
+      {"settle", settle_settings(s.dem.fidelity)},
       {"rate_form", breakage::to_string(s.breakage.form)},
       {"contacts", s.breakage.contacts.names()},
       {"replicates", {{"target_se_relative", s.replicates.target_se_relative},
