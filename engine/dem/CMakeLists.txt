@@ -5,6 +5,7 @@ add_library(millkin_dem STATIC
   time_step.cpp
   cell_grid.cpp
   neighbor_list.cpp
+  verlet_passes.cpp
   simulation.cpp
   setup.cpp
   bed.cpp

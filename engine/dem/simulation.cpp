@@ -53,7 +53,7 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
                               : static_cast<int>(std::clamp<std::size_t>(n / 2000, 1, static_cast<std::size_t>(omp_get_max_threads())));
   pair_stride_ = friction_ || rolling ? 6 : 3;
   thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
-  top_moves_.assign(2 * static_cast<std::size_t>(threads_), 0.0);
+  top_moves_.assign(static_cast<std::size_t>(threads_), TopMoves{});
   boundary_touch_.assign(n, 0);
   for (int w = 0; w < kBoundaries; ++w) {
     const bool present = w == kPlate ? cfg_.plate : w == kBallSlot ? ball_.present : !cfg_.box.periodic;
@@ -65,11 +65,20 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   (this->*force_pass_)();
 }
 
+// The rows of thread t of `threads`: the same static split for every pass (results do not depend on it).
+namespace {
+std::pair<std::int64_t, std::int64_t> thread_rows(std::int64_t n, int t, int threads) {
+  return {n * t / threads, n * (t + 1) / threads};
+}
+}  // namespace
+
 void Simulation::kick(double h) {
   const auto n = static_cast<std::int64_t>(p_.size());
-  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::int64_t i = 0; i < n; ++i) kick_particle(i, h, gx, gy, gz);
+#pragma omp parallel num_threads(threads_)
+  {
+    const auto [lo, hi] = thread_rows(n, omp_get_thread_num(), threads_);
+    half_kick(p_, lo, hi, h, cfg_.gravity);
+  }
   if (ball_.present)
     for (int k = 0; k < 3; ++k) {
       ball_.v[k] += h * (ball_.f[k] * ball_.inv_mass + cfg_.gravity[k]);
@@ -79,36 +88,19 @@ void Simulation::kick(double h) {
 
 void Simulation::step() {
   const double dt = cfg_.dt, h = 0.5 * dt;
-  // First half kick and the drift in one pass over the particles (the same operations as two passes).
+  // First half kick and the drift in one pass over the particles, with each thread's two largest squared
+  // moves since the last rebuild, then those over all threads.
   const auto n = static_cast<std::int64_t>(p_.size());
-  const double gx = cfg_.gravity[0], gy = cfg_.gravity[1], gz = cfg_.gravity[2];
-  // The two largest squared displacements since the last rebuild, per thread, then over all threads.
 #pragma omp parallel num_threads(threads_)
   {
-    double m1 = 0.0, m2 = 0.0;
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      kick_particle(i, h, gx, gy, gz);
-      p_.x[i] += dt * p_.vx[i];
-      p_.y[i] += dt * p_.vy[i];
-      p_.z[i] += dt * p_.vz[i];
-      const double dx = p_.x[i] - ref_x_[i], dy = p_.y[i] - ref_y_[i], dz = p_.z[i] - ref_z_[i];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > m2) {
-        m2 = std::min(d2, m1);
-        m1 = std::max(d2, m1);
-      }
-    }
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    top_moves_[2 * t] = m1;
-    top_moves_[2 * t + 1] = m2;
+    const int t = omp_get_thread_num();
+    const auto [lo, hi] = thread_rows(n, t, threads_);
+    top_moves_[static_cast<std::size_t>(t)] =
+        half_kick_and_drift(p_, ref_x_.data(), ref_y_.data(), ref_z_.data(), lo, hi, h, dt, cfg_.gravity);
   }
-  double m1 = 0.0, m2 = 0.0;
-  for (const double d2 : top_moves_)
-    if (d2 > m2) {
-      m2 = std::min(d2, m1);
-      m1 = std::max(d2, m1);
-    }
+  TopMoves top;
+  for (const TopMoves& t : top_moves_) top = merge(top, t);
+  const double m1 = top.first, m2 = top.second;
   double ball_d2 = 0.0;
   if (ball_.present) {
     for (int k = 0; k < 3; ++k) {
@@ -212,8 +204,8 @@ void Simulation::compute_forces() {
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    const auto lo = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * t / threads);
-    const auto hi = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (t + 1) / threads);
+    const auto [first, last] = thread_rows(n, t, threads);
+    const auto lo = static_cast<std::int32_t>(first), hi = static_cast<std::int32_t>(last);
     pair_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);
 #pragma omp barrier
     boundary_rows<kModel, kFriction, kRolling, kRecord>(t, lo, hi);

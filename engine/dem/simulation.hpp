@@ -19,6 +19,7 @@
 #include "dem/contact_track.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/particles.hpp"
+#include "dem/verlet_passes.hpp"
 
 namespace millkin::dem {
 
@@ -90,17 +91,6 @@ class Simulation {
     p_.ty[i] = f[4];
     p_.tz[i] = f[5];
   }
-  // v += h (F/m + g), w += h tau/I for particle i
-  void kick_particle(std::int64_t i, double h, double gx, double gy, double gz) {
-    const double im = p_.inv_mass[i], iI = p_.inv_inertia[i];
-    p_.vx[i] += h * (p_.fx[i] * im + gx);
-    p_.vy[i] += h * (p_.fy[i] * im + gy);
-    p_.vz[i] += h * (p_.fz[i] * im + gz);
-    p_.wx[i] += h * p_.tx[i] * iI;
-    p_.wy[i] += h * p_.ty[i] * iI;
-    p_.wz[i] += h * p_.tz[i] * iI;
-  }
-
   SimulationConfig cfg_;
   Particles p_;
   Ball ball_;
@@ -115,7 +105,7 @@ class Simulation {
   int threads_ = 1;
 
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last rebuild
-  std::vector<double> top_moves_;              // per thread: the two largest squared moves since then
+  std::vector<TopMoves> top_moves_;            // per thread: the two largest squared moves since then
   double ball_ref_[3] = {0, 0, 0};
   std::vector<std::int32_t> ball_near_;
   std::vector<std::int8_t> ball_sx_, ball_sy_;

@@ -1,6 +1,6 @@
 #include "pbm/axpy.hpp"
 
-#include "pbm/avx2_clone.hpp"
+#include "common/avx2_clone.hpp"
 
 namespace millkin::pbm {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "pbm/avx2_clone.hpp"
+#include "common/avx2_clone.hpp"
 
 namespace millkin::pbm {
 
