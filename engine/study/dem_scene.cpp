@@ -66,6 +66,7 @@ nlohmann::json dem_scene_for(const StudySpec& spec, const BedSpec& bed, std::siz
       {"time_step", {{"rayleigh_fraction", dem::kDefaultRayleighFraction * f.dt_fraction},
                      {"contact_fraction", dem::kDefaultContactFraction * f.dt_fraction}}},
       {"record", {{"events", true}, {"event_table", false}, {"aggregates", false}, {"history_every", 100000000}}},
+      {"neighbor", {{"skin", kStudyNeighborSkin}}},
   };
   if (d.max_time > 0.0) scene["end"] = {{"max_time", d.max_time}};
   return scene;

@@ -142,6 +142,8 @@ TEST(DemScene, HoldsOnlyPresentClassesAndDistinctSeeds) {
   const StudySpec st = parse_study_spec(standard);
   EXPECT_EQ(dem_scene_for(st, st.beds[3], 3, 0)["bed"]["settle"],
             nlohmann::json({{"stiffness_scale", 0.1}, {"rest_speed", 5e-3}, {"contact_fraction_scale", 2.5}}));
+  // The study's skin reaches the DEM's scene (the real-DEM study tests parse such scenes).
+  EXPECT_EQ(scene["neighbor"], nlohmann::json({{"skin", kStudyNeighborSkin}}));
   // Draft: 2 impacts per packing, so replicates 0-1 share a bed and differ in the impact point.
   EXPECT_EQ(scene["bed"]["seed"], dem_scene_for(spec, binary, 3, 1)["bed"]["seed"]);
   EXPECT_NE(scene["ball"]["impact_seed"], dem_scene_for(spec, binary, 3, 1)["ball"]["impact_seed"]);
