@@ -1,6 +1,6 @@
 #pragma once
 // Bed preparation: random non-overlapping insertion above the plate, settling under gravity until at
-// rest (deterministic for a seed and thread count), and a cache of settled beds in HDF5 keyed by a hash
+// rest (deterministic for a seed, on any thread count), and a cache of settled beds in HDF5 keyed by a hash
 // of everything that defines the bed, so impacts at other speeds or points reuse it.
 #include <string>
 
