@@ -62,21 +62,14 @@ TopMoves half_kick_and_drift(Particles& p, const double* ref_x, const double* re
     half_kick(p, b, b + len, h, gravity);
     drift_loop(len, dt, p.x.data() + b, p.y.data() + b, p.z.data() + b, p.vx.data() + b, p.vy.data() + b,
                p.vz.data() + b, ref_x + b, ref_y + b, ref_z + b, d2);
-    for (std::int64_t k = 0; k < len; ++k)
-      if (d2[k] > top.second) {
-        top.second = std::min(d2[k], top.first);
-        top.first = std::max(d2[k], top.first);
-      }
+    for (std::int64_t k = 0; k < len; ++k) top.add(d2[k]);
   }
   return top;
 }
 
 TopMoves merge(TopMoves a, TopMoves b) {
-  for (const double d2 : {b.first, b.second})
-    if (d2 > a.second) {
-      a.second = std::min(d2, a.first);
-      a.first = std::max(d2, a.first);
-    }
+  a.add(b.first);
+  a.add(b.second);
   return a;
 }
 

@@ -3,6 +3,7 @@
 // them is simulation.cpp's): each row is its own, so results do not depend on the split. Compiled with an AVX2
 // clone (common/avx2_clone.hpp): without FMA every element gets the same multiplies and adds in the same
 // order as the portable version, so the results do not depend on the CPU either.
+#include <algorithm>
 #include <cstdint>
 
 #include "dem/particles.hpp"
@@ -12,6 +13,12 @@ namespace millkin::dem {
 // The two largest squared moves since the last neighbour rebuild (first >= second), which decide the next.
 struct TopMoves {
   double first = 0.0, second = 0.0;
+  void add(double d2) {
+    if (d2 > second) {
+      second = std::min(d2, first);
+      first = std::max(d2, first);
+    }
+  }
 };
 
 // v += h (F/m + g), w += h tau/I
