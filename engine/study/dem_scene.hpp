@@ -22,8 +22,8 @@ std::vector<int> present_classes(const BedSpec& bed);
 std::uint64_t derived_seed(std::uint64_t base, std::size_t bed, std::size_t index);
 
 // The Verlet skin of the study's scenes, as a fraction of the smallest diameter (the engine's default is
-// 0.1). A study's impact throws fines at up to ~3x the ball's speed, so with 0.1 the list was rebuilt every
-// few steps: 40 % of a paper-scale impact's time. 0.25 takes that impact to 0.78x its CPU, the example
+// 0.1). A study's impact throws fines at up to ~3x the ball's speed, so with 0.1 rebuilding the list took
+// 40 % of a paper-scale impact's time (perf). 0.25 takes that impact to 0.78x its CPU, the example
 // study's draft run to 0.95x; no physics changes, only which non-touching pairs the list holds
 // (docs/study.md "The study's neighbour skin").
 inline constexpr double kStudyNeighborSkin = 0.25;
