@@ -26,7 +26,7 @@ std::int8_t periodic_image(int found_in, double d, double L, bool periodic) {
 }  // namespace
 
 void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels& levels, double skin,
-                         bool with_history, bool with_tracks, int threads) {
+                         bool with_history, bool with_tracks, bool with_transpose, int threads) {
   box_ = box;
   skin_ = skin;
   level_r_max_ = levels.r_max;
@@ -138,7 +138,12 @@ void NeighborList::build(const Particles& p, const Box& box, const RadiusLevels&
     }
   row_start.swap(new_start);
   j.swap(new_j);
-  build_transpose(n);
+  if (with_transpose) {
+    build_transpose(n);
+  } else {
+    in_start.clear();
+    transposed.clear();
+  }
   image.swap(new_image);
   touching.swap(new_touching);
   xi.swap(new_xi);

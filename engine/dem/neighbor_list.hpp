@@ -19,9 +19,10 @@ inline int image_sy(std::uint8_t code) { return code % 3 - 1; }
 
 class NeighborList {
  public:
-  // Rebuilds from the current (wrapped) positions; pairs closer than r_i + r_j + skin are kept.
+  // Rebuilds from the current (wrapped) positions; pairs closer than r_i + r_j + skin are kept. The
+  // transpose (below) only when asked: the threaded force gather reads it.
   void build(const Particles& p, const Box& box, const RadiusLevels& levels, double skin, bool with_history,
-             bool with_tracks, int threads);
+             bool with_tracks, bool with_transpose, int threads);
 
   // Particles whose centres lie within r_ball + r_j + margin of the point (via the same grids): used
   // for the ball, which is never binned. Positions may have moved up to a skin since the build.
@@ -39,8 +40,8 @@ class NeighborList {
   std::vector<double> xi;               // tangential spring, 3 per slot (when friction)
   std::vector<ContactTrack> track;      // open contact events, per slot (when recording)
   // The transpose, by partner: position q in [in_start[p], in_start[p + 1]) holds, in ascending slot order,
-  // a slot whose partner is p; transposed[s] is slot s's position q. A particle's force is gathered
-  // through it in an order fixed by the list alone, whatever the thread count.
+  // a slot whose partner is p; transposed[s] is slot s's position q. With threads, a particle's force is
+  // gathered through it in an order fixed by the list alone. Empty when not asked for.
   std::vector<std::int32_t> in_start;    // N + 1
   std::vector<std::int32_t> transposed;  // by slot
 

@@ -52,6 +52,7 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   threads_ = cfg_.threads > 0 ? cfg_.threads
                               : static_cast<int>(std::clamp<std::size_t>(n / 2000, 1, static_cast<std::size_t>(omp_get_max_threads())));
   pair_stride_ = friction_ || rolling ? 6 : 3;
+  if (threads_ == 1) reaction_.assign(static_cast<std::size_t>(pair_stride_) * n, 0.0);
   thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
   top_moves_.assign(static_cast<std::size_t>(threads_), TopMoves{});
   boundary_touch_.assign(n, 0);
@@ -145,11 +146,14 @@ void Simulation::rebuild() {
   ref_x_ = p_.x;
   ref_y_ = p_.y;
   ref_z_ = p_.z;
-  list_.build(p_, cfg_.box, levels_, cfg_.skin, friction_, cfg_.record_events, threads_);
-  // Zero for every pair; the pair loop writes the touching ones before the gather reads them.
-  const std::size_t shares = static_cast<std::size_t>(pair_stride_) * list_.pairs();
-  if (pair_force_.capacity() < shares) pair_force_.reserve(shares + shares / 4);  // as the list's buffers
-  pair_force_.assign(shares, 0.0);
+  const bool stored = threads_ > 1;  // one thread adds each reaction at once and needs no transpose
+  list_.build(p_, cfg_.box, levels_, cfg_.skin, friction_, cfg_.record_events, stored, threads_);
+  if (stored) {
+    // Zero for every pair; the pair loop writes the touching ones before the gather reads them.
+    const std::size_t shares = static_cast<std::size_t>(pair_stride_) * list_.pairs();
+    if (pair_force_.capacity() < shares) pair_force_.reserve(shares + shares / 4);  // as the list's buffers
+    pair_force_.assign(shares, 0.0);
+  }
   rebuild_ball_list();
   ++rebuilds_;
 }
@@ -242,6 +246,10 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
   const double* __restrict m_star = list_.m_star.data();
   ContactTrack* tracks = list_.track.data();
 
+  // One thread: each reaction is added to the partner's sum at once (in slot order, so in the order the
+  // gather of more threads adds them); more: stored at the pair's place in the transpose.
+  const bool direct = threads_ == 1;
+  double* __restrict reaction = reaction_.data();
   double* __restrict share = pair_force_.data();
   const std::int32_t* __restrict transposed = list_.transposed.data();
   constexpr std::size_t stride = kFriction || kRolling ? 6 : 3;
@@ -255,10 +263,12 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
         const double rs = ri + rad[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) {
-          if (touching[s]) {  // separation: end the spring and the event, clear the partner's share
+          if (touching[s]) {  // separation: end the spring and the event, clear the partner's stored share
             touching[s] = 0;
-            double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
-            for (std::size_t k = 0; k < stride; ++k) sj[k] = 0.0;
+            if (!direct) {
+              double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
+              for (std::size_t k = 0; k < stride; ++k) sj[k] = 0.0;
+            }
             if constexpr (kFriction) {
               double* h = hist + 3 * static_cast<std::size_t>(s);
               h[0] = h[1] = h[2] = 0.0;
@@ -303,16 +313,19 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
         double* h = kFriction ? hist + 3 * static_cast<std::size_t>(s) : dummy;
         ContactOutput out;
         evaluate_contact<kModel, kFriction, kRolling, kRecord>(table.pair(mat[i], mat[j]), in, dt, clip, h, out);
-        double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
-        for (int k = 0; k < 3; ++k) {
-          fi[k] += out.f[k];
-          sj[k] = -out.f[k];
-        }
-        if constexpr (kFriction || kRolling) {
-          for (int k = 0; k < 3; ++k) {
-            ti[k] += out.t_i[k];
-            sj[3 + k] = out.t_j[k];
-          }
+        for (int k = 0; k < 3; ++k) fi[k] += out.f[k];
+        if constexpr (kFriction || kRolling)
+          for (int k = 0; k < 3; ++k) ti[k] += out.t_i[k];
+        if (direct) {
+          double* rj_sum = reaction + stride * static_cast<std::size_t>(j);
+          for (int k = 0; k < 3; ++k) rj_sum[k] += -out.f[k];
+          if constexpr (kFriction || kRolling)
+            for (int k = 0; k < 3; ++k) rj_sum[3 + k] += out.t_j[k];
+        } else {
+          double* sj = share + stride * static_cast<std::size_t>(transposed[s]);
+          for (int k = 0; k < 3; ++k) sj[k] = -out.f[k];
+          if constexpr (kFriction || kRolling)
+            for (int k = 0; k < 3; ++k) sj[3 + k] = out.t_j[k];
         }
         if constexpr (kRecord) track_contact(tracks[s], time_, in.m_star, out, in.delta, dt);
       }
@@ -320,8 +333,8 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
     }
 }
 
-// Rows [lo, hi): each particle's own row sum plus the shares its partners stored (ascending slot), then the
-// plate and walls of each particle.
+// Rows [lo, hi): each particle's own row sum plus the sum of its partners' reactions (ascending slot, from
+// zero: added at once by one thread, gathered from the stored shares by more), then its plate and walls.
 template <NormalModel kModel, bool kFriction, bool kRolling, bool kRecord>
 MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int32_t hi) {
   const double Lx = cfg_.box.Lx, Ly = cfg_.box.Ly;
@@ -331,16 +344,24 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
   const double* __restrict rad = p_.radius.data();
   const bool walls = !cfg_.box.periodic;
   auto& events = thread_events_[static_cast<std::size_t>(t)];
+  const bool direct = threads_ == 1;
+  double* __restrict reaction = reaction_.data();
   const double* __restrict share = pair_force_.data();
   const std::int32_t* __restrict in_start = list_.in_start.data();
   constexpr std::size_t stride = kFriction || kRolling ? 6 : 3;
     for (std::int32_t i = lo; i < hi; ++i) {
+      double r[6] = {0, 0, 0, 0, 0, 0};
+      if (direct) {  // taken, and cleared for the next step
+        double* ri_sum = reaction + stride * static_cast<std::size_t>(i);
+        for (std::size_t k = 0; k < stride; ++k) r[k] = ri_sum[k], ri_sum[k] = 0.0;
+      } else {  // zero for pairs not touching: adding +0.0 to a sum started at +0.0 leaves it as it is
+        const double* sh = share + stride * static_cast<std::size_t>(in_start[i]);
+        const double* sh_end = share + stride * static_cast<std::size_t>(in_start[i + 1]);
+        for (; sh < sh_end; sh += stride)
+          for (std::size_t k = 0; k < stride; ++k) r[k] += sh[k];
+      }
       double f[6] = {p_.fx[i], p_.fy[i], p_.fz[i], p_.tx[i], p_.ty[i], p_.tz[i]};
-      // The partners' shares, zero for pairs not touching (adding +0.0 leaves a sum as it is).
-      const double* sh = share + stride * static_cast<std::size_t>(in_start[i]);
-      const double* sh_end = share + stride * static_cast<std::size_t>(in_start[i + 1]);
-      for (; sh < sh_end; sh += stride)
-        for (std::size_t k = 0; k < stride; ++k) f[k] += sh[k];
+      for (std::size_t k = 0; k < stride; ++k) f[k] += r[k];
       set_force(i, f);
       const std::uint8_t touched = boundary_touch_[i];
       if (touched & ~(1u << kBallSlot)) boundary_touch_[i] = touched & static_cast<std::uint8_t>(1u << kBallSlot);
@@ -508,7 +529,7 @@ std::size_t Simulation::bytes() const {
   std::size_t b = 0;
   b += 19 * p_.x.capacity() * sizeof(double) + 2 * p_.klass.capacity() * sizeof(std::int32_t);
   b += 3 * ref_x_.capacity() * sizeof(double);
-  b += pair_force_.capacity() * sizeof(double);
+  b += (pair_force_.capacity() + reaction_.capacity()) * sizeof(double);
   for (int w = 0; w < kBoundaries; ++w)
     b += boundary_xi_[static_cast<std::size_t>(w)].capacity() * sizeof(double) +
          boundary_track_[static_cast<std::size_t>(w)].capacity() * sizeof(ContactTrack);

@@ -4,11 +4,13 @@
 // against the particle cells its bounding box covers.
 //
 // Determinism, whatever the thread count: a pair's force on the particle of its row is summed in that row,
-// in slot order; its reaction on the partner is stored at the pair's place in the list's transpose and, after
-// a barrier, each particle adds its stored reactions in that (ascending slot) order; then the plate, walls
-// and ball in a fixed order. Every particle's force is so summed in one order that the neighbour list alone
-// fixes (LAMMPS's newton-off and GPU DEM codes get the same by computing each pair twice; here it is
-// computed once and stored).
+// in slot order; its reactions on a particle are summed apart, from zero, in ascending slot order, and that
+// sum is added to the row's; then the plate, walls and ball in a fixed order. With more than one thread each
+// reaction is stored at the pair's place in the list's transpose and, after a barrier, each particle gathers
+// its run of them; one thread visits the slots in ascending order anyway and adds each reaction to the
+// partner's sum at once (the same additions in the same order, without the store, the transpose and the
+// gather). Every particle's force is so summed in one order that the neighbour list alone fixes (LAMMPS's
+// newton-off and GPU DEM codes get the same by computing each pair twice; here it is computed once).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -115,6 +117,8 @@ class Simulation {
   // 3 when neither friction nor rolling can make a torque): zero while the pair does not touch, so the
   // gather reads each particle's run straight through.
   std::vector<double> pair_force_;
+  // One thread: each particle's reaction sum so far this step (pair_stride_ doubles per particle).
+  std::vector<double> reaction_;
   int pair_stride_ = 6;
   // Boundary springs and open events: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball, one array per
   // boundary indexed by particle, held only for the boundaries the scene has (no walls in a periodic bed, no

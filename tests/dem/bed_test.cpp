@@ -371,7 +371,7 @@ TEST(NeighborList, SizeRatio10FindsExactlyTheBruteForcePairs) {
     ASSERT_EQ(levels.r_max.size(), 2u);
     const double skin = 0.0001;
     NeighborList list;
-    list.build(p, box, levels, skin, true, false, 1);
+    list.build(p, box, levels, skin, true, false, false, 1);
     std::set<std::pair<int, int>> found;
     for (std::size_t i = 0; i + 1 < list.row_start.size(); ++i)
       for (auto k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
@@ -383,7 +383,7 @@ TEST(NeighborList, SizeRatio10FindsExactlyTheBruteForcePairs) {
     EXPECT_EQ(found, expected) << (periodic ? "periodic" : "walls");
     // The same with two threads.
     NeighborList list2;
-    list2.build(p, box, levels, skin, true, false, 2);
+    list2.build(p, box, levels, skin, true, false, true, 2);
     EXPECT_EQ(list2.j, list.j);
   }
 }
