@@ -97,8 +97,9 @@ TEST(Memory, TwoHundredThousandParticlesFitAndStep) {
   std::printf("200k particles: %.0f bytes/particle held by the simulation (events on), RSS +%.0f bytes/particle\n",
               per_particle, 1024.0 * static_cast<double>(after - before) / static_cast<double>(b.size()));
   EXPECT_EQ(sim.particles().size(), 200000u);
-  // 801 bytes per particle when measured (24 Dec 2026; 1,354 when every particle held springs and 64-byte
-  // event tracks for all six boundaries: a periodic bed without a ball holds the plate's only, tracks are 40 B).
+  // 801 bytes per particle when measured (24 Dec 2026, two threads; 1,354 when every particle held springs and
+  // 64-byte event tracks for all six boundaries: a periodic bed without a ball holds the plate's only, tracks are
+  // 40 B). One thread holds no per-slot reaction shares: 650 (25 Dec 2026, OMP_NUM_THREADS=1).
   EXPECT_LT(per_particle, 1100.0);
 }
 
