@@ -52,7 +52,8 @@ Simulation::Simulation(SimulationConfig config, Particles particles, Ball ball)
   threads_ = cfg_.threads > 0 ? cfg_.threads
                               : static_cast<int>(std::clamp<std::size_t>(n / 2000, 1, static_cast<std::size_t>(omp_get_max_threads())));
   pair_stride_ = friction_ || rolling ? 6 : 3;
-  if (threads_ == 1) reaction_.assign(static_cast<std::size_t>(pair_stride_) * n, 0.0);
+  direct_reactions_ = threads_ == 1;
+  if (direct_reactions_) reaction_.assign(static_cast<std::size_t>(pair_stride_) * n, 0.0);
   thread_events_ = std::vector<std::vector<ContactEvent>>(static_cast<std::size_t>(threads_));
   top_moves_.assign(static_cast<std::size_t>(threads_), TopMoves{});
   boundary_touch_.assign(n, 0);
@@ -146,7 +147,7 @@ void Simulation::rebuild() {
   ref_x_ = p_.x;
   ref_y_ = p_.y;
   ref_z_ = p_.z;
-  const bool stored = threads_ > 1;  // one thread adds each reaction at once and needs no transpose
+  const bool stored = !direct_reactions_;  // the gather of more threads reads the transpose
   list_.build(p_, cfg_.box, levels_, cfg_.skin, friction_, cfg_.record_events, stored, threads_);
   if (stored) {
     // Zero for every pair; the pair loop writes the touching ones before the gather reads them.
@@ -248,7 +249,7 @@ MILLKIN_HOT_LOOP void Simulation::pair_rows(int t, std::int32_t lo, std::int32_t
 
   // One thread: each reaction is added to the partner's sum at once (in slot order, so in the order the
   // gather of more threads adds them); more: stored at the pair's place in the transpose.
-  const bool direct = threads_ == 1;
+  const bool direct = direct_reactions_;
   double* __restrict reaction = reaction_.data();
   double* __restrict share = pair_force_.data();
   const std::int32_t* __restrict transposed = list_.transposed.data();
@@ -344,7 +345,7 @@ MILLKIN_HOT_LOOP void Simulation::boundary_rows(int t, std::int32_t lo, std::int
   const double* __restrict rad = p_.radius.data();
   const bool walls = !cfg_.box.periodic;
   auto& events = thread_events_[static_cast<std::size_t>(t)];
-  const bool direct = threads_ == 1;
+  const bool direct = direct_reactions_;
   double* __restrict reaction = reaction_.data();
   const double* __restrict share = pair_force_.data();
   const std::int32_t* __restrict in_start = list_.in_start.data();

@@ -117,7 +117,9 @@ class Simulation {
   // 3 when neither friction nor rolling can make a torque): zero while the pair does not touch, so the
   // gather reads each particle's run straight through.
   std::vector<double> pair_force_;
-  // One thread: each particle's reaction sum so far this step (pair_stride_ doubles per particle).
+  // One thread (direct_reactions_, set once): each particle's reaction sum so far this step (pair_stride_
+  // doubles per particle), instead of the stored shares.
+  bool direct_reactions_ = true;
   std::vector<double> reaction_;
   int pair_stride_ = 6;
   // Boundary springs and open events: [0] plate, [1..4] walls x-, x+, y-, y+, [5] ball, one array per

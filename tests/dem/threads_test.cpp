@@ -4,9 +4,10 @@
 // What holds: the same bits. A particle's force is summed in one order that the neighbour list alone fixes
 // (its row in slot order, plus its partners' reactions summed in ascending slot, then plate, walls, ball;
 // simulation.hpp), so the thread count cannot change it. One thread adds each reaction at once, two store
-// them and gather: this test is also what shows the two paths add the same numbers in the same order. Before that order was fixed (each thread summed
-// into its own buffer, buffers added in thread order) this test measured 9,314 of 9,600 coordinates
-// different (2.1e-12 relative) and event fields up to 7.8e-7 apart; it asserted 1e-10 and 1e-5 then.
+// them and gather: this test is also what shows the two paths add the same numbers in the same order.
+// Before that order was fixed (each thread summed into its own buffer, buffers added in thread order) this
+// test measured 9,314 of 9,600 coordinates different (2.1e-12 relative) and event fields up to 7.8e-7
+// apart; it asserted 1e-10 and 1e-5 then.
 // Checked here: every coordinate and every event field exactly equal (a stricter form of the issue's
 // 1e-12 relative), so any change of summation order, a race or a lost contribution fails.
 //
