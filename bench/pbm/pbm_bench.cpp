@@ -8,6 +8,10 @@
 //   pbm-bench profile N general|geometric REPEATS
 //                                         only the tight case's solves, for perf / callgrind
 //   pbm-bench accuracy                    prints the accuracy-versus-cost table
+//   pbm-bench precision                   work against error over rtol 1e-5..1e-10 on issue 12's case (61
+//                                         outputs): the non-linear problem at N = 30 and 240 against a rtol 1e-12
+//                                         solve, the linear one (kappa 0, forced through CVODE) against the exact
+//                                         solution (Reid's, or the matrix exponential where rates coincide); median CPU time, steps, max |dm|
 //   pbm-bench split N1,N2,...             cost of the split power law's dense Newton solve: the same F
 //                                         (omega_a = omega_d = 1, so the same steps) as the power law with its
 //                                         rank-one structured solve, median times
@@ -132,6 +136,52 @@ int profile(std::size_t n, const std::string& path, int repeats) {
   return 0;
 }
 
+// Work against error: what a tolerance buys. Two integrator settings compare fairly only along these curves
+// (fewer steps at one rtol may be a looser answer); build both and run this mode with each.
+int precision() {
+  const std::vector<double> times = tight_times();
+  std::printf("| problem | rtol | CPU ms (median) | steps | linear setups | max |dm| vs reference | max |dm| / max(m, 1e-6) |\n|---|---|---|---|---|---|---|\n");
+  struct Case {
+    std::string name;
+    Problem problem;
+    Solution reference;
+  };
+  std::vector<Case> cases;
+  for (const std::size_t n : {std::size_t{30}, std::size_t{240}}) {
+    Problem general = bench_problem(n);
+    general.b_recurrence.reset();
+    SolverOptions tight_o;
+    tight_o.rtol = 1e-12;
+    tight_o.atol = 1e-16;
+    Solution reference = solve(general, times, tight_o);
+    cases.push_back({"non-linear N = " + std::to_string(n) + ", general b", general, reference});
+  }
+  const Problem linear = bench_problem(30, 0.0);
+  cases.push_back({"linear N = 30 (exact)", linear, solve(linear, times)});
+  if (cases.back().reference.stats.method.rfind("exact-", 0) != 0) throw std::runtime_error("the linear case was not exact: " + cases.back().reference.stats.method);
+  for (const Case& c : cases) {
+    for (const double rtol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+      SolverOptions o;
+      o.method = Method::Cvode;
+      o.rtol = rtol;
+      o.atol = rtol * 1e-6;  // below every class the relative column reads (1e-6)
+      const int repeats = c.problem.size() <= 60 ? 21 : 7;
+      std::vector<double> cpu;
+      Solution sol;
+      for (int r = 0; r < repeats; ++r) {
+        const double c0 = cpu_seconds();
+        sol = solve(c.problem, times, o);
+        cpu.push_back(cpu_seconds() - c0);
+      }
+      const Eigen::ArrayXXd dm = (sol.m - c.reference.m).array().abs();
+      const double relative = (dm / c.reference.m.array().abs().max(1e-6)).maxCoeff();
+      std::printf("| %s | %.0e | %.3f | %ld | %ld | %.2e | %.2e |\n", c.name.c_str(), rtol, median(cpu) * 1e3,
+                  sol.stats.steps, sol.stats.linear_setups, dm.maxCoeff(), relative);
+    }
+  }
+  return 0;
+}
+
 int tight(const std::string& out_dir, const std::string& list) {
   const std::vector<double> times = tight_times();
   std::stringstream ss(list);
@@ -220,7 +270,7 @@ int accuracy() {
     for (double rtol : {1e-3, 1e-4, 1e-6, 1e-8, 1e-10}) {
       SolverOptions o;
       o.rtol = rtol;
-      o.atol = rtol * 1e-4;
+      o.atol = rtol * 1e-6;  // below every class the relative column reads (1e-6)
       const auto [seconds, sol] = timed_solve(p, o, 9);
       const double error = (passing_on_coarse_sieves(sol, n) - reference).cwiseAbs().maxCoeff();
       const double solver_error = (sol.m - same_grid_reference.m).cwiseAbs().maxCoeff();
@@ -269,7 +319,8 @@ int main(int argc, char** argv) {
   if (mode == "tight" && argc == 4) return tight(argv[2], argv[3]);
   if (mode == "profile" && argc == 5) return profile(std::stoul(argv[2]), argv[3], std::stoi(argv[4]));
   if (mode == "accuracy") return accuracy();
+  if (mode == "precision" && argc == 2) return precision();
   if (mode == "split" && argc == 3) return split(argv[2]);
-  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench tight OUT_DIR N1,N2,... | pbm-bench accuracy | pbm-bench split N1,N2,...\n");
+  std::fprintf(stderr, "usage: pbm-bench scaling OUT_DIR N1,N2,... | pbm-bench tight OUT_DIR N1,N2,... | pbm-bench accuracy | pbm-bench precision | pbm-bench split N1,N2,...\n");
   return 2;
 }

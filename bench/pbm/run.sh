@@ -26,6 +26,10 @@ echo "## Accuracy versus cost (millkin CVODE, analytic Jacobian, default linear 
 echo
 "$build/bench/pbm/pbm-bench" accuracy
 echo
+echo "## Work against error over rtol (issue 12's case, 61 outputs, atol = 1e-6 rtol)"
+echo
+"$build/bench/pbm/pbm-bench" precision
+echo
 echo "## The batch-milling fit: CVODES forward sensitivities vs central differences (issue 12 §1)"
 echo
 "$build/bench/pbm/pbm-fit-bench" fit "$root/examples/pbm-fit.json" "${PBM_FIT_REPEATS:-5}"

@@ -79,7 +79,7 @@ def main():
         return tight(sys.argv[2], sys.argv[3].split(","))
     out_dir, sizes = sys.argv[1], sys.argv[2].split(",")
     print("| N | millkin structured (ms) | millkin SUNLinSol_Dense (ms) | millkin Eigen LU (ms) | scipy BDF (ms) "
-          "| scipy / structured | scipy / SUNLinSol_Dense | millkin steps | scipy evaluations | max abs difference of m(t_end) |")
+          "| scipy / structured | scipy / SUNLinSol_Dense | millkin steps structured / dense | scipy evaluations | max abs difference of m(t_end) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for n in sizes:
         p = json.load(open(f"{out_dir}/problem_{n}.json"))
@@ -101,7 +101,7 @@ def main():
         diff = np.max(np.abs(sol.y[:, -1] - np.array(mk["m_final"])))
         print(f"| {n} | {1e3 * structured:.3f} | {1e3 * dense:.3f} | {1e3 * eigen:.3f} | {1e3 * scipy_s:.1f} "
               f"| {scipy_s / structured:.0f}x | {scipy_s / dense:.1f}x "
-              f"| {mk['sundials_dense']['steps']} | {sol.nfev} fev, {sol.njev} jac, {sol.nlu} LU | {diff:.1e} |")
+              f"| {mk['structured']['steps']} / {mk['sundials_dense']['steps']} | {sol.nfev} fev, {sol.njev} jac, {sol.nlu} LU | {diff:.1e} |")
         sys.stdout.flush()
 
 
