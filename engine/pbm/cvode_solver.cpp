@@ -24,6 +24,10 @@ namespace millkin::pbm {
 
 namespace {
 
+// The smallest growth CVODE takes after a successful step with the structured solver (it must exceed 1;
+// see integrate below).
+constexpr double kStepGrowthThreshold = 1.01;
+
 struct CallbackData {
   const Problem* problem;
   const RhsParameterDerivatives* derivatives = nullptr;  // set when sensitivities are solved for
@@ -264,6 +268,12 @@ Solution integrate(const Problem& p, const std::vector<double>& times, const Sol
                                     "make_structured_linear_solver");
     check(CVodeSetLinearSolver(s.cvode, s.linear_solver, s.matrix), "CVodeSetLinearSolver", data);
     check(CVodeSetLinSysFn(s.cvode, structured_linear_system), "CVodeSetLinSysFn", data);
+    // CVODE keeps its step after a success unless it may grow 1.5× (its default band, which spares a dense
+    // LU refactorisation: the dense solvers below keep it). With this solver a new Newton matrix is O(N) to
+    // O(N²) and comes only when γ moves by 30 %, so the step grows whenever the error test allows: same
+    // tolerance, fewer steps and a smaller error on the non-linear problems measured (issue 12's case: 326 →
+    // 264 steps at N = 30), `pbm-bench precision`; with a dense LU it only added setups (docs/pbm.md).
+    check(CVodeSetEtaFixedStepBounds(s.cvode, 0.0, kStepGrowthThreshold), "CVodeSetEtaFixedStepBounds", data);
   } else {
     s.matrix = check_created(SUNDenseMatrix(n, n, s.context), "SUNDenseMatrix");
     if (options.linear_solver == LinearSolver::EigenLU)

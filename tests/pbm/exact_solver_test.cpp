@@ -53,7 +53,10 @@ TEST(ExactSolver, CvodeOutputsBetweenItsStepsMatchReidToTheTolerance) {
   const Solution cvode = solved_by_cvode(p, times, 1e-8, 1e-14);
   ASSERT_EQ(cvode.stats.method, "cvode-bdf");
   EXPECT_LT(cvode.stats.steps, static_cast<long>(times.size()));  // outputs fall between steps, not stepped to
-  EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-6), 2e-6)  // measured 8.3e-7
+  // Measured 2.9e-6 (8.3e-7 while CVODE kept its step unless it could grow 1.5×: the steps that grow by less
+  // cost the smallest classes' relative accuracy on this linear problem, which Auto solves exactly anyway;
+  // `pbm-bench precision` has both settings' work against error, docs/pbm.md).
+  EXPECT_LE(max_relative_error(cvode.m, exact.m, 1e-6), 5e-6)
       << cvode.stats.steps << " steps";
   EXPECT_GE(cvode.m.minCoeff(), 0.0);
   for (Eigen::Index t = 0; t < cvode.m.cols(); ++t) EXPECT_NEAR(cvode.m.col(t).sum(), 1.0, 1e-14);
