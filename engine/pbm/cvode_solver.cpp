@@ -102,9 +102,10 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* user
 // set to 0 and the positive part rescaled to unit mass. BDF alone keeps sum(m) only to the Newton tolerance,
 // and its tiny negative undershoots would otherwise persist; the correction is of the order of that
 // tolerance, so accuracy is unchanged. The error estimate loses its component along the mass direction.
+// The positive part stays an expression: a vector of it was a heap allocation three times a step.
 int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N_Vector err, void*) {
   const auto y = as_eigen(ycur);
-  const Eigen::VectorXd positive = y.cwiseMax(0.0);
+  const auto positive = y.cwiseMax(0.0);
   const double mass = positive.sum();
   if (!(mass > 0.0)) return 1;  // recoverable: CVODE retries with a smaller step
   as_eigen(corr) = positive / mass - y;
@@ -120,7 +121,7 @@ int simplex_projection(sunrealtype, N_Vector ycur, N_Vector corr, sunrealtype, N
 // round-off where a class is emptied. Projected onto the simplex, or clipped at zero, as the steps are.
 void hold_output_as_the_steps(Positivity positivity, Eigen::Map<Eigen::VectorXd> y) {
   if (positivity == Positivity::None) return;
-  const Eigen::VectorXd positive = y.cwiseMax(0.0);
+  const auto positive = y.cwiseMax(0.0);  // element by element, so y may be assigned from it
   const double mass = positive.sum();
   if (positivity == Positivity::Projection && mass > 0.0)
     y = positive / mass;

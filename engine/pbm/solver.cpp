@@ -59,10 +59,10 @@ Solution solve(const Problem& problem, const std::vector<double>& times, const S
   sol.k.resize(n, nt);
   sol.mass_balance_error = 0.0;
   sol.min_mass = nt > 0 ? sol.m.minCoeff() : 0.0;
+  Eigen::VectorXd m, k, F;  // reused by every output
   for (Eigen::Index t = 0; t < nt; ++t) {
-    const Eigen::VectorXd m = sol.m.col(t);
+    m = sol.m.col(t);
     if (!m.allFinite()) throw std::runtime_error("solve: the solution is not finite at output " + std::to_string(t));
-    Eigen::VectorXd k, F;
     sol.floor_hit |= breakage_rates(problem, m, k, F);
     sol.F.col(t) = F;
     sol.k.col(t) = k;
