@@ -11,7 +11,8 @@
 //   pbm-bench precision                   work against error over rtol 1e-5..1e-10 on issue 12's case (61
 //                                         outputs): the non-linear problem at N = 30 and 240 against a rtol 1e-12
 //                                         solve, the linear one (kappa 0, forced through CVODE) against the exact
-//                                         solution (Reid's, or the matrix exponential where rates coincide); median CPU time, steps, max |dm|
+//                                         solution (Reid's, or the matrix exponential where rates coincide);
+//                                         median CPU time, steps, max |dm|
 //   pbm-bench split N1,N2,...             cost of the split power law's dense Newton solve: the same F
 //                                         (omega_a = omega_d = 1, so the same steps) as the power law with its
 //                                         rank-one structured solve, median times
@@ -140,7 +141,8 @@ int profile(std::size_t n, const std::string& path, int repeats) {
 // (fewer steps at one rtol may be a looser answer); build both and run this mode with each.
 int precision() {
   const std::vector<double> times = tight_times();
-  std::printf("| problem | rtol | CPU ms (median) | steps | linear setups | max |dm| vs reference | max |dm| / max(m, 1e-6) |\n|---|---|---|---|---|---|---|\n");
+  std::printf("| problem | rtol | CPU ms (median) | steps | linear setups | max |dm| vs reference "
+              "| max |dm| / max(m, 1e-6) |\n|---|---|---|---|---|---|---|\n");
   struct Case {
     std::string name;
     Problem problem;
@@ -158,7 +160,8 @@ int precision() {
   }
   const Problem linear = bench_problem(30, 0.0);
   cases.push_back({"linear N = 30 (exact)", linear, solve(linear, times)});
-  if (cases.back().reference.stats.method.rfind("exact-", 0) != 0) throw std::runtime_error("the linear case was not exact: " + cases.back().reference.stats.method);
+  if (cases.back().reference.stats.method.rfind("exact-", 0) != 0)
+    throw std::runtime_error("the linear case was not exact: " + cases.back().reference.stats.method);
   for (const Case& c : cases) {
     for (const double rtol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
       SolverOptions o;
@@ -270,7 +273,7 @@ int accuracy() {
     for (double rtol : {1e-3, 1e-4, 1e-6, 1e-8, 1e-10}) {
       SolverOptions o;
       o.rtol = rtol;
-      o.atol = rtol * 1e-6;  // below every class the relative column reads (1e-6)
+      o.atol = rtol * 1e-4;
       const auto [seconds, sol] = timed_solve(p, o, 9);
       const double error = (passing_on_coarse_sieves(sol, n) - reference).cwiseAbs().maxCoeff();
       const double solver_error = (sol.m - same_grid_reference.m).cwiseAbs().maxCoeff();
