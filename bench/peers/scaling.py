@@ -11,6 +11,7 @@ gives each code's median cost and its ratio to that code's own cheapest row.
 """
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -69,6 +70,10 @@ def run_lammps(positions, radii, run_dir, box, ball, steps):
 
 
 def main(out_dir="bench/out/peers", ks="1,2,4,6", steps="2000", repeats="3"):
+    if shutil.which("lmp") is None:
+        raise SystemExit("needs lmp (Debian lammps: MILLKIN_BENCH_DEPS=1 bash scripts/install-deps.sh)")
+    if not os.access(millkin_scene.MILLKIN_RUN, os.X_OK):
+        raise SystemExit(f"needs {millkin_scene.MILLKIN_RUN} (cmake --build build --target millkin-run, or set MILLKIN_RUN)")
     out_dir = os.path.abspath(out_dir)
     if not os.path.exists(os.path.join(out_dir, "bed.txt")):
         prepare_bed.main(out_dir)
