@@ -20,29 +20,31 @@ def material(m):
     return {"youngs_modulus": m["E"], "poisson_ratio": m["nu"], "density": m["rho"]}
 
 
-def impact_spec(bed_path, ball_position, record_events=False, steps=scene.IMPACT_STEPS):
+def impact_spec(bed_path, ball_position, record_events=False, steps=scene.IMPACT_STEPS, box=scene.BOX_XY,
+                ball_speed=scene.IMPACT_SPEED, history_every=scene.HISTORY_EVERY):
     return {
         "description": "millkin peer benchmark (bench/peers): ball impact on the shared settled bed",
         "materials": {"glass": material(scene.GLASS), "steel": material(scene.STEEL)},
         "interaction_default": {"restitution": scene.RESTITUTION, "friction": scene.FRICTION},
         "classes": [{"diameter": scene.PARTICLE_DIAMETER, "material": "glass", "mass_fraction": 1.0}],
-        "bed": {"size": [scene.BOX_XY, scene.BOX_XY], "boundaries": "periodic",
+        "bed": {"size": [box, box], "boundaries": "periodic",
                 "from_file": os.path.abspath(bed_path), "plate_material": "glass"},
         "ball": {"diameter": scene.BALL_DIAMETER, "material": "steel",
-                 "position": list(ball_position), "velocity": [0.0, 0.0, -scene.IMPACT_SPEED]},
+                 "position": list(ball_position), "velocity": [0.0, 0.0, -ball_speed]},
         "gravity": scene.GRAVITY,
         "time_step": {"dt": scene.DT},
         "end": {"max_steps": steps, "at_rest": False},
         "neighbor": {"skin": scene.NEIGHBOR_SKIN / scene.PARTICLE_DIAMETER},
         "record": {"events": record_events, "aggregates": record_events, "event_table": False,
-                   "history_every": scene.HISTORY_EVERY},
+                   "history_every": history_every},
     }
 
 
-def run(bed_path, run_dir, ball_position, record_events=False, steps=scene.IMPACT_STEPS, binary=None):
+def run(bed_path, run_dir, ball_position, record_events=False, steps=scene.IMPACT_STEPS, binary=None, **spec_options):
+    """spec_options: impact_spec's box, ball_speed, history_every."""
     spec_path = os.path.join(run_dir, "scene.json")
     with open(spec_path, "w") as f:
-        json.dump(impact_spec(bed_path, ball_position, record_events, steps), f, indent=2)
+        json.dump(impact_spec(bed_path, ball_position, record_events, steps, **spec_options), f, indent=2)
     cpu_before = peer_run.children_cpu_seconds()
     with open(os.path.join(run_dir, "stderr.txt"), "w") as err:
         done = subprocess.run([binary or MILLKIN_RUN, "dem-impact", spec_path, "--json", "-"], check=True, stdout=subprocess.PIPE,

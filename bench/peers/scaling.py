@@ -9,11 +9,9 @@ does the same work at every K, so a cost per particle-step that grows with K is 
 answer to a larger state, in either code. Both run on one core, alternately, repeat by repeat; the table
 gives each code's median cost and its ratio to that code's own cheapest row.
 """
-import json
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 
 import numpy as np
@@ -40,20 +38,9 @@ def ball_above(positions, radii, box):
 
 
 def run_millkin(bed_path, run_dir, box, ball, steps):
-    spec = millkin_scene.impact_spec(bed_path, ball, record_events=False, steps=steps)
-    spec["bed"]["size"] = [box, box]
-    spec["ball"]["velocity"] = [0.0, 0.0, 0.0]
-    spec["record"]["history_every"] = steps  # no sampling cost to speak of, as LAMMPS below
-    spec_path = os.path.join(run_dir, "scene.json")
-    with open(spec_path, "w") as f:
-        json.dump(spec, f)
-    with open(os.path.join(run_dir, "stderr.txt"), "w") as err:
-        done = subprocess.run([millkin_scene.MILLKIN_RUN, "dem-impact", spec_path, "--json", "-"], check=True,
-                              stdout=subprocess.PIPE, stderr=err, text=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    perf = json.loads(done.stdout)["performance"]
-    if perf["threads"] != 1:
-        raise RuntimeError("millkin ran on more than one thread")
-    return perf["wall_s"], perf["particles"], perf["steps"]
+    # held still, sampled once: no sampling cost to speak of, as LAMMPS below
+    r = millkin_scene.run(bed_path, run_dir, ball, steps=steps, box=box, ball_speed=0.0, history_every=steps)
+    return r["wall_s"], r["particles"], r["steps"]
 
 
 def run_lammps(positions, radii, run_dir, box, ball, steps):
